@@ -259,6 +259,20 @@ static void rolling_velocities(rt_model *md, double *y, const double vc[3], doub
     }
 }
 
+/* an angular impulse on the free rim: a jump of its spin by impulse / Iyy, then a restart */
+static int apply_rim_impulse(rt_transient *tr, rt_model *md, double impulse, rt_err *e)
+{
+    double *y = malloc((size_t)md->n * sizeof *y);
+    if (!y) return rt_err_set(e, ROTYRE_E_NOMEM, "rim impulse: out of memory");
+    memcpy(y, rt_transient_state(tr), (size_t)md->n * sizeof *y);
+    y[md->off_rim + 1] += impulse / md->p->rim_inertia;
+    const double t = rt_transient_time(tr);
+    int st = rt_transient_reset(tr, t, y, e);
+    if (!st) st = rt_model_rhs(md, t, y, NULL) < 0 ? ROTYRE_E_SOLVER : ROTYRE_OK;
+    free(y);
+    return st;
+}
+
 int rotyre_roll_run(rotyre_tyre *t, rotyre_road *road, const rotyre_roll_opts *o, rotyre_sample_fn fn, void *user,
                     rotyre_run_stats *stats)
 {
@@ -270,6 +284,8 @@ int rotyre_roll_run(rotyre_tyre *t, rotyre_road *road, const rotyre_roll_opts *o
         return rt_err_set(e, ROTYRE_E_ARG, "rotyre_roll_run: duration and rate must be > 0, settle >= 0, speed finite");
     if (!(o->axle_height > 0) && !(o->load > 0))
         return rt_err_set(e, ROTYRE_E_ARG, "rotyre_roll_run: give a preload > 0 N or an axle height > 0 m");
+    if (!isfinite(o->rim_impulse) || (o->rim_impulse != 0 && !o->free_rim))
+        return rt_err_set(e, ROTYRE_E_ARG, "rotyre_roll_run: a rim impulse needs a free rim (and a finite value)");
     rotyre_road *own = NULL;
     if (!road) {
         own = rotyre_road_new();
@@ -339,6 +355,7 @@ int rotyre_roll_run(rotyre_tyre *t, rotyre_road *road, const rotyre_roll_opts *o
         const double tout = k < 0 ? 0.0 : k * dt;
         if (tout > rt_transient_time(tr)) st = rt_transient_advance(tr, tout, e);
         else st = rt_model_rhs(&rig.md, tout, rt_transient_state(tr), NULL) < 0 ? ROTYRE_E_SOLVER : ROTYRE_OK;
+        if (!st && k == 0 && o->rim_impulse != 0) st = apply_rim_impulse(tr, &rig.md, o->rim_impulse, e);
         if (st) break;
         if (k < 0) continue;
         const rt_model *md = &rig.md;
@@ -355,13 +372,6 @@ int rotyre_roll_run(rotyre_tyre *t, rotyre_road *road, const rotyre_roll_opts *o
         smp.ground_z = gs.pos[2];
         smp.contact_elements = md->contact.in_contact;
         if (fn && fn(user, &smp)) break;
-        if (getenv("ROTYRE_DEBUG_ERR")) {
-            double eb[5];
-            rt_transient_error_blocks(tr, eb);
-            rt_solver_stats ss;
-            rt_transient_stats(tr, &ss);
-            fprintf(stderr, "t=%.4f h=%.2e ord=%d err x %.2f v %.2f ef %.2f zb %.2f rim %.2f\n", tout, ss.last_step, ss.last_order, eb[0], eb[1], eb[2], eb[3], eb[4]);
-        }
     }
     if (stats && tr) {
         rt_solver_stats ss;

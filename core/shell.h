@@ -12,7 +12,7 @@
 #include "tyre_params.h"
 
 /** Strain-smoothing width of the cord tension/compression switch [-]. */
-#define RT_CORD_SMOOTHING 1e-4
+#define RT_CORD_SMOOTHING 1e-3
 
 /**
  * Membrane: elastic (cords stiff in tension, soft in compression) + viscoelastic stress on

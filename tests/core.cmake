@@ -9,3 +9,8 @@ rotyre_add_test(test_roll_failure SOURCES test_roll_failure.c LIBS rotyre_core r
 # long validation runs: label "validation", excluded from CI, run by `make validation`
 rotyre_add_test(test_cleat SOURCES test_cleat.c LIBS rotyre_core rotyre_roads rotyre_base ARGS ${ROTYRE_SOURCE_DIR})
 set_tests_properties(test_cleat PROPERTIES LABELS validation TIMEOUT 3600)
+rotyre_add_test(test_free_modes SOURCES test_free_modes.c LIBS rotyre_linear rotyre_core rotyre_roads rotyre_base
+                ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/205_55R16.tir)
+rotyre_add_test(test_standing_modes SOURCES test_standing_modes.c LIBS rotyre_core rotyre_roads rotyre_base
+                ARGS ${ROTYRE_SOURCE_DIR})
+set_tests_properties(test_standing_modes PROPERTIES LABELS validation TIMEOUT 3600)

@@ -188,6 +188,7 @@ typedef struct rotyre_roll_opts {
     int free_rim;         /**< 1: rim rotation is a state with the rim inertia (free rolling) */
     double spin;          /**< driven rim: spin [rad/s]; 0 with speed > 0: V / effective radius */
     double settle;        /**< time before t = 0 to reach steady rolling, not output [s] */
+    double rim_impulse;   /**< free rim: angular impulse about the spin axis at t = 0 [N m s] (impulse tests) */
 } rotyre_roll_opts;
 
 /**
