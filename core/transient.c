@@ -9,6 +9,7 @@
 #include <string.h>
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_klu.h>
+#include <sunlinsol/sunlinsol_spgmr.h>
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
@@ -28,7 +29,20 @@ struct rt_transient {
     char ida_msg[512];
     int rhs_status;
     int reduced; /* positions-only linear solver (core/reduced.c) */
+    int krylov;  /* GMRES on the exact Newton matrix, the reduced solver as its preconditioner */
+    SUNLinearSolver PC;          /* the reduced solver used as preconditioner (krylov) */
+    int pc_ready;
+    long pc_nst, pc_ncfn;        /* IDA steps and convergence failures when it was set up */
+    double pc_cj;
 };
+
+/* Preconditioner refresh policy (docs/theory.md §9.3): the factorisation is the expensive part,
+ * and GMRES corrects a preconditioner that is a few steps old or at another cj; refresh only
+ * after a Newton convergence failure, when cj moved by more than a factor PC_CJ_RANGE, or
+ * after PC_MAX_AGE steps. */
+#define PC_MAX_AGE 40
+#define PC_CJ_RANGE 4.0
+#define KRYLOV_MAXL 10
 
 static int residual(sunrealtype t, N_Vector y, N_Vector yp, N_Vector r, void *user)
 {
@@ -74,6 +88,34 @@ static int jacobian_reduced(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector 
     return st == SUNLS_SUCCESS ? 0 : (st == SUNLS_PACKAGE_FAIL_REC ? 1 : -1);
 }
 
+static int precond_setup(sunrealtype t, N_Vector y, N_Vector yp, N_Vector r, sunrealtype cj, void *user)
+{
+    (void)yp, (void)r;
+    rt_transient *tr = user;
+    long nst = 0, ncfn = 0;
+    IDAGetNumSteps(tr->ida, &nst);
+    IDAGetNumNonlinSolvConvFails(tr->ida, &ncfn);
+    const int refresh = !tr->pc_ready || ncfn > tr->pc_ncfn || nst - tr->pc_nst >= PC_MAX_AGE ||
+                        cj > PC_CJ_RANGE * tr->pc_cj || cj * PC_CJ_RANGE < tr->pc_cj;
+    if (!refresh) return 0;
+    const int st = rt_reduced_setup_at(tr->PC, t, N_VGetArrayPointer(y), cj);
+    if (st != SUNLS_SUCCESS) {
+        tr->pc_ready = 0;
+        return st == SUNLS_PACKAGE_FAIL_REC ? 1 : -1;
+    }
+    tr->pc_ready = 1, tr->pc_nst = nst, tr->pc_ncfn = ncfn, tr->pc_cj = cj;
+    return 0;
+}
+
+static int precond_solve(sunrealtype t, N_Vector y, N_Vector yp, N_Vector r, N_Vector rv, N_Vector zv, sunrealtype cj,
+                         sunrealtype delta, void *user)
+{
+    (void)t, (void)y, (void)yp, (void)r, (void)cj, (void)delta;
+    rt_transient *tr = user;
+    const int st = rt_reduced_solve(tr->PC, N_VGetArrayPointer(rv), N_VGetArrayPointer(zv));
+    return st == SUNLS_SUCCESS ? 0 : 1;
+}
+
 static void error_handler(int code, const char *module, const char *function, char *msg, void *user)
 {
     rt_transient *tr = user;
@@ -85,6 +127,7 @@ void rt_transient_free(rt_transient *tr)
     if (!tr) return;
     if (tr->ida) IDAFree(&tr->ida);
     if (tr->LS) SUNLinSolFree(tr->LS);
+    if (tr->PC) SUNLinSolFree(tr->PC);
     if (tr->A) SUNMatDestroy(tr->A);
     if (tr->y) N_VDestroy(tr->y);
     if (tr->yp) N_VDestroy(tr->yp);
@@ -122,7 +165,11 @@ int rt_transient_init(rt_transient **out, rt_model *md, double t0, const double 
     tr->md = md;
     tr->t = t0;
     const int n = md->n;
-    tr->reduced = !getenv("ROTYRE_FULL_JACOBIAN");
+    /* linear solver: "krylov" (default), "reduced" (direct, positions only) or "full" (KLU on
+     * the whole Jacobian, the reference the others are tested against) */
+    const char *ls = getenv("ROTYRE_LINEAR_SOLVER");
+    tr->krylov = !ls || !strcmp(ls, "krylov");
+    tr->reduced = !ls || strcmp(ls, "full");
     int st = tr->reduced ? ROTYRE_OK : rt_jac_build(&tr->J, md, 0, e);
     if (st) {
         free(tr);
@@ -147,9 +194,18 @@ int rt_transient_init(rt_transient **out, rt_model *md, double t0, const double 
     if (IDAInit(tr->ida, residual, t0, tr->y, tr->yp) || IDASVtolerances(tr->ida, md->p->rtol, tr->atol) ||
         IDASetUserData(tr->ida, tr))
         goto fail;
-    if (tr->reduced) {
-        /* default: the reduced solver (positions only); the full-Jacobian KLU path below is
-         * kept as the reference it is tested against */
+    if (tr->krylov) {
+        tr->PC = rt_reduced_solver(md, NULL, tr->ctx, e);
+        if (!tr->PC) {
+            rt_transient_free(tr);
+            return ROTYRE_E_SOLVER;
+        }
+        tr->LS = SUNLinSol_SPGMR(tr->y, SUN_PREC_LEFT, KRYLOV_MAXL, tr->ctx);
+        if (!tr->LS || IDASetLinearSolver(tr->ida, tr->LS, NULL) ||
+            IDASetPreconditioner(tr->ida, precond_setup, precond_solve))
+            goto fail;
+    } else if (tr->reduced) {
+        /* the reduced solver as IDA's direct solver */
         tr->LS = rt_reduced_solver(md, tr->ida, tr->ctx, e);
         if (!tr->LS) {
             rt_transient_free(tr);
@@ -231,8 +287,18 @@ void rt_transient_stats(const rt_transient *tr, rt_solver_stats *s)
     IDAGetLastStep(tr->ida, &s->last_step);
     IDAGetLastOrder(tr->ida, &s->last_order);
     s->current_time = tr->t;
-    s->jac_rhs_evals = tr->reduced ? rt_reduced_rhs_evals(tr->LS) : tr->J.nevals;
-    if (tr->reduced) s->jac_evals = rt_reduced_setups(tr->LS);
+    if (tr->krylov) {
+        long njv = 0;
+        IDAGetNumJtimesEvals(tr->ida, &njv);
+        IDAGetNumLinResEvals(tr->ida, &s->lin_res_evals);
+        IDAGetNumLinIters(tr->ida, &s->lin_iters);
+        s->jac_rhs_evals = rt_reduced_rhs_evals(tr->PC);
+        s->jac_evals = rt_reduced_setups(tr->PC);
+        (void)njv;
+    } else {
+        s->jac_rhs_evals = tr->reduced ? rt_reduced_rhs_evals(tr->LS) : tr->J.nevals;
+        if (tr->reduced) s->jac_evals = rt_reduced_setups(tr->LS);
+    }
 }
 
 void rt_transient_error_blocks(const rt_transient *tr, double out[5])

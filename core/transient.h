@@ -11,6 +11,7 @@
 
 typedef struct rt_solver_stats {
     long steps, res_evals, jac_evals, newton_iters, newton_fails, err_fails, jac_rhs_evals;
+    long lin_iters, lin_res_evals; /* Krylov iterations and their residual evaluations */
     double last_step, current_time;
     int last_order;
 } rt_solver_stats;
