@@ -36,13 +36,15 @@ if(ROTYRE_SANITIZE)
 endif()
 
 # ---- dependencies (Debian 12 packages; see docs/architecture.md) ----
-find_package(SUNDIALS 6.4 REQUIRED CONFIG COMPONENTS ida sunlinsolklu sunmatrixsparse nvecserial)
+find_package(SUNDIALS 6.4 REQUIRED CONFIG COMPONENTS ida sunlinsolklu sunlinsolspgmr sunmatrixsparse nvecserial)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
 pkg_check_modules(FFTW3   REQUIRED IMPORTED_TARGET fftw3)
 pkg_check_modules(MATIO   REQUIRED IMPORTED_TARGET matio)
 pkg_check_modules(ARPACK  REQUIRED IMPORTED_TARGET arpack)
 find_library(M_LIB m REQUIRED)
+# CHOLMOD (libsuitesparse-dev): nested-dissection fill ordering for the KLU factorisations
+find_library(CHOLMOD_LIB cholmod REQUIRED)
 
 set(ROTYRE_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 include_directories(${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -2,8 +2,10 @@
  * bench/transient: speed of the nonlinear transient on one core for the default mesh.
  *   cleat   the paper's 4 mm x 200 mm trapeze at 10 m/s, 4000 N, free rim
  *   poster  pink-noise poster (+-1 mm), standing, output at 10 kHz
- * Prints wall seconds per simulated second, steps, Jacobian set-ups, rhs evaluations and
- * the peak memory; --json prints one JSON object. --poster-duration S shortens the poster
+ * Prints wall seconds per simulated second of the transient (the inflation and static
+ * preload before it are reported apart: they are done once per run, not per simulated
+ * second), steps, Jacobian set-ups, rhs evaluations and the peak memory; --json prints one
+ * JSON object. --poster-duration S shortens the poster
  * run (default 1 s); --tyre FILE selects another property file.
  */
 #include <math.h>
@@ -95,25 +97,29 @@ int main(int argc, char **argv)
         printf("{");
         for (int i = 0; i < 2; ++i) {
             const rotyre_run_stats *st = &res[i].st;
-            printf("%s\"%s\": {\"status\": %d, \"wall_s\": %.4g, \"simulated_s\": %.4g, \"wall_per_simulated_s\": %.4g, "
-                   "\"steps\": %ld, \"jacobian_setups\": %ld, \"rhs_evals\": %ld, \"states\": %d}",
-                   i ? ", " : "", i ? "poster" : "cleat", res[i].status, st->wall_s, st->simulated_s,
-                   st->simulated_s > 0 ? st->wall_s / st->simulated_s : 0.0, st->steps, st->jacobian_evals,
-                   st->residual_evals, st->states);
+            const double tw = st->wall_s - st->preload_wall_s;
+            printf("%s\"%s\": {\"status\": %d, \"wall_s\": %.4g, \"preload_wall_s\": %.4g, \"simulated_s\": %.4g, "
+                   "\"wall_per_simulated_s\": %.4g, \"steps\": %ld, \"jacobian_setups\": %ld, \"rhs_evals\": %ld, "
+                   "\"newton_iters\": %ld, \"newton_fails\": %ld, \"error_test_fails\": %ld, \"states\": %d}",
+                   i ? ", " : "", i ? "poster" : "cleat", res[i].status, st->wall_s, st->preload_wall_s, st->simulated_s,
+                   st->simulated_s > 0 ? tw / st->simulated_s : 0.0, st->steps, st->jacobian_evals, st->residual_evals,
+                   st->newton_iters, st->newton_fails, st->error_test_fails, st->states);
         }
         printf(", \"peak_memory_MB\": %.1f, \"target_wall_per_simulated_s\": 10}\n", mem);
     } else {
         printf("transient speed, one core (target <= 10 wall s per simulated s, goal <= 5)\n");
-        printf("%-20s %8s %10s %12s %8s %10s %10s\n", "run", "status", "sim [s]", "wall/sim", "steps", "jac setups",
-               "rhs evals");
+        printf("%-20s %8s %8s %10s %11s %7s %7s %9s %7s %7s\n", "run", "status", "sim [s]", "wall/sim", "preload [s]",
+               "steps", "setups", "rhs", "newton", "fails");
         for (int i = 0; i < 2; ++i) {
             const rotyre_run_stats *st = &res[i].st;
-            printf("%-20s %8s %10.4f %12.1f %8ld %10ld %10ld\n", res[i].name, rotyre_status_name(res[i].status),
-                   st->simulated_s, st->simulated_s > 0 ? st->wall_s / st->simulated_s : 0.0, st->steps,
-                   st->jacobian_evals, st->residual_evals);
+            const double tw = st->wall_s - st->preload_wall_s;
+            printf("%-20s %8s %8.4f %10.1f %11.1f %7ld %7ld %9ld %7ld %7ld\n", res[i].name,
+                   rotyre_status_name(res[i].status), st->simulated_s, st->simulated_s > 0 ? tw / st->simulated_s : 0.0,
+                   st->preload_wall_s, st->steps, st->jacobian_evals, st->residual_evals, st->newton_iters,
+                   st->newton_fails);
             if (res[i].status < 0) printf("  %s\n", res[i].msg);
         }
-        printf("peak memory %.1f MB (wall includes the static preload)\n", mem);
+        printf("peak memory %.1f MB; wall/sim is the transient alone (settling included), preload apart\n", mem);
     }
     return 0;
 }

@@ -46,11 +46,14 @@ static void help(roll_kind k, FILE *f)
                    "  --height M, --length M (incl. bevels), --bevel M, --start M (leading edge, default 0.5)\n",
                 common);
     else
-        fprintf(f, "usage: rotyre poster [--signal sine|sweep|pink] [--peak M] [options]\n\n"
+        fprintf(f, "usage: rotyre poster [--signal sine|sweep|pink|pulse] [--peak M] [options]\n\n"
                    "Fixed axle, rotationally free rim, flat road on a ground body moving vertically.\n%s"
-                   "  --signal KIND   sine (--freq HZ), sweep (--f0 --f1), pink (band --f0 --f1; default)\n"
+                   "  --signal KIND   sine (--freq HZ), sweep (--f0 --f1), pink (band --f0 --f1; default),\n"
+                   "                  pulse (half sine of --width S, default 0.004, from t = 1 ms)\n"
                    "  --peak M        peak displacement (default 0.001)\n  --seed N        pink-noise seed\n"
-                   "  --speed M/S     optional rolling speed (default 0)\n",
+                   "  --rim-impulse NMS  angular impulse on the free rim at t = 0 (fore-aft mode test)\n"
+                   "  --speed M/S     optional rolling speed (default 0)\n"
+                   "summary.json adds the spectral peaks of Fz (50-150 Hz) and of the rim spin (10-70 Hz).\n",
                 common);
 }
 
@@ -68,7 +71,7 @@ static int parse(roll_kind k, int argc, char **argv, roll_args *a)
     a->o.free_rim = 1;
     a->o.settle = k == JOB_POSTER ? 0.05 : 0.1;
     a->cleat_h = 0.004, a->cleat_len = 0.2, a->cleat_bevel = 0.004, a->cleat_start = 0.5;
-    a->sig = (signal_opts){SIG_PINK, 1e-3, 50, 5, 500, 10000, 1.0, 1};
+    a->sig = (signal_opts){SIG_PINK, 1e-3, 50, 5, 500, 4e-3, 10000, 1.0, 1};
     for (int i = 1; i < argc; ++i) {
         const char *v;
         int r;
@@ -113,8 +116,9 @@ static int parse(roll_kind k, int argc, char **argv, roll_args *a)
             if (!strcmp(v, "sine")) a->sig.kind = SIG_SINE;
             else if (!strcmp(v, "sweep")) a->sig.kind = SIG_SWEEP;
             else if (!strcmp(v, "pink")) a->sig.kind = SIG_PINK;
+            else if (!strcmp(v, "pulse")) a->sig.kind = SIG_PULSE;
             else {
-                fprintf(stderr, "rotyre poster: --signal: '%s' is not sine, sweep or pink\n", v);
+                fprintf(stderr, "rotyre poster: --signal: '%s' is not sine, sweep, pink or pulse\n", v);
                 return 2;
             }
             continue;
@@ -148,6 +152,8 @@ static int parse(roll_kind k, int argc, char **argv, roll_args *a)
             NUMOPT("--freq", a->sig.freq)
             NUMOPT("--f0", a->sig.f0)
             NUMOPT("--f1", a->sig.f1)
+            NUMOPT("--width", a->sig.width)
+            NUMOPT("--rim-impulse", a->o.rim_impulse)
             if ((r = cli_opt(argc, argv, &i, "--seed", &v))) {
                 if (r < 0 || cli_double(job, "--seed", v, &d)) return 2;
                 a->sig.seed = (unsigned)d;
@@ -237,6 +243,7 @@ static int run(roll_kind k, int argc, char **argv)
         goto done;
     }
     ser.t_avg = 0.5 * a.o.duration;
+    ser.keep = k == JOB_POSTER; /* the spectra need the whole record */
     rotyre_run_stats stats;
     st = rotyre_roll_run(t, road, &a.o, cli_series_sample, &ser, &stats);
     cli_series_close(&ser);
@@ -261,6 +268,12 @@ static int run(roll_kind k, int argc, char **argv)
         cli_json_num(js, "Fz_max_N", ser.Fz_max, 0);
         cli_json_num(js, "Fx_min_N", ser.Fx_min, 0);
         cli_json_num(js, "Fx_max_N", ser.Fx_max, 0);
+        if (k == JOB_POSTER) {
+            /* peaks of the response spectra: with a pulse and a rim impulse these are the
+             * first vertical and the fore-aft mode (docs/theory.md §13) */
+            cli_json_num(js, "Fz_spectrum_peak_Hz", cli_series_peak(&ser, 0, 50.0, 150.0), 0);
+            cli_json_num(js, "spin_spectrum_peak_Hz", cli_series_peak(&ser, 1, 10.0, 70.0), 0);
+        }
         cli_json_stats(js, &stats, 1);
         fprintf(js, "}\n");
         fclose(js);

@@ -22,6 +22,12 @@ double *poster_signal(const signal_opts *o, int *n_out)
     const double dt = 1.0 / o->rate;
     if (o->kind == SIG_SINE) {
         for (int k = 0; k < n; ++k) z[k] = o->peak * sin(2 * M_PI * o->freq * k * dt);
+    } else if (o->kind == SIG_PULSE) {
+        /* half sine: energy up to about 1 / width */
+        for (int k = 0; k < n; ++k) {
+            const double t = k * dt - 1e-3;
+            z[k] = (t > 0 && t < o->width) ? o->peak * sin(M_PI * t / o->width) : 0.0;
+        }
     } else if (o->kind == SIG_SWEEP) {
         const double T = o->duration, c = (o->f1 - o->f0) / T;
         for (int k = 0; k < n; ++k) {

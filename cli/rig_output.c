@@ -1,5 +1,7 @@
 #include "rig_output.h"
 
+#include "spectrum_peak.h"
+
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -57,6 +59,21 @@ int cli_series_sample(void *user, const rotyre_sample *p)
     s->n++;
     s->Fz_min = fmin(s->Fz_min, p->F[2]), s->Fz_max = fmax(s->Fz_max, p->F[2]);
     s->Fx_min = fmin(s->Fx_min, p->F[0]), s->Fx_max = fmax(s->Fx_max, p->F[0]);
+    if (s->keep) {
+        if (s->n > s->cap) {
+            const long cap = s->cap ? 2 * s->cap : 4096;
+            double *a = realloc(s->fz, (size_t)cap * sizeof *a), *b = a ? realloc(s->spin, (size_t)cap * sizeof *b) : NULL;
+            if (a) s->fz = a;
+            if (b) s->spin = b;
+            if (a && b) s->cap = cap;
+            else s->keep = 0; /* out of memory: no spectra, the run goes on */
+        }
+        if (s->keep) {
+            s->fz[s->n - 1] = p->F[2], s->spin[s->n - 1] = p->spin;
+            if (s->n == 2) s->rate = 1.0 / (p->t - s->t_first);
+        }
+    }
+    if (s->n == 1) s->t_first = p->t;
     if (p->t >= s->t_avg) {
         for (int k = 0; k < 3; ++k) s->sum_F[k] += p->F[k], s->sum_M[k] += p->M[k];
         s->sum_spin += p->spin;
@@ -70,8 +87,21 @@ int cli_series_sample(void *user, const rotyre_sample *p)
     return 0;
 }
 
+double cli_series_peak(const cli_series *s, int which, double f0, double f1)
+{
+    if (!s->keep || s->n < 64 || !(s->rate > 0) || f1 > 0.5 * s->rate) return NAN;
+    const long k0 = (long)(5e-3 * s->rate);
+    double f = NAN;
+    rt_err e;
+    if (rt_spectrum_peak((which ? s->spin : s->fz) + k0, (size_t)(s->n - k0), s->rate, f0, f1, 0.02, &f, NULL, &e))
+        return NAN;
+    return f;
+}
+
 void cli_series_close(cli_series *s)
 {
+    free(s->fz), free(s->spin);
+    s->fz = s->spin = NULL;
     if (s->tty) fprintf(stderr, "\n");
     if (s->csv) fclose(s->csv);
     s->csv = NULL;

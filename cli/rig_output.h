@@ -23,11 +23,20 @@ typedef struct cli_series {
     double t_avg;
     long n_avg;
     double Fz_min, Fz_max, Fx_min, Fx_max;
+    int keep;                 /* keep Fz and spin of every sample (for spectra) */
+    double *fz, *spin, rate, t_first;
+    long cap;
 } cli_series;
 
 int cli_series_open(cli_series *s, const char *dir, double t_end);
 int cli_series_sample(void *user, const rotyre_sample *smp);
 void cli_series_close(cli_series *s);
+
+/**
+ * Peak frequency of the spectrum of the kept Fz (which 0) or rim spin (which 1) in [f0, f1]
+ * from 5 ms on (after a pulse); NAN if not kept or no peak.
+ */
+double cli_series_peak(const cli_series *s, int which, double f0, double f1);
 
 /** Run gnuplot on a script (when installed); returns 0 if a PNG was made. */
 int cli_gnuplot(const char *dir, const char *script_name, const char *script);

@@ -3,4 +3,5 @@ file(GLOB CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
 add_library(rotyre_core STATIC ${CORE_SOURCES})
 target_include_directories(rotyre_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rotyre_core PUBLIC rotyre_roads rotyre_base
-  SUNDIALS::ida SUNDIALS::sunlinsolklu SUNDIALS::sunmatrixsparse SUNDIALS::nvecserial ${M_LIB})
+  SUNDIALS::ida SUNDIALS::sunlinsolklu SUNDIALS::sunlinsolspgmr SUNDIALS::sunmatrixsparse SUNDIALS::nvecserial
+  ${CHOLMOD_LIB} ${M_LIB})

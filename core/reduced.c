@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "fill_ordering.h"
 #include "jacobian.h"
 #include "rotyre/rotyre.h"
 
@@ -245,7 +246,8 @@ int rt_reduced_setup_at(SUNLinearSolver S, double t, const double *y, double cj)
     }
     klu_l_common *kc = &r->common;
     if (!r->sym) {
-        r->sym = klu_l_analyze(r->np, r->Kp, r->Ki, kc);
+        rt_err e_nd;
+        r->sym = rt_klu_analyze_nd(r->np, r->Kp, r->Ki, kc, &e_nd);
         if (!r->sym) return SUNLS_PACKAGE_FAIL_UNREC;
     }
     if (r->num && !klu_l_refactor(r->Kp, r->Ki, r->Kx, r->sym, r->num, kc)) {

@@ -315,6 +315,7 @@ int rotyre_roll_run(rotyre_tyre *t, rotyre_road *road, const rotyre_roll_opts *o
         }
     }
     rt_transient *tr = NULL;
+    const double wall_preload = wall_now() - wall0;
     if (!st) {
         const double defl = rig.inflated_radius - rig.axle_height;
         /* effective rolling radius of a radial tyre: about R0 - defl/3 */
@@ -382,7 +383,7 @@ int rotyre_roll_run(rotyre_tyre *t, rotyre_road *road, const rotyre_roll_opts *o
         stats->simulated_s = rt_transient_time(tr) - tstart, stats->last_step_s = ss.last_step;
         stats->states = rig.md.n;
     }
-    if (stats) stats->wall_s = wall_now() - wall0;
+    if (stats) stats->wall_s = wall_now() - wall0, stats->preload_wall_s = wall_preload;
     rt_transient_free(tr);
     rt_rig_free(&rig);
     rotyre_road_free(own);

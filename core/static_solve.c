@@ -6,7 +6,11 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "fill_ordering.h"
 #include "rotyre/rotyre.h"
+
+/* keep a factorisation while each iteration reduces the largest force at least this much */
+#define RT_STATIC_REUSE_RATIO 0.3
 
 int rt_static_init(rt_static_solver *S, rt_model *md, rt_err *e)
 {
@@ -64,6 +68,34 @@ void rt_static_free(rt_static_solver *S)
     memset(S, 0, sizeof *S);
 }
 
+/* Jacobian at y (S->g holds g(t, y)) and its LU factorisation */
+static int static_factor(rt_static_solver *S, rt_model *md, double t, const double *y, rt_err *e)
+{
+    const int nx = S->nx;
+    klu_l_common *kc = S->klu_common;
+    int st = rt_jac_eval(&S->J, md, t, y, S->g);
+    if (st < 0) return rt_err_set(e, st, "static solve: Jacobian evaluation failed");
+    for (int64_t k = 0; k < S->Kp[nx]; ++k) S->Kx[k] = S->J.val[S->map[k]];
+    if (!S->klu_symbolic) {
+        S->klu_symbolic = rt_klu_analyze_nd(nx, S->Kp, S->Ki, kc, e);
+        if (!S->klu_symbolic) return rt_err_prefix(e, ROTYRE_E_SOLVER, "static solve");
+    }
+    if (S->klu_numeric) {
+        if (!klu_l_refactor(S->Kp, S->Ki, S->Kx, S->klu_symbolic, S->klu_numeric, kc)) {
+            klu_l_free_numeric((klu_l_numeric **)&S->klu_numeric, kc);
+            S->klu_numeric = NULL;
+        }
+    }
+    if (!S->klu_numeric) S->klu_numeric = klu_l_factor(S->Kp, S->Ki, S->Kx, S->klu_symbolic, kc);
+    if (!S->klu_numeric || kc->status < 0)
+        return rt_err_set(e, ROTYRE_E_SOLVER,
+                          "static solve at t = %g s: the stiffness matrix is singular (KLU status %d): the tyre "
+                          "has an unconstrained motion or a collapsed cell",
+                          t, (int)kc->status);
+    S->factorisations++;
+    return ROTYRE_OK;
+}
+
 /* force residual (mass times acceleration) at the free nodes; returns max |f| per component */
 static double residual(rt_static_solver *S, rt_model *md, double t, const double *y, int *st)
 {
@@ -92,48 +124,47 @@ int rt_static_equilibrium(rt_static_solver *S, rt_model *md, double t, double *y
     int st;
     double fmax = residual(S, md, t, y, &st);
     if (st < 0) return rt_err_set(e, st, "static solve at t = %g s: the road could not be evaluated", t);
-    int it = 0;
-    for (; it < maxit && fmax > tol; ++it) {
-        st = rt_jac_eval(&S->J, md, t, y, S->g);
-        if (st < 0) return rt_err_set(e, st, "static solve: Jacobian evaluation failed");
-        for (int64_t k = 0; k < S->Kp[nx]; ++k) S->Kx[k] = S->J.val[S->map[k]];
-        if (!S->klu_symbolic) {
-            S->klu_symbolic = klu_l_analyze(nx, S->Kp, S->Ki, kc);
-            if (!S->klu_symbolic) return rt_err_set(e, ROTYRE_E_SOLVER, "static solve: KLU analysis failed (status %d)", (int)kc->status);
+    /* modified Newton: the factorisation (also one left from the previous call, e.g. the
+     * previous load step) is kept while it reduces the force by at least RT_STATIC_REUSE_RATIO
+     * per iteration; otherwise a fresh Jacobian is taken (docs/theory.md §10) */
+    int it = 0, fresh = 0, attempts = 0;
+    double ratio = S->klu_numeric ? 0.0 : 1.0;
+    while (it < maxit && fmax > tol && attempts < 2 * maxit + 2) {
+        ++attempts;
+        if (ratio > RT_STATIC_REUSE_RATIO || !S->klu_numeric) {
+            st = static_factor(S, md, t, y, e);
+            if (st) return st;
+            fresh = 1;
         }
-        if (S->klu_numeric) {
-            if (!klu_l_refactor(S->Kp, S->Ki, S->Kx, S->klu_symbolic, S->klu_numeric, kc)) {
-                klu_l_free_numeric((klu_l_numeric **)&S->klu_numeric, kc);
-                S->klu_numeric = NULL;
-            }
-        }
-        if (!S->klu_numeric) S->klu_numeric = klu_l_factor(S->Kp, S->Ki, S->Kx, S->klu_symbolic, kc);
-        if (!S->klu_numeric || kc->status < 0)
-            return rt_err_set(e, ROTYRE_E_SOLVER,
-                              "static solve at t = %g s: the stiffness matrix is singular (KLU status %d): the tyre "
-                              "has an unconstrained motion or a collapsed cell",
-                              t, (int)kc->status);
-        S->factorisations++;
         for (int k = 0; k < nx; ++k) S->dx[k] = -S->r[k];
         if (!klu_l_solve(S->klu_symbolic, S->klu_numeric, nx, 1, S->dx, kc))
             return rt_err_set(e, ROTYRE_E_SOLVER, "static solve: KLU solve failed");
-        /* backtracking on the force norm: a full step may overshoot near contact changes */
+        /* backtracking on the force norm with a fresh Jacobian (a full step may overshoot near
+         * contact changes); with a reused one a poor step only asks for a fresh Jacobian */
         double lam = 1.0, fnew = 0.0;
         int ok = 0;
-        for (int ls = 0; ls < 12; ++ls, lam *= 0.5) {
+        for (int ls = 0; ls < (fresh ? 12 : 1); ++ls, lam *= 0.5) {
             memcpy(S->ytrial, y, (size_t)md->n * sizeof *y);
             for (int k = 0; k < nx; ++k) S->ytrial[md->off_x + k] += lam * S->dx[k];
             fnew = residual(S, md, t, S->ytrial, &st);
-            if (st >= 0 && isfinite(fnew) && (fnew < fmax || ls == 11)) {
+            if (st >= 0 && isfinite(fnew) && (fnew < fmax || (fresh && ls == 11))) {
                 ok = isfinite(fnew) && st >= 0;
                 break;
             }
         }
+        if (!ok && !fresh) {
+            ratio = 1.0; /* retry this iteration with a fresh Jacobian, from y's own residual */
+            fmax = residual(S, md, t, y, &st);
+            continue;
+        }
         if (!ok)
             return rt_err_set(e, ROTYRE_E_SOLVER, "static solve at t = %g s: no descent (force %g N)", t, fmax);
+        ratio = fnew / fmax;
         memcpy(y, S->ytrial, (size_t)md->n * sizeof *y);
         fmax = fnew;
+        fresh = 0;
         S->newton_total++;
+        ++it;
     }
     if (iters) *iters = it;
     /* leave the model outputs at the accepted state */

@@ -14,3 +14,6 @@ rotyre_add_test(test_free_modes SOURCES test_free_modes.c LIBS rotyre_linear rot
 rotyre_add_test(test_standing_modes SOURCES test_standing_modes.c LIBS rotyre_core rotyre_roads rotyre_base
                 ARGS ${ROTYRE_SOURCE_DIR})
 set_tests_properties(test_standing_modes PROPERTIES LABELS validation TIMEOUT 3600)
+rotyre_add_test(test_rolling_resistance SOURCES test_rolling_resistance.c LIBS rotyre_core rotyre_roads rotyre_base
+                ARGS ${ROTYRE_SOURCE_DIR})
+set_tests_properties(test_rolling_resistance PROPERTIES LABELS validation TIMEOUT 3600)

@@ -9,12 +9,13 @@ BUILD=${1:-build}
 OUT=${2:-out/mesh_convergence}
 mkdir -p "$OUT"
 TIR=data/tyres/205_55R16.tir
-# nc  bead sidewall shoulder crown   (the shipped mesh is 72 1 4 2 8)
-MESHES="48 1 3 1 6
+# nc  bead sidewall shoulder crown   (the shipped mesh is 72 2 6 3 12)
+MESHES=${MESHES:-"48 1 3 1 6
 72 1 4 2 8
 108 1 4 2 8
 72 2 6 3 12
-108 2 6 3 12"
+108 2 6 3 12
+72 3 9 5 18"}
 echo "| nc | NL (bead/sidewall/shoulder/crown) | nodes | k [N/mm] | deflection [mm] | footprint L x W [mm] | wall [s] |"
 echo "|---|---|---|---|---|---|---|"
 echo "$MESHES" | while read -r nc b s sh c; do

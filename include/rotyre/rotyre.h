@@ -147,6 +147,7 @@ typedef int (*rotyre_sample_fn)(void *user, const rotyre_sample *s);
 typedef struct rotyre_run_stats {
     long steps, residual_evals, jacobian_evals, newton_iters, newton_fails, error_test_fails;
     double simulated_s, wall_s, last_step_s;
+    double preload_wall_s;  /**< part of wall_s spent on inflation and static preload */
     int states;
 } rotyre_run_stats;
 

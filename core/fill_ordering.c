@@ -1,0 +1,66 @@
+/* Nested-dissection ordering through CHOLMOD, handed to KLU as a given permutation. */
+#include "fill_ordering.h"
+
+#include <cholmod.h>
+#include <klu.h>
+#include <stdlib.h>
+
+#include "rotyre/rotyre.h"
+
+/* upper triangle of pattern(A + A^T), CSC without duplicates, for CHOLMOD's symmetric
+ * (stype = 1) input: the transpose gives, per column c, the rows r < c of row c of A */
+static int symmetric_upper(int64_t n, const int64_t *Ap, const int64_t *Ai, int64_t **Sp, int64_t **Si)
+{
+    int64_t *Tp = calloc((size_t)n + 1, sizeof *Tp), *Ti = malloc((size_t)(Ap[n] > 0 ? Ap[n] : 1) * sizeof *Ti);
+    int64_t *mark = malloc((size_t)n * sizeof *mark), *p = malloc(((size_t)n + 1) * sizeof *p);
+    int64_t *ix = malloc((size_t)(2 * Ap[n] + n + 1) * sizeof *ix);
+    if (!Tp || !Ti || !mark || !p || !ix) {
+        free(Tp), free(Ti), free(mark), free(p), free(ix);
+        return -1;
+    }
+    /* transpose pattern */
+    for (int64_t q = 0; q < Ap[n]; ++q) Tp[Ai[q] + 1]++;
+    for (int64_t c = 0; c < n; ++c) Tp[c + 1] += Tp[c];
+    for (int64_t c = 0; c < n; ++c) mark[c] = Tp[c];
+    for (int64_t c = 0; c < n; ++c)
+        for (int64_t q = Ap[c]; q < Ap[c + 1]; ++q) Ti[mark[Ai[q]]++] = c;
+    for (int64_t c = 0; c < n; ++c) mark[c] = -1;
+    int64_t k = 0;
+    for (int64_t c = 0; c < n; ++c) {
+        p[c] = k;
+        for (int64_t q = Ap[c]; q < Ap[c + 1]; ++q)
+            if (Ai[q] <= c && mark[Ai[q]] != c) mark[Ai[q]] = c, ix[k++] = Ai[q];
+        for (int64_t q = Tp[c]; q < Tp[c + 1]; ++q)
+            if (Ti[q] <= c && mark[Ti[q]] != c) mark[Ti[q]] = c, ix[k++] = Ti[q];
+    }
+    p[n] = k;
+    free(Tp), free(Ti), free(mark);
+    *Sp = p, *Si = ix;
+    return 0;
+}
+
+void *rt_klu_analyze_nd(int64_t n, int64_t *Ap, int64_t *Ai, void *common, rt_err *e)
+{
+    klu_l_common *kc = common;
+    int64_t *Sp = NULL, *Si = NULL, *perm = malloc((size_t)n * sizeof *perm);
+    int64_t *cparent = malloc((size_t)n * sizeof *cparent), *cmember = malloc((size_t)n * sizeof *cmember);
+    klu_l_symbolic *sym = NULL;
+    if (perm && cparent && cmember && !symmetric_upper(n, Ap, Ai, &Sp, &Si)) {
+        cholmod_common cm;
+        cholmod_l_start(&cm);
+        cm.print = 0;
+        cm.error_handler = NULL;
+        cholmod_sparse A = {0};
+        A.nrow = (size_t)n, A.ncol = (size_t)n, A.nzmax = (size_t)Sp[n];
+        A.p = Sp, A.i = Si, A.x = NULL;
+        A.stype = 1, A.itype = CHOLMOD_LONG, A.xtype = CHOLMOD_PATTERN, A.dtype = CHOLMOD_DOUBLE;
+        A.sorted = 0, A.packed = 1;
+        const SuiteSparse_long ncomp = cholmod_l_nested_dissection(&A, NULL, 0, perm, cparent, cmember, &cm);
+        cholmod_l_finish(&cm);
+        if (ncomp > 0) sym = klu_l_analyze_given(n, Ap, Ai, perm, perm, kc);
+    }
+    if (!sym) sym = klu_l_analyze(n, Ap, Ai, kc); /* AMD */
+    if (!sym) rt_err_set(e, ROTYRE_E_SOLVER, "sparse LU analysis failed (KLU status %d)", (int)kc->status);
+    free(Sp), free(Si), free(perm), free(cparent), free(cmember);
+    return sym;
+}
