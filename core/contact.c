@@ -121,6 +121,8 @@ int tread_contact_forces(const rt_mesh *m, const rt_tyre_params *p, const rt_roa
         if (tot) {
             for (int k = 0; k < 3; ++k) tot->force[k] += F[k];
             if (pen > 0) tot->in_contact++;
+            tot->fn_sum += fn;
+            for (int k = 0; k < 3; ++k) tot->fn_point[k] += fn * tip[k], tot->fn_normal[k] += fn * cs_.n[k];
         }
     }
     return status;

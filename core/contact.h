@@ -26,6 +26,9 @@ typedef struct rt_tread_state {
 typedef struct rt_contact_totals {
     double force[3];  /* sum of contact forces on the tyre, world [N] */
     int in_contact;   /* elements with penetration > 0 */
+    double fn_sum;        /* sum of the normal forces [N] */
+    double fn_point[3];   /* sum of normal force times tread-tip position (contact centroid) [N m] */
+    double fn_normal[3];  /* sum of normal force times road normal [N] */
 } rt_contact_totals;
 
 /**

@@ -34,6 +34,7 @@ struct rt_transient {
     int pc_ready;
     long pc_nst, pc_ncfn;        /* IDA steps and convergence failures when it was set up */
     double pc_cj;
+    rt_solver_stats before;      /* IDA counters of the segments before the last reset */
 };
 
 /* Preconditioner refresh policy (docs/theory.md §9.3): the factorisation is the expensive part,
@@ -256,8 +257,32 @@ int rt_transient_advance(rt_transient *tr, double tout, rt_err *e)
     return ROTYRE_OK;
 }
 
+static void ida_counters(const rt_transient *tr, rt_solver_stats *s)
+{
+    memset(s, 0, sizeof *s);
+    IDAGetNumSteps(tr->ida, &s->steps);
+    IDAGetNumResEvals(tr->ida, &s->res_evals);
+    IDAGetNumJacEvals(tr->ida, &s->jac_evals);
+    IDAGetNumNonlinSolvIters(tr->ida, &s->newton_iters);
+    IDAGetNumNonlinSolvConvFails(tr->ida, &s->newton_fails);
+    IDAGetNumErrTestFails(tr->ida, &s->err_fails);
+    if (tr->krylov) {
+        IDAGetNumLinResEvals(tr->ida, &s->lin_res_evals);
+        IDAGetNumLinIters(tr->ida, &s->lin_iters);
+    }
+}
+
 int rt_transient_reset(rt_transient *tr, double t, const double *y, rt_err *e)
 {
+    /* IDAReInit zeroes IDA's counters: keep the totals, and restart the preconditioner's
+     * age and failure bookkeeping (it compares with those counters) */
+    rt_solver_stats c;
+    ida_counters(tr, &c);
+    tr->before.steps += c.steps, tr->before.res_evals += c.res_evals, tr->before.jac_evals += c.jac_evals;
+    tr->before.newton_iters += c.newton_iters, tr->before.newton_fails += c.newton_fails;
+    tr->before.err_fails += c.err_fails, tr->before.lin_res_evals += c.lin_res_evals;
+    tr->before.lin_iters += c.lin_iters;
+    tr->pc_nst = 0, tr->pc_ncfn = 0;
     memcpy(N_VGetArrayPointer(tr->y), y, (size_t)tr->md->n * sizeof *y);
     if (rt_model_rhs(tr->md, t, y, N_VGetArrayPointer(tr->yp)) < 0)
         return rt_err_set(e, ROTYRE_E_SOLVER, "transient reset at t = %g s: the state cannot be evaluated", t);
@@ -275,26 +300,36 @@ int rt_transient_set_stop(rt_transient *tr, double tstop)
 double rt_transient_time(const rt_transient *tr) { return tr->t; }
 const double *rt_transient_state(const rt_transient *tr) { return N_VGetArrayPointer(tr->y); }
 
+int rt_transient_restart(rt_transient *tr, double t, const double *y, double h0, rt_err *e)
+{
+    int st = rt_transient_reset(tr, t, y, e);
+    if (st) return st;
+    tr->pc_ready = 0; /* rebuilt at the first step, from this state */
+    if (h0 > 0 && IDASetInitStep(tr->ida, h0))
+        return rt_err_set(e, ROTYRE_E_SOLVER, "transient restart: initial step %g s refused", h0);
+    return ROTYRE_OK;
+}
+
+double rt_transient_next_step(const rt_transient *tr)
+{
+    sunrealtype h = 0;
+    IDAGetCurrentStep(tr->ida, &h);
+    return h;
+}
+
 void rt_transient_stats(const rt_transient *tr, rt_solver_stats *s)
 {
-    memset(s, 0, sizeof *s);
-    IDAGetNumSteps(tr->ida, &s->steps);
-    IDAGetNumResEvals(tr->ida, &s->res_evals);
-    IDAGetNumJacEvals(tr->ida, &s->jac_evals);
-    IDAGetNumNonlinSolvIters(tr->ida, &s->newton_iters);
-    IDAGetNumNonlinSolvConvFails(tr->ida, &s->newton_fails);
-    IDAGetNumErrTestFails(tr->ida, &s->err_fails);
+    ida_counters(tr, s);
+    s->steps += tr->before.steps, s->res_evals += tr->before.res_evals, s->jac_evals += tr->before.jac_evals;
+    s->newton_iters += tr->before.newton_iters, s->newton_fails += tr->before.newton_fails;
+    s->err_fails += tr->before.err_fails;
     IDAGetLastStep(tr->ida, &s->last_step);
     IDAGetLastOrder(tr->ida, &s->last_order);
     s->current_time = tr->t;
     if (tr->krylov) {
-        long njv = 0;
-        IDAGetNumJtimesEvals(tr->ida, &njv);
-        IDAGetNumLinResEvals(tr->ida, &s->lin_res_evals);
-        IDAGetNumLinIters(tr->ida, &s->lin_iters);
+        s->lin_res_evals += tr->before.lin_res_evals, s->lin_iters += tr->before.lin_iters;
         s->jac_rhs_evals = rt_reduced_rhs_evals(tr->PC);
         s->jac_evals = rt_reduced_setups(tr->PC);
-        (void)njv;
     } else {
         s->jac_rhs_evals = tr->reduced ? rt_reduced_rhs_evals(tr->LS) : tr->J.nevals;
         if (tr->reduced) s->jac_evals = rt_reduced_setups(tr->LS);

@@ -31,6 +31,16 @@ int rt_transient_advance(rt_transient *tr, double tout, rt_err *e);
 /** Restart from a given state (re-initialises IDA's history). */
 int rt_transient_reset(rt_transient *tr, double t, const double *y, rt_err *e);
 
+/**
+ * Restart from (t, y) as if new: IDA's history and the preconditioner are dropped and the
+ * first step is h0 (> 0; else IDA's choice). The result of the following advance is then a
+ * function of (t, y, h0) and the inputs only (reproducible stepping, core/sim.c).
+ */
+int rt_transient_restart(rt_transient *tr, double t, const double *y, double h0, rt_err *e);
+
+/** The step size IDA would try next. */
+double rt_transient_next_step(const rt_transient *tr);
+
 /** Do not step past tstop (an input changes there, e.g. the next STI call). */
 int rt_transient_set_stop(rt_transient *tr, double tstop);
 

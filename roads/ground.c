@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "road.h"
+#include "rot3.h"
 #include "rotyre/rotyre.h"
 
 static void identity_state(rt_ground_state *s)
@@ -116,11 +117,43 @@ static void signal_at(const rt_ground *g, double t, double *z, double *v)
           (3 * t2 - 2 * tau) * h * m1) / h;
 }
 
+int rt_ground_set_segment(rt_ground *g, double t0, const rt_ground_state *s0, double t1, const rt_ground_state *s1,
+                          rt_err *e)
+{
+    if (!g || !s0 || !s1) return rt_err_set(e, ROTYRE_E_ARG, "ground segment: NULL argument");
+    if (!isfinite(t0) || !isfinite(t1) || t1 < t0)
+        return rt_err_set(e, ROTYRE_E_ARG, "ground segment: times %g .. %g", t0, t1);
+    rt_ground tmp;
+    rt_ground_init(&tmp);
+    int st = rt_ground_set_state(&tmp, s0, e);
+    if (!st) st = rt_ground_set_state(&tmp, s1, e);
+    rt_ground_fini(&tmp);
+    if (st) return st;
+    g->state = *s0, g->state1 = *s1;
+    g->seg_t0 = t0, g->seg_t1 = t1;
+    g->mode = RT_GROUND_SEGMENT;
+    return ROTYRE_OK;
+}
+
+static void segment_at(const rt_ground *g, double t, rt_ground_state *s)
+{
+    const double h = g->seg_t1 - g->seg_t0;
+    double u = h > 0 ? (t - g->seg_t0) / h : 1.0;
+    u = fmin(1.0, fmax(0.0, u));
+    const rt_ground_state *a = &g->state, *b = &g->state1;
+    for (int k = 0; k < 3; ++k) {
+        rt_hermite(a->pos[k], a->vel[k], b->pos[k], b->vel[k], h, u, &s->pos[k], &s->vel[k]);
+        s->omega[k] = (1 - u) * a->omega[k] + u * b->omega[k];
+    }
+    rt_rot_interp(a->R, b->R, u, s->R);
+}
+
 void rt_ground_state_at(const rt_ground *g, double t, rt_ground_state *s)
 {
     switch (g->mode) {
     case RT_GROUND_FIXED: identity_state(s); return;
     case RT_GROUND_EXTERNAL: *s = g->state; return;
+    case RT_GROUND_SEGMENT: segment_at(g, t, s); return;
     case RT_GROUND_VERTICAL_SINE: {
         /* the base pose from g->state, at rest, plus the world-vertical motion */
         *s = g->state;

@@ -60,7 +60,8 @@ typedef enum rt_ground_mode {
     RT_GROUND_FIXED = 0,     /* identity pose, at rest */
     RT_GROUND_EXTERNAL,      /* state set from outside at each step (STI extension) */
     RT_GROUND_VERTICAL_SINE, /* z = A sin(2 pi f t + phase) */
-    RT_GROUND_VERTICAL_SIGNAL /* z(t) from a sampled signal (poster rig) */
+    RT_GROUND_VERTICAL_SIGNAL, /* z(t) from a sampled signal (poster rig) */
+    RT_GROUND_SEGMENT        /* from state (t0) to state1 (t1), interpolated (stepping hosts) */
 } rt_ground_mode;
 
 typedef struct rt_ground {
@@ -70,6 +71,8 @@ typedef struct rt_ground {
     int n;                 /* VERTICAL_SIGNAL: samples */
     double t0, dt;         /* uniform sampling */
     double *z;             /* owned copy */
+    rt_ground_state state1; /* SEGMENT: the state at t1 (state is the one at t0) */
+    double seg_t0, seg_t1;
 } rt_ground;
 
 void rt_ground_init(rt_ground *g);            /* FIXED */
@@ -79,6 +82,12 @@ int rt_ground_set_state(rt_ground *g, const rt_ground_state *s, rt_err *e);
 int rt_ground_vertical_sine(rt_ground *g, double amp, double freq_hz, double phase, rt_err *e);
 /** Copy a uniformly sampled vertical displacement signal; interpolation is C1 (cubic Hermite). */
 int rt_ground_vertical_signal(rt_ground *g, double t0, double dt, const double *z, int n, rt_err *e);
+/**
+ * Motion from s0 at t0 to s1 at t1 >= t0: position and velocity by cubic Hermite, orientation
+ * by the interpolated relative rotation, angular velocity linear; held outside [t0, t1].
+ */
+int rt_ground_set_segment(rt_ground *g, double t0, const rt_ground_state *s0, double t1, const rt_ground_state *s1,
+                          rt_err *e);
 /** State of the ground body at time t. */
 void rt_ground_state_at(const rt_ground *g, double t, rt_ground_state *s);
 

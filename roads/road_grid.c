@@ -223,7 +223,7 @@ static int hdr_real(const char *path, const hdr_key *k, int data_line, int requi
 
 static int hdr_int(const char *path, const hdr_key *k, int data_line, int *out, rt_err *e)
 {
-    double v;
+    double v = 0.0;
     int st = hdr_real(path, k, data_line, 1, 0, &v, e);
     if (st) return st;
     if (v != floor(v) || v < 2 || v > 1e9)
@@ -319,8 +319,8 @@ int rt_grid_read(const char *path, rt_grid **out, rt_err *e)
         return rt_err_set(e, ROTYRE_E_INPUT, "%s:%d: DATA: missing (the header must end with a DATA line)", path,
                           line > 0 ? line : 1);
     }
-    int nx, ny;
-    double x0, y0, dx, dy, mu;
+    int nx = 0, ny = 0;
+    double x0 = 0, y0 = 0, dx = 0, dy = 0, mu = 1.0;
     if ((st = hdr_int(path, &keys[K_NX], data_line, &nx, e)) || (st = hdr_int(path, &keys[K_NY], data_line, &ny, e)) ||
         (st = hdr_real(path, &keys[K_X0], data_line, 1, 0, &x0, e)) ||
         (st = hdr_real(path, &keys[K_Y0], data_line, 1, 0, &y0, e)) ||

@@ -199,6 +199,96 @@ typedef struct rotyre_roll_opts {
 int rotyre_roll_run(rotyre_tyre *tyre, rotyre_road *road, const rotyre_roll_opts *opts,
                     rotyre_sample_fn fn, void *user, rotyre_run_stats *stats);
 
+/* ------------------------------------------------------------------------------------ */
+/* Stepping simulation: a host (MBS solver, STI plugin) drives the rim call by call       */
+/* ------------------------------------------------------------------------------------ */
+
+/** Kinematic state of the wheel carrier and the rim given by the host, world frame, SI. */
+typedef struct rotyre_wheel_state {
+    double c[3];        /**< wheel centre [m] */
+    double R[9];        /**< carrier axes in world, column-major: columns x (forward), y (spin axis), z */
+    double v[3];        /**< wheel-centre velocity [m/s] */
+    double w[3];        /**< carrier angular velocity [rad/s] (without the rim spin) */
+    double rim_angle;   /**< driven rim: rotation relative to the carrier about its y axis [rad] */
+    double spin;        /**< driven rim: its rate [rad/s]; free rim: the spin at the start only */
+} rotyre_wheel_state;
+
+/** What the tyre gives back for one call. */
+typedef struct rotyre_wheel_output {
+    double t;                 /**< time [s] */
+    double F[3], M[3];        /**< on the wheel at the wheel centre, carrier axes [N], [N m] */
+    double Fw[3], Mw[3];      /**< the same in world axes */
+    double spin, rim_angle;   /**< rim spin and angle relative to the carrier */
+    double contact_point[3];  /**< normal-force centroid of the contact, world [m]; NaN without contact */
+    double road_normal[3];    /**< normal-force-weighted road normal, world (unit); NaN without contact */
+    double normal_force;      /**< sum of the tread normal forces [N] */
+    double loaded_radius;     /**< wheel centre to contact point [m]; NaN without contact */
+    int contact_elements;     /**< tread elements in contact */
+} rotyre_wheel_output;
+
+/** A running simulation of one tyre; several may exist at once (one per wheel). */
+typedef struct rotyre_sim rotyre_sim;
+
+rotyre_sim *rotyre_sim_new(void);
+void rotyre_sim_free(rotyre_sim *sim);
+
+/**
+ * Start at time t0 with the rim at k0 on road (tyre and road must outlive the sim; road may
+ * be NULL for a flat road): inflation, static equilibrium at k0 (the tyre is lowered onto
+ * the road from above), then steady-rolling velocities for k0's motion. free_rim: the rim
+ * rotation is a state with the rim inertia (k.rim_angle and k.spin are then ignored after
+ * the start). The start is the first accepted state.
+ */
+int rotyre_sim_start(rotyre_sim *sim, rotyre_tyre *tyre, rotyre_road *road, double t0, const rotyre_wheel_state *k0,
+                     int free_rim, rotyre_wheel_output *out);
+
+/**
+ * Integrate from the last accepted state to t >= its time, the rim moving from the accepted
+ * kinematics to k (cubic Hermite in position, rotation by the interpolated relative
+ * rotation). The result is pending until rotyre_sim_accept(); a further call discards it
+ * and starts again from the accepted state (host step rejected). A repeated call with the
+ * same t and k returns the pending result without work.
+ */
+int rotyre_sim_advance(rotyre_sim *sim, double t, const rotyre_wheel_state *k, rotyre_wheel_output *out);
+
+/** Forces of the current (pending, else accepted) state with the rim at k; changes nothing. */
+int rotyre_sim_evaluate(rotyre_sim *sim, const rotyre_wheel_state *k, rotyre_wheel_output *out);
+
+/** Make the pending result the accepted state (no-op without one). */
+int rotyre_sim_accept(rotyre_sim *sim);
+
+/** Time of the last accepted state [s]. */
+double rotyre_sim_time(const rotyre_sim *sim);
+
+/**
+ * Reproducible stepping (default on): every rotyre_sim_advance restarts the integrator and
+ * its preconditioner from the accepted state, so its result depends only on that state and
+ * the inputs (bit-identical on flat and gridded roads): host corrector iterations and
+ * rejected steps see a deterministic tyre. Off: the integrator keeps its history across
+ * accepted steps (fewer start-up steps and preconditioner set-ups), and results depend on
+ * the call history at the level of the solver tolerance.
+ */
+int rotyre_sim_set_reproducible(rotyre_sim *sim, int on);
+
+/** Kinematic state of the ground body (the road's frame) in world, SI. */
+typedef struct rotyre_ground_state {
+    double pos[3];    /**< road-frame origin [m] */
+    double R[9];      /**< road axes in world, column-major */
+    double vel[3];    /**< velocity of the origin [m/s] */
+    double omega[3];  /**< angular velocity [rad/s] */
+} rotyre_ground_state;
+
+/**
+ * Ground-body state at the time of the next rotyre_sim_advance (moving roads, poster rigs);
+ * between the accepted time and that time the ground moves by cubic Hermite interpolation
+ * of position and velocity. Before rotyre_sim_start it sets the initial ground state. Until
+ * it is called the road's own ground body is used (fixed unless set through the road).
+ */
+int rotyre_sim_set_ground(rotyre_sim *sim, const rotyre_ground_state *g);
+
+/** Solver figures since the start. */
+int rotyre_sim_stats(const rotyre_sim *sim, rotyre_run_stats *stats);
+
 #ifdef __cplusplus
 }
 #endif
