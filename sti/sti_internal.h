@@ -1,0 +1,100 @@
+/*
+ * Private header of the STI plugin (sti/): one tyre instance per IDTYRE, the process-wide
+ * instance table, the job-flag logic and the VARINF channels. The ABI entry (sti_entry.c)
+ * decodes the Fortran arguments into an sti_call and writes an sti_result back.
+ */
+#ifndef RT_STI_INTERNAL_H
+#define RT_STI_INTERNAL_H
+
+#include <pthread.h>
+#include <stddef.h>
+
+#include "rotyre/rotyre.h"
+#include "rotyre/rotyre_sti.h"
+
+#define STI_PATH_MAX 4096
+#define STI_MSG_MAX 1024
+
+/** One tyre (one IDTYRE): its model, road and stepping state. */
+typedef struct sti_instance {
+    int id;
+    pthread_mutex_t mu;         /* held by the thread working on this tyre */
+    int loaded;                 /* init (JOBFLG 2) succeeded */
+    rotyre_tyre *tyre;
+    rotyre_road *road;
+    rotyre_sim *sim;
+    char tir_path[STI_PATH_MAX];
+    char road_path[STI_PATH_MAX]; /* "" = flat road */
+    int iswtch;                 /* ISWTCH seen at init */
+    int free_rim;               /* ISWTCH units digit 2 */
+    double unloaded_radius;     /* from the property file [m] */
+    char model_desc[256];       /* for TYRMOD */
+    int started;                /* rotyre_sim_start done (first call that needs forces) */
+    int pending;                /* an advance result waits for acceptance */
+    double t_pending;
+    int explicit_accept;        /* the host sent JOBFLG 4 at least once */
+    int have_last;
+    rotyre_wheel_output last;   /* result of the last normal (integrating) call */
+    rotyre_wheel_state last_k;  /* and the rim kinematics it was computed for */
+    int ground_set;             /* the extended entry gave a ground state ... */
+    int ground_dirty;           /* ... not yet handed to the simulation */
+    rotyre_ground_state ground; /* last ground state from the extended entry */
+    char msg[STI_MSG_MAX];      /* what TYRMOD showed on the last call */
+    char init_error[STI_MSG_MAX]; /* why the last init failed */
+} sti_instance;
+
+/* ---- instance table (sti_table.c): the one piece of process-wide state ---------------- */
+
+/** The instance of `id`, locked; created (empty, not loaded) if `create` and absent. NULL if absent or out of memory. */
+sti_instance *sti_table_acquire(int id, int create);
+/** Unlock an instance from sti_table_acquire. */
+void sti_table_release(sti_instance *inst);
+/** Remove and free the instance of `id` (no-op if absent). */
+void sti_table_remove(int id);
+/** Number of live instances. */
+int sti_table_count(void);
+
+/* ---- one call, decoded ----------------------------------------------------------------- */
+
+typedef struct sti_call {
+    int iswtch, jobflg, id;
+    double time;
+    const double *dis, *tramat, *vel, *omega; /* may be NULL (C hosts on sizing calls) */
+    double angtwc, omegar;
+    char tir[STI_PATH_MAX];                   /* CHTDST, trimmed */
+    char road[STI_PATH_MAX];                  /* CHRDST, trimmed */
+    const char *string_error;                 /* name of a string argument that did not fit, or NULL */
+} sti_call;
+
+typedef struct sti_result {
+    int ierr;                     /* 0 ok, 1 warning, 2 error, 3 fatal */
+    char msg[STI_MSG_MAX];        /* TYRMOD text */
+    int have_forces;              /* FORCES/TORQUE valid (otherwise written as 0) */
+    double F[3], M[3];
+    int have_varinf;
+    double varinf[ROTYRE_STI_NVARS];
+    int sizing;                   /* a sizing call: write the array sizes */
+    double typarr_radius;         /* > 0 after a successful init: TYPARR(7) */
+} sti_result;
+
+/** Run one decoded call on its instance (job-flag dispatch; sti_instance.c). */
+void sti_dispatch(const sti_call *c, sti_result *r);
+
+/** The extended entry (sti_instance.c): checks, stores and passes on a ground state; returns IERR. */
+int sti_set_ground(int id, const double pos[3], const double R[9], const double vel[3], const double omega[3]);
+
+/** Copy the last message of tyre `id` (see rotyre_sti_message). */
+int sti_message(int id, char *buf, size_t size);
+
+/* ---- helpers ----------------------------------------------------------------------- */
+
+/**
+ * Check that a column-major 3x3 matrix is a rotation: finite, |R^T R - I| <= tol, det > 0.
+ * Returns 0 if it is; otherwise writes why into why (e.g. "|R^T R - I| = 3e-2").
+ */
+int sti_check_rotation(const double R[9], double tol, char *why, size_t why_size);
+
+/** VARINF channels of one result (sti_varinf.c); v has ROTYRE_STI_NVARS entries. */
+void sti_varinf(const sti_instance *inst, const rotyre_wheel_state *k, const rotyre_wheel_output *out, double *v);
+
+#endif
