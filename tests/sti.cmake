@@ -1,0 +1,27 @@
+# STI plugin (sti/, librotyre_sti.so): hosts in C (dlopen) and Fortran 77 drive TYR501.
+# Coarse test tyre data/tyres/test_coarse.tir: interface tests, not converged.
+set(STI_TMP ${CMAKE_CURRENT_BINARY_DIR}/sti-tmp)
+file(MAKE_DIRECTORY ${STI_TMP})
+# the C host: one program, one ctest per part (compare, difference, multi, errors)
+rotyre_add_test(test_sti_host SOURCES test_sti_host.c LIBS rotyre_core rotyre_roads rotyre_base ${CMAKE_DL_LIBS}
+                ARGS compare $<TARGET_FILE:rotyre_sti> ${ROTYRE_SOURCE_DIR} ${STI_TMP})
+add_dependencies(test_sti_host rotyre_sti)
+foreach(part difference multi errors)
+  add_test(NAME test_sti_${part} COMMAND test_sti_host ${part} $<TARGET_FILE:rotyre_sti> ${ROTYRE_SOURCE_DIR} ${STI_TMP}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(test_sti_${part} PROPERTIES ENVIRONMENT "${ROTYRE_TEST_ENV}")
+endforeach()
+# the Fortran 77 host (gfortran), linked against the plugin, with a C reference run
+if(ROTYRE_FORTRAN_TESTS)
+  include(CheckLanguage)
+  check_language(Fortran)
+  if(CMAKE_Fortran_COMPILER)
+    enable_language(Fortran)
+    rotyre_add_test(test_sti_f77 SOURCES test_sti_f77.f test_sti_f77_ref.c
+                    LIBS rotyre_sti rotyre_core rotyre_roads rotyre_base
+                    ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir ${ROTYRE_SOURCE_DIR}/data/roads/cleat_4x200.rdf)
+    set_target_properties(test_sti_f77 PROPERTIES LINKER_LANGUAGE Fortran)
+  else()
+    message(STATUS "no Fortran compiler: test_sti_f77 is not built")
+  endif()
+endif()

@@ -1,0 +1,560 @@
+/*
+ * A C host for the STI plugin: it dlopen()s librotyre_sti.so, looks up TYR501 and drives it
+ * through the Fortran ABI (everything by reference, CHARACTER*256 blank-padded strings with
+ * hidden size_t lengths after the last argument), as an MBS solver does. Coarse test tyre
+ * (data/tyres/test_coarse.tir: interface tests, not converged), fixed axle, driven rim,
+ * rolling at a few m/s onto the 4 mm x 200 mm bevelled cleat of data/roads/cleat_4x200.rdf.
+ *
+ *   test_sti_host compare    LIB SRC SCRATCH  standard sequence (sizing, init, normal calls,
+ *                                             differencing, step accepted, end) against the
+ *                                             native rotyre_sim_* run of the same case
+ *   test_sti_host difference LIB SRC SCRATCH  differencing and repeated calls leave results
+ *                                             bit-identical; rejected host steps give the
+ *                                             clean results; the same without JOBFLG 4
+ *   test_sti_host multi      LIB SRC SCRATCH  four tyres (two property files) interleaved
+ *                                             equal their single-instance runs
+ *   test_sti_host errors     LIB SRC SCRATCH  bad inputs: documented IERR and message
+ */
+#include <dlfcn.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "check.h"
+#include "rotyre/rotyre.h"
+#include "rotyre/rotyre_sti.h"
+
+#define SLEN 256
+#define DT 1e-3
+
+typedef struct host {
+    void *dl;
+    rotyre_sti_tyr501_fn tyr501;
+    int (*set_ground)(int, const double *, const double *, const double *, const double *);
+    int (*count)(void);
+} host;
+
+/* what the host knows of one wheel at one time */
+typedef struct wheel {
+    double dis[3], tramat[9], vel[3], omega[3], angtwc, omegar;
+} wheel;
+
+/* one rolling case: fixed axle height h, speed V, start x0, rim spin V / Re */
+typedef struct roll_case {
+    double h, V, x0, Re;
+} roll_case;
+
+typedef struct result {
+    double F[3], M[3];
+    double varinf[ROTYRE_STI_NVARS];
+    int ierr;
+    char tyrmod[SLEN + 1];
+} result;
+
+static const char *src_dir, *scratch;
+static char tir_a[4096], tir_b[4096], road_cleat[4096];
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+static void wheel_at(const roll_case *rc, double t, wheel *w)
+{
+    memset(w, 0, sizeof *w);
+    w->dis[0] = rc->x0 + rc->V * t, w->dis[2] = rc->h;
+    w->tramat[0] = w->tramat[4] = w->tramat[8] = 1.0;
+    w->vel[0] = rc->V;
+    w->omegar = rc->V / rc->Re;
+    w->angtwc = w->omegar * t;
+}
+
+static void fstring(char out[SLEN], const char *s)
+{
+    memset(out, ' ', SLEN);
+    memcpy(out, s, strlen(s) < SLEN ? strlen(s) : SLEN);
+}
+
+/* One TYR501 call as a Fortran host makes it. */
+static void call(host *H, int jobflg, int id, int iswtch, double t, const wheel *w, const char *tir, const char *road,
+                 result *r)
+{
+    static const wheel zero;
+    if (!w) w = &zero;
+    char chtdst[SLEN], chrdst[SLEN], tyrmod[SLEN];
+    fstring(chtdst, tir ? tir : "");
+    fstring(chrdst, road ? road : "");
+    memset(tyrmod, '#', SLEN); /* must come back blank-padded */
+    int ndev = 6, ndeqvr = 0, ntypar = ROTYRE_STI_NTYPAR, nchtds = (int)strlen(tir ? tir : ""), idroad = 0,
+        nropar = 1, nchrds = (int)strlen(road ? road : ""), nvars = ROTYRE_STI_NVARS, nwork = 1, niwork = 1,
+        iwrkar[1] = {0}, ierr = -99;
+    double deqvar[1] = {0}, typarr[ROTYRE_STI_NTYPAR] = {0}, ropar[1] = {0}, deqini[1], deqder[1], wrkarr[1] = {0};
+    memset(r, 0, sizeof *r);
+    H->tyr501(&ndev, &iswtch, &jobflg, &id, &t, w->dis, w->tramat, &w->angtwc, w->vel, w->omega, &w->omegar, &ndeqvr,
+              deqvar, &ntypar, typarr, &nchtds, chtdst, NULL, &idroad, &nropar, ropar, &nchrds, chrdst, r->F, r->M,
+              deqini, deqder, tyrmod, &nvars, r->varinf, &nwork, wrkarr, &niwork, iwrkar, &ierr, (size_t)SLEN,
+              (size_t)SLEN, (size_t)SLEN);
+    r->ierr = ierr;
+    memcpy(r->tyrmod, tyrmod, SLEN);
+    r->tyrmod[SLEN] = 0;
+    for (int i = SLEN - 1; i >= 0 && r->tyrmod[i] == ' '; --i) r->tyrmod[i] = 0; /* trim for printing */
+}
+
+static int open_host(host *H, const char *lib)
+{
+    memset(H, 0, sizeof *H);
+    H->dl = dlopen(lib, RTLD_NOW | RTLD_LOCAL);
+    if (!H->dl) {
+        fprintf(stderr, "dlopen %s: %s\n", lib, dlerror());
+        return -1;
+    }
+    *(void **)&H->tyr501 = dlsym(H->dl, "TYR501");
+    void *lower = dlsym(H->dl, "tyr501"), *under = dlsym(H->dl, "tyr501_");
+    *(void **)&H->set_ground = dlsym(H->dl, "rotyre_sti_set_ground");
+    *(void **)&H->count = dlsym(H->dl, "rotyre_sti_instance_count");
+    CHECK(H->tyr501 && lower && under && H->set_ground && H->count);
+    CHECK((void *)H->tyr501 == lower && lower == under); /* one function, three names */
+    /* only the STI entries are exported: rotyre's own API stays inside the plugin */
+    CHECK(dlsym(H->dl, "rotyre_sim_new") == NULL && dlsym(H->dl, "rotyre_tyre_load") == NULL);
+    return H->tyr501 ? 0 : -1;
+}
+
+/* ---- driving sequences ----------------------------------------------------------------- */
+
+typedef struct seq_opts {
+    int differencing; /* differencing calls (and a repeated normal call) every step */
+    int reject;       /* every third step first at t + 0.7 dt (other pose), then at t */
+    int no_accept;    /* never send JOBFLG 4: the plugin accepts on a later time */
+} seq_opts;
+
+typedef struct series {
+    int n;
+    double F[64][3], M[64][3];
+    double varinf[64][ROTYRE_STI_NVARS];
+    double wall_start, wall_steps;
+} series;
+
+static int sti_init(host *H, int id, const char *tir, const char *road)
+{
+    result r;
+    call(H, ROTYRE_STI_SIZING, id, 1, 0.0, NULL, NULL, NULL, &r);
+    if (r.ierr) return r.ierr;
+    call(H, ROTYRE_STI_INIT, id, 1, 0.0, NULL, tir, road, &r);
+    if (r.ierr) fprintf(stderr, "init: %s\n", r.tyrmod);
+    return r.ierr;
+}
+
+static void keep(series *s, int i, const result *r)
+{
+    memcpy(s->F[i], r->F, sizeof r->F);
+    memcpy(s->M[i], r->M, sizeof r->M);
+    memcpy(s->varinf[i], r->varinf, sizeof r->varinf);
+}
+
+/* Step i (1-based) of one tyre: the host's calls for the step from t_{i-1} to t_i. */
+static int sti_step(host *H, int id, const roll_case *rc, int i, const seq_opts *o, series *s)
+{
+    const double t = i * DT;
+    wheel w;
+    result r;
+    if (o->reject && i % 3 == 0) { /* the host tries a longer step, rejects it, retries shorter */
+        roll_case other = *rc;
+        other.h -= 2e-4;
+        wheel_at(&other, t + 0.7 * DT, &w);
+        call(H, ROTYRE_STI_NORMAL, id, 1, t + 0.7 * DT, &w, NULL, NULL, &r);
+        if (r.ierr) return fprintf(stderr, "step %d (rejected): %s\n", i, r.tyrmod), -1;
+    }
+    wheel_at(rc, t, &w);
+    call(H, ROTYRE_STI_NORMAL, id, 1, t, &w, NULL, NULL, &r);
+    if (r.ierr) return fprintf(stderr, "step %d: %s\n", i, r.tyrmod), -1;
+    result keep_r = r;
+    if (o->differencing) {
+        for (int d = 0; d < 3; ++d) { /* perturb DIS(d+1), then VEL(1) */
+            wheel wp = w;
+            wp.dis[d] += 1e-6;
+            call(H, ROTYRE_STI_DIFFERENCING, id, 1, t, &wp, NULL, NULL, &r);
+            if (r.ierr) return fprintf(stderr, "step %d (differencing): %s\n", i, r.tyrmod), -1;
+        }
+        wheel wp = w;
+        wp.vel[0] += 1e-4;
+        call(H, ROTYRE_STI_DIFFERENCING, id, 1, t, &wp, NULL, NULL, &r);
+        call(H, ROTYRE_STI_NORMAL, id, 1, t, &w, NULL, NULL, &r); /* corrector iteration: cached */
+        if (r.ierr || memcmp(r.F, keep_r.F, sizeof r.F)) return fprintf(stderr, "repeated call differs\n"), -1;
+    }
+    if (!o->no_accept) {
+        call(H, ROTYRE_STI_STEP_ACCEPTED, id, 1, t, &w, NULL, NULL, &r);
+        if (r.ierr) return fprintf(stderr, "step %d (accept): %s\n", i, r.tyrmod), -1;
+        if (memcmp(r.F, keep_r.F, sizeof r.F)) return fprintf(stderr, "accept changed the forces\n"), -1;
+    }
+    keep(s, i, &keep_r);
+    s->n = i + 1;
+    return 0;
+}
+
+static int sti_first(host *H, int id, const roll_case *rc, series *s)
+{
+    wheel w;
+    result r;
+    wheel_at(rc, 0.0, &w);
+    call(H, ROTYRE_STI_NORMAL, id, 1, 0.0, &w, NULL, NULL, &r); /* starts: static equilibrium at this pose */
+    if (r.ierr) return fprintf(stderr, "start: %s\n", r.tyrmod), -1;
+    keep(s, 0, &r);
+    s->n = 1;
+    return 0;
+}
+
+/* A whole single-tyre run through TYR501. */
+static int sti_run(host *H, int id, const char *tir, const char *road, const roll_case *rc, int nstep, const seq_opts *o,
+                   series *s)
+{
+    memset(s, 0, sizeof *s);
+    if (sti_init(H, id, tir, road)) return -1;
+    double t0 = now();
+    if (sti_first(H, id, rc, s)) return -1;
+    s->wall_start = now() - t0;
+    t0 = now();
+    for (int i = 1; i <= nstep; ++i)
+        if (sti_step(H, id, rc, i, o, s)) return -1;
+    s->wall_steps = now() - t0;
+    result r;
+    call(H, ROTYRE_STI_END, id, 1, nstep * DT, NULL, NULL, NULL, &r);
+    return r.ierr;
+}
+
+/* The same case through the native stepping API. */
+static int native_run(const char *tir, const char *road_path, const roll_case *rc, int nstep, series *s)
+{
+    memset(s, 0, sizeof *s);
+    rotyre_tyre *t = rotyre_tyre_new();
+    rotyre_road *road = rotyre_road_new();
+    rotyre_sim *sim = rotyre_sim_new();
+    int st = rotyre_tyre_load(t, tir) < 0 || rotyre_road_load(road, road_path) < 0;
+    for (int i = 0; !st && i <= nstep; ++i) {
+        wheel w;
+        wheel_at(rc, i * DT, &w);
+        rotyre_wheel_state k;
+        memset(&k, 0, sizeof k);
+        memcpy(k.c, w.dis, sizeof k.c);
+        memcpy(k.R, w.tramat, sizeof k.R);
+        memcpy(k.v, w.vel, sizeof k.v); /* TRAMAT = I: carrier and world components agree */
+        k.rim_angle = w.angtwc, k.spin = w.omegar;
+        rotyre_wheel_output o;
+        st = i == 0 ? rotyre_sim_start(sim, t, road, 0.0, &k, 0, &o) : rotyre_sim_advance(sim, i * DT, &k, &o);
+        if (!st) st = rotyre_sim_accept(sim);
+        if (st) fprintf(stderr, "native step %d: %s\n", i, rotyre_last_error(sim));
+        memcpy(s->F[i], o.F, sizeof o.F);
+        memcpy(s->M[i], o.M, sizeof o.M);
+        s->n = i + 1;
+    }
+    rotyre_sim_free(sim);
+    rotyre_road_free(road);
+    rotyre_tyre_free(t);
+    return st;
+}
+
+/* max |a - b| over the series, relative to the largest |b| (forces and moments apart) */
+static double rel_diff(const series *a, const series *b)
+{
+    double dF = 0, dM = 0, sF = 1e-300, sM = 1e-300;
+    for (int i = 0; i < b->n; ++i)
+        for (int k = 0; k < 3; ++k) {
+            dF = fmax(dF, fabs(a->F[i][k] - b->F[i][k]));
+            dM = fmax(dM, fabs(a->M[i][k] - b->M[i][k]));
+            sF = fmax(sF, fabs(b->F[i][k]));
+            sM = fmax(sM, fabs(b->M[i][k]));
+        }
+    return a->n == b->n ? fmax(dF / sF, dM / sM) : INFINITY;
+}
+
+static int same(const series *a, const series *b)
+{
+    return a->n == b->n && !memcmp(a->F, b->F, sizeof a->F) && !memcmp(a->M, b->M, sizeof a->M);
+}
+
+static const roll_case CASE_A = {0.300, 5.0, 0.88, 0.311};
+
+/* ---- the tests --------------------------------------------------------------------------- */
+
+static void test_compare(host *H)
+{
+    enum { N = 30 };
+    static series sti, nat;
+    const seq_opts o = {1, 0, 0};
+    CHECK(sti_run(H, 7, tir_a, road_cleat, &CASE_A, N, &o, &sti) == 0);
+    double t0 = now();
+    CHECK(native_run(tir_a, road_cleat, &CASE_A, N, &nat) == 0);
+    const double wall_native = now() - t0;
+    const double d = rel_diff(&sti, &nat);
+    double fzmin = 1e30, fzmax = -1e30;
+    for (int i = 0; i < nat.n; ++i) fzmin = fmin(fzmin, nat.F[i][2]), fzmax = fmax(fzmax, nat.F[i][2]);
+    fprintf(stderr,
+            "compare: %d steps of %g ms, Fz %.1f .. %.1f N over the cleat; max relative difference STI vs native "
+            "%.3g (bit-identical: %s); STI start %.2f s, steps %.2f s; native run %.2f s\n",
+            N, DT * 1e3, fzmin, fzmax, d, same(&sti, &nat) ? "yes" : "no", sti.wall_start, sti.wall_steps,
+            wall_native);
+    CHECK_MSG(d <= 1e-6, "STI and native runs differ by %.3g (relative)", d);
+    CHECK_MSG(fzmax - fzmin > 50.0, "the cleat left no mark in Fz (%.1f .. %.1f N)", fzmin, fzmax);
+    CHECK(H->count() == 0);
+
+    /* VARINF: channels against FORCES/TORQUE and the kinematics */
+    const double *v = sti.varinf[N];
+    for (int k = 0; k < 3; ++k) {
+        CHECK(v[ROTYRE_STI_VAR_FX_HUB - 1 + k] == sti.F[N][k]);
+        CHECK(v[ROTYRE_STI_VAR_FX_HUB + 2 + k] == sti.M[N][k]);
+    }
+    const double *v0 = sti.varinf[0]; /* before the cleat: flat road */
+    CHECK_NEAR(v0[ROTYRE_STI_VAR_FX_W + 1], sti.F[0][2], 1e-9 * fabs(sti.F[0][2])); /* TRAMAT = I, flat: Fz W = C */
+    CHECK_NEAR(v0[ROTYRE_STI_VAR_FX_W - 1], sti.F[0][0], 1e-9 * fabs(sti.F[0][2]));
+    CHECK_NEAR(v0[ROTYRE_STI_VAR_FX_ISO + 1], v0[ROTYRE_STI_VAR_FX_W + 1], 0.0);
+    CHECK_NEAR(v0[ROTYRE_STI_VAR_FX_SAE + 1], -v0[ROTYRE_STI_VAR_FX_W + 1], 0.0);
+    CHECK_NEAR(v0[ROTYRE_STI_VAR_NORMAL + 1], 1.0, 1e-9);
+    CHECK_NEAR(v0[ROTYRE_STI_VAR_CAMBER - 1], 0.0, 1e-12);
+    CHECK_NEAR(v0[ROTYRE_STI_VAR_SPIN - 1], CASE_A.V / CASE_A.Re, 1e-12);
+    CHECK_NEAR(v0[ROTYRE_STI_VAR_VX - 1], CASE_A.V, 1e-12);
+    CHECK_NEAR(v0[ROTYRE_STI_VAR_CLOSING_VEL - 1], 0.0, 1e-12);
+    CHECK_NEAR(v0[ROTYRE_STI_VAR_LOADED_RADIUS - 1], CASE_A.h, 0.01);
+    CHECK_NEAR(v0[ROTYRE_STI_VAR_CP], 0.0, 1e-3);       /* contact point y */
+    CHECK_NEAR(v0[ROTYRE_STI_VAR_CP + 1], 0.0, 2e-3);   /* z: on the road */
+    CHECK(v0[ROTYRE_STI_VAR_DEFLECTION - 1] > 0.005 && v0[ROTYRE_STI_VAR_DEFLECTION - 1] < 0.03);
+    CHECK(v0[ROTYRE_STI_VAR_RE - 1] > 0.29 && v0[ROTYRE_STI_VAR_RE - 1] < 0.3165);
+    CHECK(fabs(v0[ROTYRE_STI_VAR_LONG_SLIP - 1]) < 0.05 && fabs(v0[ROTYRE_STI_VAR_SLIP_ANGLE - 1]) < 1e-6);
+    CHECK_NEAR(v0[ROTYRE_STI_VAR_MU - 1], 1.0, 1e-12);
+    /* channel c (1-based) is v[c - 1] */
+    fprintf(stderr, "VARINF at t = 0: Fz_W %.1f N, loaded radius %.4f m, deflection %.4f m, Re %.4f m, kappa %.4f\n",
+            v0[2], v0[ROTYRE_STI_VAR_LOADED_RADIUS - 1], v0[ROTYRE_STI_VAR_DEFLECTION - 1], v0[ROTYRE_STI_VAR_RE - 1],
+            v0[ROTYRE_STI_VAR_LONG_SLIP - 1]);
+}
+
+static void test_difference(host *H)
+{
+    enum { N = 18 };
+    static series clean, diff, rej, noacc, noacc_rej;
+    const seq_opts o_clean = {0, 0, 0}, o_diff = {1, 0, 0}, o_rej = {0, 1, 0}, o_noacc = {0, 0, 1},
+                   o_noacc_rej = {1, 1, 1};
+    CHECK(sti_run(H, 1, tir_a, road_cleat, &CASE_A, N, &o_clean, &clean) == 0);
+    CHECK(sti_run(H, 1, tir_a, road_cleat, &CASE_A, N, &o_diff, &diff) == 0);
+    CHECK(sti_run(H, 1, tir_a, road_cleat, &CASE_A, N, &o_rej, &rej) == 0);
+    CHECK(sti_run(H, 1, tir_a, road_cleat, &CASE_A, N, &o_noacc, &noacc) == 0);
+    CHECK(sti_run(H, 1, tir_a, road_cleat, &CASE_A, N, &o_noacc_rej, &noacc_rej) == 0);
+    fprintf(stderr,
+            "difference: relative differences to the clean run: differencing %.3g, rejected steps %.3g, without "
+            "JOBFLG 4 %.3g, without JOBFLG 4 + rejected + differencing %.3g\n",
+            rel_diff(&diff, &clean), rel_diff(&rej, &clean), rel_diff(&noacc, &clean), rel_diff(&noacc_rej, &clean));
+    CHECK_MSG(same(&diff, &clean), "differencing calls changed the following normal results");
+    CHECK_MSG(same(&rej, &clean), "rejected steps changed the results");
+    CHECK_MSG(same(&noacc, &clean), "accepting on a later time (no JOBFLG 4) changed the results");
+    CHECK_MSG(same(&noacc_rej, &clean), "rejected steps without JOBFLG 4 changed the results");
+}
+
+/* a second property file: the coarse tyre at 2.0 bar */
+static int write_tyre_b(void)
+{
+    FILE *in = fopen(tir_a, "r"), *out = fopen(tir_b, "w");
+    char line[1024];
+    int ok = in && out;
+    while (ok && fgets(line, sizeof line, in))
+        fputs(!strncmp(line, "INFLPRES ", 9) ? "INFLPRES           = 2.0e5\n" : line, out);
+    if (in) fclose(in);
+    if (out) fclose(out);
+    return ok ? 0 : -1;
+}
+
+static void test_multi(host *H)
+{
+    enum { N = 12, NT = 4 };
+    CHECK(write_tyre_b() == 0);
+    const char *tir[NT] = {tir_a, tir_b, tir_a, tir_b};
+    const int id[NT] = {101, 102, 103, 104};
+    const roll_case rc[NT] = {{0.300, 5.0, 0.88, 0.311}, {0.300, 5.0, 0.88, 0.311}, {0.302, 4.0, 0.90, 0.311},
+                              {0.298, 6.0, 0.86, 0.311}};
+    static series single[NT], multi[NT];
+    const seq_opts o = {1, 0, 0};
+    for (int k = 0; k < NT; ++k) CHECK(sti_run(H, 1, tir[k], road_cleat, &rc[k], N, &o, &single[k]) == 0);
+    CHECK(H->count() == 0);
+    for (int k = 0; k < NT; ++k) CHECK(sti_init(H, id[k], tir[k], road_cleat) == 0);
+    CHECK(H->count() == NT);
+    for (int k = 0; k < NT; ++k) CHECK(sti_first(H, id[k], &rc[k], &multi[k]) == 0);
+    for (int i = 1; i <= N; ++i)
+        for (int k = NT - 1; k >= 0; --k) CHECK(sti_step(H, id[k], &rc[k], i, &o, &multi[k]) == 0);
+    for (int k = 0; k < NT; ++k) {
+        result r;
+        call(H, ROTYRE_STI_END, id[k], 1, N * DT, NULL, NULL, NULL, &r);
+        CHECK(r.ierr == 0);
+    }
+    CHECK(H->count() == 0);
+    for (int k = 0; k < NT; ++k) {
+        fprintf(stderr, "multi: tyre %d (%s): Fz %.1f N at the end, relative difference to its single run %.3g\n",
+                id[k], k % 2 ? "2.0 bar" : "2.5 bar", multi[k].F[N][2], rel_diff(&multi[k], &single[k]));
+        CHECK_MSG(same(&multi[k], &single[k]), "tyre %d interleaved differs from its single run", id[k]);
+    }
+    /* the two property files give different tyres */
+    CHECK(fabs(single[0].F[N][2] - single[1].F[N][2]) > 10.0);
+}
+
+static int write_file(const char *path, const char *from, const char *key, const char *line_new)
+{
+    FILE *in = fopen(from, "r"), *out = fopen(path, "w");
+    char line[1024];
+    int ok = in && out;
+    const size_t kl = strlen(key);
+    while (ok && fgets(line, sizeof line, in))
+        fputs(!strncmp(line, key, kl) && line[kl] == ' ' ? line_new : line, out);
+    if (in) fclose(in);
+    if (out) fclose(out);
+    return ok ? 0 : -1;
+}
+
+#define EXPECT(r, code, text)                                                                                  \
+    do {                                                                                                       \
+        CHECK_MSG((r).ierr == (code) && strstr((r).tyrmod, text), "IERR %d (want %d), TYRMOD '%s' (want '%s')", \
+                  (r).ierr, code, (r).tyrmod, text);                                                          \
+        fprintf(stderr, "  IERR %d: %s\n", (r).ierr, (r).tyrmod);                                              \
+    } while (0)
+
+static void test_errors(host *H)
+{
+    result r;
+    wheel w;
+    char bad_tir[4096 + 32], linear_tir[4096 + 32], bad_road[4096 + 32], missing[4096 + 32];
+    snprintf(bad_tir, sizeof bad_tir, "%s/sti_bad.tir", scratch);
+    snprintf(linear_tir, sizeof linear_tir, "%s/sti_linear.tir", scratch);
+    snprintf(bad_road, sizeof bad_road, "%s/sti_bad.rdf", scratch);
+    snprintf(missing, sizeof missing, "%s/no_such_tyre.tir", scratch);
+    CHECK(write_file(bad_tir, tir_a, "INFLPRES", "INFLPRES           = -3.0e5\n") == 0);
+    CHECK(write_file(linear_tir, tir_a, "MODEL", "MODEL              = 'LINEAR'\n") == 0);
+    CHECK(write_file(bad_road, road_cleat, "HEIGHT", "HEIGHT                  = four\n") == 0);
+
+    /* sizing: the array sizes, TYRMOD blank-padded */
+    {
+        int ndev = 6, iswtch = 1, jobflg = 1, id = 1, ndeqvr = -1, ntypar = -1, nvars = -1, nwork = -1, niwork = -1,
+            ierr = -1, zero = 0;
+        double t = 0;
+        char tyrmod[SLEN], s[SLEN];
+        memset(s, ' ', SLEN);
+        memset(tyrmod, 0, SLEN);
+        H->tyr501(&ndev, &iswtch, &jobflg, &id, &t, NULL, NULL, NULL, NULL, NULL, NULL, &ndeqvr, NULL, &ntypar, NULL,
+                  &zero, s, NULL, &zero, &zero, NULL, &zero, s, NULL, NULL, NULL, NULL, tyrmod, &nvars, NULL, &nwork,
+                  NULL, &niwork, NULL, &ierr, (size_t)SLEN, (size_t)SLEN, (size_t)SLEN);
+        CHECK(ierr == 0 && ndeqvr == 0 && ntypar == ROTYRE_STI_NTYPAR && nvars == ROTYRE_STI_NVARS && nwork >= 1 &&
+              niwork >= 1);
+        CHECK(memchr(tyrmod, 0, SLEN) == NULL && tyrmod[SLEN - 1] == ' ');
+    }
+    fprintf(stderr, "errors:\n");
+    call(H, ROTYRE_STI_INIT, 1, 1, 0.0, NULL, missing, road_cleat, &r);
+    EXPECT(r, ROTYRE_STI_FATAL, "no_such_tyre.tir: cannot open");
+    call(H, ROTYRE_STI_INIT, 1, 1, 0.0, NULL, bad_tir, road_cleat, &r);
+    EXPECT(r, ROTYRE_STI_FATAL, "sti_bad.tir:");
+    CHECK(strstr(r.tyrmod, "INFLPRES") != NULL);
+    call(H, ROTYRE_STI_INIT, 1, 1, 0.0, NULL, "", road_cleat, &r);
+    EXPECT(r, ROTYRE_STI_FATAL, "CHTDST is blank");
+    call(H, ROTYRE_STI_INIT, 1, 1, 0.0, NULL, tir_a, bad_road, &r);
+    EXPECT(r, ROTYRE_STI_FATAL, "sti_bad.rdf:");
+    CHECK(strstr(r.tyrmod, "HEIGHT") != NULL);
+    call(H, ROTYRE_STI_INIT, 1, 1, 0.0, NULL, linear_tir, "flat", &r);
+    EXPECT(r, ROTYRE_STI_FATAL, "MODEL: 'LINEAR'");
+    call(H, ROTYRE_STI_INIT, 1, 21, 0.0, NULL, tir_a, "flat", &r);
+    EXPECT(r, ROTYRE_STI_FATAL, "ISWTCH = 21");
+    call(H, ROTYRE_STI_INIT, 1, -1, 0.0, NULL, tir_a, "flat", &r);
+    EXPECT(r, ROTYRE_STI_FATAL, "mirrored");
+    call(H, ROTYRE_STI_NORMAL, 1, 1, 0.0, NULL, NULL, NULL, &r);
+    EXPECT(r, ROTYRE_STI_FATAL, "not initialised");
+    wheel_at(&CASE_A, 0.0, &w);
+    call(H, ROTYRE_STI_NORMAL, 555, 1, 0.0, &w, NULL, NULL, &r);
+    EXPECT(r, ROTYRE_STI_FATAL, "tyre id 555 is not initialised");
+    double pos[3] = {0, 0, 0}, R[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, vel[3] = {0, 0, 0}, om[3] = {0, 0, 0};
+    CHECK(H->set_ground(555, pos, R, vel, om) == ROTYRE_STI_FATAL);
+
+    /* a good init (flat road), then bad kinematics before and after the start */
+    call(H, ROTYRE_STI_INIT, 1, 1, 0.0, NULL, tir_a, "  FLAT ", &r);
+    CHECK_MSG(r.ierr == 0, "%s", r.tyrmod);
+    CHECK(strstr(r.tyrmod, "road flat") != NULL);
+    wheel_at(&CASE_A, 0.0, &w);
+    w.dis[2] = NAN;
+    call(H, ROTYRE_STI_NORMAL, 1, 1, 0.0, &w, NULL, NULL, &r);
+    EXPECT(r, ROTYRE_STI_ERROR, "DIS(3) is nan");
+    CHECK(r.F[0] == 0 && r.F[1] == 0 && r.F[2] == 0);
+    wheel_at(&CASE_A, 0.0, &w);
+    w.tramat[1] = 0.2;
+    call(H, ROTYRE_STI_NORMAL, 1, 1, 0.0, &w, NULL, NULL, &r);
+    EXPECT(r, ROTYRE_STI_ERROR, "TRAMAT (carrier to global, column-major) is not orthonormal");
+    wheel_at(&CASE_A, 0.0, &w);
+    w.tramat[8] = -1, w.tramat[4] = -1; /* a rotation by pi about x: fine */
+    w.tramat[0] = -1;                   /* now a reflection */
+    call(H, ROTYRE_STI_NORMAL, 1, 1, 0.0, &w, NULL, NULL, &r);
+    EXPECT(r, ROTYRE_STI_ERROR, "reflection");
+    wheel_at(&CASE_A, 0.0, &w);
+    w.vel[1] = INFINITY;
+    call(H, ROTYRE_STI_DIFFERENCING, 1, 1, 0.0, &w, NULL, NULL, &r);
+    EXPECT(r, ROTYRE_STI_ERROR, "VEL(2) is inf");
+    R[1] = 0.5;
+    CHECK(H->set_ground(1, pos, R, vel, om) == ROTYRE_STI_ERROR);
+    R[1] = 0;
+    vel[2] = NAN;
+    CHECK(H->set_ground(1, pos, R, vel, om) == ROTYRE_STI_ERROR);
+    vel[2] = 0;
+    /* the start, a step, then refused calls; the tyre goes on as if they had not been made */
+    static series s1, s2;
+    roll_case flat = CASE_A;
+    flat.x0 = 0;
+    CHECK(sti_first(H, 1, &flat, &s1) == 0);
+    CHECK(s1.F[0][2] > 1000.0);
+    const seq_opts o = {0, 0, 0};
+    CHECK(sti_step(H, 1, &flat, 1, &o, &s1) == 0);
+    wheel_at(&flat, 0.5 * DT, &w);
+    call(H, ROTYRE_STI_NORMAL, 1, 1, 0.5 * DT, &w, NULL, NULL, &r);
+    EXPECT(r, ROTYRE_STI_ERROR, "earlier than the last accepted time");
+    wheel_at(&flat, 2 * DT, &w);
+    w.omega[0] = NAN;
+    call(H, ROTYRE_STI_NORMAL, 1, 1, 2 * DT, &w, NULL, NULL, &r);
+    EXPECT(r, ROTYRE_STI_ERROR, "OMEGA(1) is nan");
+    call(H, 42, 1, 1, 2 * DT, &w, NULL, NULL, &r);
+    EXPECT(r, ROTYRE_STI_WARNING, "JOBFLG = 42");
+    call(H, ROTYRE_STI_NO_EVALUATION, 1, 1, 2 * DT, &w, NULL, NULL, &r);
+    CHECK(r.ierr == 0 && r.F[2] == s1.F[1][2]); /* the last result again */
+    CHECK(sti_step(H, 1, &flat, 2, &o, &s1) == 0);
+    call(H, ROTYRE_STI_END, 1, 1, 2 * DT, NULL, NULL, NULL, &r);
+    CHECK(r.ierr == 0);
+    call(H, ROTYRE_STI_END, 1, 1, 2 * DT, NULL, NULL, NULL, &r); /* twice: harmless */
+    CHECK(r.ierr == 0);
+    /* the same three calls without the refused ones */
+    CHECK(sti_init(H, 2, tir_a, "") == 0);
+    CHECK(sti_first(H, 2, &flat, &s2) == 0);
+    CHECK(sti_step(H, 2, &flat, 1, &o, &s2) == 0);
+    CHECK(sti_step(H, 2, &flat, 2, &o, &s2) == 0);
+    call(H, ROTYRE_STI_END, 2, 1, 2 * DT, NULL, NULL, NULL, &r);
+    CHECK_MSG(same(&s1, &s2), "refused calls changed the tyre");
+    /* the failed inits left an instance (id 1 ended above); everything ended */
+    CHECK(H->count() == 0);
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 5) {
+        fprintf(stderr, "usage: %s compare|difference|multi|errors LIB SRC SCRATCH\n", argv[0]);
+        return 2;
+    }
+    src_dir = argv[3], scratch = argv[4];
+    snprintf(tir_a, sizeof tir_a, "%s/data/tyres/test_coarse.tir", src_dir);
+    snprintf(tir_b, sizeof tir_b, "%s/sti_coarse_2bar.tir", scratch);
+    snprintf(road_cleat, sizeof road_cleat, "%s/data/roads/cleat_4x200.rdf", src_dir);
+    host H;
+    if (open_host(&H, argv[2])) return 1;
+    const double t0 = now();
+    if (!strcmp(argv[1], "compare"))
+        test_compare(&H);
+    else if (!strcmp(argv[1], "difference"))
+        test_difference(&H);
+    else if (!strcmp(argv[1], "multi"))
+        test_multi(&H);
+    else if (!strcmp(argv[1], "errors"))
+        test_errors(&H);
+    else
+        return 2;
+    fprintf(stderr, "%s: %.1f s\n", argv[1], now() - t0);
+    dlclose(H.dl);
+    CHECK_DONE();
+}
