@@ -404,8 +404,8 @@ static void do_model_call(sti_instance *inst, const sti_call *c, sti_result *r)
         return;
     }
     if (jf == ROTYRE_STI_REINIT) {
-        if ((c->tir[0] && strcmp(c->tir, inst->tir_path)) ||
-            (c->tir[0] && strcmp(is_flat(c->road) ? "" : c->road, inst->road_path))) {
+        const char *road_now = is_flat(c->road) ? "" : c->road;
+        if (c->tir[0] && (strcmp(c->tir, inst->tir_path) || strcmp(road_now, inst->road_path))) {
             do_init(inst, c, r); /* other files: read them */
             if (r->ierr >= ROTYRE_STI_ERROR) return;
         }

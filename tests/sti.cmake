@@ -2,17 +2,25 @@
 # Coarse test tyre data/tyres/test_coarse.tir: interface tests, not converged.
 set(STI_TMP ${CMAKE_CURRENT_BINARY_DIR}/sti-tmp)
 file(MAKE_DIRECTORY ${STI_TMP})
-# the C host: one program, one ctest per part (compare, difference, multi, errors)
+# the C host: one program, one ctest per part (compare, difference, multi, errors, poster, poster_rig)
 rotyre_add_test(test_sti_host SOURCES test_sti_host.c LIBS rotyre_core rotyre_roads rotyre_base ${CMAKE_DL_LIBS}
                 ARGS compare $<TARGET_FILE:rotyre_sti> ${ROTYRE_SOURCE_DIR} ${STI_TMP})
 add_dependencies(test_sti_host rotyre_sti)
-foreach(part difference multi errors)
+if(ROTYRE_STI_LEN_AFTER_EACH)
+  target_compile_definitions(test_sti_host PRIVATE ROTYRE_STI_LEN_AFTER_EACH)
+endif()
+foreach(part difference multi errors poster poster_rig)
   add_test(NAME test_sti_${part} COMMAND test_sti_host ${part} $<TARGET_FILE:rotyre_sti> ${ROTYRE_SOURCE_DIR} ${STI_TMP}
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(test_sti_${part} PROPERTIES ENVIRONMENT "${ROTYRE_TEST_ENV}")
 endforeach()
-# the Fortran 77 host (gfortran), linked against the plugin, with a C reference run
-if(ROTYRE_FORTRAN_TESTS)
+# The poster rig of `rotyre poster` (rotyre_roll_run) does not move the road yet: core/model.c
+# evaluates the contact on a fixed ground when the model has no ground of its own, instead of
+# the road's ground body (reported with issue 5). Enable when that is fixed.
+set_tests_properties(test_sti_poster_rig PROPERTIES DISABLED TRUE)
+# the Fortran 77 host (gfortran: lengths after the last argument), linked against the plugin,
+# with a C reference run
+if(ROTYRE_FORTRAN_TESTS AND NOT ROTYRE_STI_LEN_AFTER_EACH)
   include(CheckLanguage)
   check_language(Fortran)
   if(CMAKE_Fortran_COMPILER)

@@ -1,7 +1,8 @@
 /*
  * A C host for the STI plugin: it dlopen()s librotyre_sti.so, looks up TYR501 and drives it
  * through the Fortran ABI (everything by reference, CHARACTER*256 blank-padded strings with
- * hidden size_t lengths after the last argument), as an MBS solver does. Coarse test tyre
+ * hidden size_t lengths after the last argument, or after each string when the plugin is
+ * built with ROTYRE_STI_LEN_AFTER_EACH), as an MBS solver does. Coarse test tyre
  * (data/tyres/test_coarse.tir: interface tests, not converged), fixed axle, driven rim,
  * rolling at a few m/s onto the 4 mm x 200 mm bevelled cleat of data/roads/cleat_4x200.rdf.
  *
@@ -14,6 +15,11 @@
  *   test_sti_host multi      LIB SRC SCRATCH  four tyres (two property files) interleaved
  *                                             equal their single-instance runs
  *   test_sti_host errors     LIB SRC SCRATCH  bad inputs: documented IERR and message
+ *   test_sti_host poster     LIB SRC SCRATCH  standing tyre, free rim, ground moving vertically
+ *                                             through the extended entry, against the native
+ *                                             rotyre_sim_* run with the same ground states
+ *   test_sti_host poster_rig LIB SRC SCRATCH  the same against the poster rig of `rotyre
+ *                                             poster` (rotyre_roll_run, ground signal on the road)
  */
 #include <dlfcn.h>
 #include <math.h>
@@ -54,7 +60,7 @@ typedef struct result {
 } result;
 
 static const char *src_dir, *scratch;
-static char tir_a[4096], tir_b[4096], road_cleat[4096];
+static char tir_a[4096], tir_b[4096], tir_tight[4096], road_cleat[4096];
 
 static double now(void)
 {
@@ -94,10 +100,17 @@ static void call(host *H, int jobflg, int id, int iswtch, double t, const wheel 
         iwrkar[1] = {0}, ierr = -99;
     double deqvar[1] = {0}, typarr[ROTYRE_STI_NTYPAR] = {0}, ropar[1] = {0}, deqini[1], deqder[1], wrkarr[1] = {0};
     memset(r, 0, sizeof *r);
+#ifdef ROTYRE_STI_LEN_AFTER_EACH /* the plugin built for hosts that pass each length after its string */
+    H->tyr501(&ndev, &iswtch, &jobflg, &id, &t, w->dis, w->tramat, &w->angtwc, w->vel, w->omega, &w->omegar, &ndeqvr,
+              deqvar, &ntypar, typarr, &nchtds, chtdst, (size_t)SLEN, NULL, &idroad, &nropar, ropar, &nchrds, chrdst,
+              (size_t)SLEN, r->F, r->M, deqini, deqder, tyrmod, (size_t)SLEN, &nvars, r->varinf, &nwork, wrkarr,
+              &niwork, iwrkar, &ierr);
+#else
     H->tyr501(&ndev, &iswtch, &jobflg, &id, &t, w->dis, w->tramat, &w->angtwc, w->vel, w->omega, &w->omegar, &ndeqvr,
               deqvar, &ntypar, typarr, &nchtds, chtdst, NULL, &idroad, &nropar, ropar, &nchrds, chrdst, r->F, r->M,
               deqini, deqder, tyrmod, &nvars, r->varinf, &nwork, wrkarr, &niwork, iwrkar, &ierr, (size_t)SLEN,
               (size_t)SLEN, (size_t)SLEN);
+#endif
     r->ierr = ierr;
     memcpy(r->tyrmod, tyrmod, SLEN);
     r->tyrmod[SLEN] = 0;
@@ -436,9 +449,15 @@ static void test_errors(host *H)
         char tyrmod[SLEN], s[SLEN];
         memset(s, ' ', SLEN);
         memset(tyrmod, 0, SLEN);
+#ifdef ROTYRE_STI_LEN_AFTER_EACH
+        H->tyr501(&ndev, &iswtch, &jobflg, &id, &t, NULL, NULL, NULL, NULL, NULL, NULL, &ndeqvr, NULL, &ntypar, NULL,
+                  &zero, s, (size_t)SLEN, NULL, &zero, &zero, NULL, &zero, s, (size_t)SLEN, NULL, NULL, NULL, NULL,
+                  tyrmod, (size_t)SLEN, &nvars, NULL, &nwork, NULL, &niwork, NULL, &ierr);
+#else
         H->tyr501(&ndev, &iswtch, &jobflg, &id, &t, NULL, NULL, NULL, NULL, NULL, NULL, &ndeqvr, NULL, &ntypar, NULL,
                   &zero, s, NULL, &zero, &zero, NULL, &zero, s, NULL, NULL, NULL, NULL, tyrmod, &nvars, NULL, &nwork,
                   NULL, &niwork, NULL, &ierr, (size_t)SLEN, (size_t)SLEN, (size_t)SLEN);
+#endif
         CHECK(ierr == 0 && ndeqvr == 0 && ntypar == ROTYRE_STI_NTYPAR && nvars == ROTYRE_STI_NVARS && nwork >= 1 &&
               niwork >= 1);
         CHECK(memchr(tyrmod, 0, SLEN) == NULL && tyrmod[SLEN - 1] == ' ');
@@ -531,6 +550,189 @@ static void test_errors(host *H)
     CHECK(H->count() == 0);
 }
 
+
+/* ---- poster: the ground moves, through the extended entry ------------------------------- */
+
+#define P_H 0.300     /* axle height [m] */
+#define P_AMP 5e-4    /* ground displacement amplitude [m] */
+#define P_FREQ 40.0   /* [Hz] */
+#define P_DT 5e-4     /* host step [s] */
+#define P_N 60        /* steps: 0.03 s */
+
+static void ground_at(double t, rotyre_ground_state *g)
+{
+    memset(g, 0, sizeof *g);
+    const double w = 2 * M_PI * P_FREQ;
+    g->R[0] = g->R[4] = g->R[8] = 1.0;
+    g->pos[2] = P_AMP * sin(w * t);
+    g->vel[2] = P_AMP * w * cos(w * t);
+}
+
+/* The test tyre with tight solver tolerances: at the shipped RTOL 1e-4 the stepping API's
+ * restart at every accepted host step (reproducible mode) and the rig's one continuous run
+ * differ by some 7 % of the Fz swing (the restarts' low-order start damps the tyre's
+ * vibration); at RTOL 1e-6 both are within 0.6 % of each other. */
+static int write_tyre_tight(void)
+{
+    FILE *in = fopen(tir_a, "r"), *out = fopen(tir_tight, "w");
+    char line[1024];
+    int ok = in && out;
+    while (ok && fgets(line, sizeof line, in)) {
+        if (!strncmp(line, "RTOL ", 5))
+            fputs("RTOL               = 1.0e-6\n", out);
+        else if (!strncmp(line, "ATOL_POSITION ", 14))
+            fputs("ATOL_POSITION      = 1.0e-9\n", out);
+        else if (!strncmp(line, "ATOL_VELOCITY ", 14))
+            fputs("ATOL_VELOCITY      = 1.0e-5\n", out);
+        else
+            fputs(line, out);
+    }
+    if (in) fclose(in);
+    if (out) fclose(out);
+    return ok ? 0 : -1;
+}
+
+static int poster_sti(host *H, series *s)
+{
+    const int id = 9;
+    memset(s, 0, sizeof *s);
+    result r;
+    if (write_tyre_tight()) return -1;
+    call(H, ROTYRE_STI_INIT, id, 2, 0.0, NULL, tir_tight, "flat", &r); /* ISWTCH 2: free rim */
+    if (r.ierr) return fprintf(stderr, "poster init: %s\n", r.tyrmod), -1;
+    wheel w;
+    memset(&w, 0, sizeof w);
+    w.dis[2] = P_H;
+    w.tramat[0] = w.tramat[4] = w.tramat[8] = 1.0;
+    for (int i = 0; i <= P_N; ++i) {
+        const double t = i * P_DT;
+        rotyre_ground_state g;
+        ground_at(t, &g);
+        if (H->set_ground(id, g.pos, g.R, g.vel, g.omega)) return fprintf(stderr, "set_ground refused\n"), -1;
+        call(H, ROTYRE_STI_NORMAL, id, 2, t, &w, NULL, NULL, &r);
+        if (r.ierr) return fprintf(stderr, "poster step %d: %s\n", i, r.tyrmod), -1;
+        keep(s, i, &r);
+        s->n = i + 1;
+        result ra;
+        call(H, ROTYRE_STI_DIFFERENCING, id, 2, t, &w, NULL, NULL, &ra);
+        call(H, ROTYRE_STI_STEP_ACCEPTED, id, 2, t, &w, NULL, NULL, &ra);
+        if (ra.ierr) return -1;
+    }
+    call(H, ROTYRE_STI_END, id, 2, P_N * P_DT, NULL, NULL, NULL, &r);
+    return 0;
+}
+
+static int poster_native(series *s)
+{
+    memset(s, 0, sizeof *s);
+    rotyre_tyre *t = rotyre_tyre_new();
+    rotyre_sim *sim = rotyre_sim_new();
+    int st = rotyre_tyre_load(t, tir_tight) < 0;
+    rotyre_wheel_state k;
+    memset(&k, 0, sizeof k);
+    k.c[2] = P_H;
+    k.R[0] = k.R[4] = k.R[8] = 1.0;
+    for (int i = 0; !st && i <= P_N; ++i) {
+        const double time = i * P_DT;
+        rotyre_ground_state g;
+        ground_at(time, &g);
+        rotyre_wheel_output o;
+        st = rotyre_sim_set_ground(sim, &g);
+        if (!st) st = i == 0 ? rotyre_sim_start(sim, t, NULL, 0.0, &k, 1, &o) : rotyre_sim_advance(sim, time, &k, &o);
+        if (!st) st = rotyre_sim_accept(sim);
+        if (st) fprintf(stderr, "native poster step %d: %s\n", i, rotyre_last_error(sim));
+        memcpy(s->F[i], o.F, sizeof o.F);
+        memcpy(s->M[i], o.M, sizeof o.M);
+        s->n = i + 1;
+    }
+    rotyre_sim_free(sim);
+    rotyre_tyre_free(t);
+    return st;
+}
+
+typedef struct rig_sink {
+    series *s;
+} rig_sink;
+
+static int rig_sample(void *user, const rotyre_sample *p)
+{
+    series *s = ((rig_sink *)user)->s;
+    const int i = (int)lround(p->t / P_DT);
+    if (i >= 0 && i <= P_N && fabs(p->t - i * P_DT) < 1e-9) {
+        memcpy(s->F[i], p->F, sizeof p->F);
+        memcpy(s->M[i], p->M, sizeof p->M);
+        if (i + 1 > s->n) s->n = i + 1;
+    }
+    return 0;
+}
+
+/* `rotyre poster` (cli/job_roll.c): rotyre_roll_run, fixed axle, free rim, no settling, the
+ * ground signal on the road's ground body */
+static int poster_rig(series *s)
+{
+    memset(s, 0, sizeof *s);
+    rotyre_tyre *t = rotyre_tyre_new();
+    rotyre_road *road = rotyre_road_new();
+    int st = rotyre_tyre_load(t, tir_tight) < 0;
+    enum { NS = 20 * P_N + 1 }; /* the signal at 20 samples per host step */
+    static double z[NS];
+    for (int i = 0; i < NS; ++i) {
+        rotyre_ground_state g;
+        ground_at(i * P_DT / 20, &g);
+        z[i] = g.pos[2];
+    }
+    if (!st) st = rotyre_road_ground_signal(road, 0.0, P_DT / 20, z, NS);
+    rotyre_roll_opts o;
+    memset(&o, 0, sizeof o);
+    o.axle_height = P_H, o.duration = P_N * P_DT, o.rate = 1.0 / P_DT, o.free_rim = 1, o.settle = 0;
+    rig_sink k = {s};
+    rotyre_run_stats stats;
+    if (!st) st = rotyre_roll_run(t, road, &o, rig_sample, &k, &stats);
+    if (st) fprintf(stderr, "poster rig: %s\n", rotyre_last_error(t));
+    rotyre_road_free(road);
+    rotyre_tyre_free(t);
+    return st;
+}
+
+static void fz_range(const series *s, double *lo, double *hi)
+{
+    *lo = INFINITY, *hi = -INFINITY;
+    for (int i = 0; i < s->n; ++i) *lo = fmin(*lo, s->F[i][2]), *hi = fmax(*hi, s->F[i][2]);
+}
+
+static void test_poster(host *H)
+{
+    static series sti, nat;
+    CHECK(poster_sti(H, &sti) == 0);
+    CHECK(poster_native(&nat) == 0);
+    double lo, hi;
+    fz_range(&sti, &lo, &hi);
+    fprintf(stderr,
+            "poster: ground %.1f mm at %g Hz, %d host steps of %g ms: Fz %.1f .. %.1f N; relative difference to the "
+            "native run with the same ground states %.3g (bit-identical: %s)\n",
+            P_AMP * 1e3, P_FREQ, P_N, P_DT * 1e3, lo, hi, rel_diff(&sti, &nat), same(&sti, &nat) ? "yes" : "no");
+    CHECK_MSG(same(&sti, &nat), "the extended entry and the native API differ");
+    /* the ground moves the tyre: some 200 N/mm on the coarse tyre, 0.5 mm up and down */
+    CHECK_MSG(hi - lo > 100.0, "Fz varies by %.1f N only", hi - lo);
+}
+
+static void test_poster_rig(host *H)
+{
+    static series sti, rig;
+    CHECK(poster_sti(H, &sti) == 0);
+    CHECK(poster_rig(&rig) == 0);
+    double lo, hi, rlo, rhi, d = 0;
+    fz_range(&sti, &lo, &hi);
+    fz_range(&rig, &rlo, &rhi);
+    for (int i = 0; i < rig.n && i < sti.n; ++i) d = fmax(d, fabs(sti.F[i][2] - rig.F[i][2]));
+    fprintf(stderr,
+            "poster_rig: Fz STI %.1f .. %.1f N, poster rig %.1f .. %.1f N; max |dFz| %.2f N (%.2f %% of the STI "
+            "range)\n",
+            lo, hi, rlo, rhi, d, 100 * d / (hi - lo));
+    CHECK(rig.n == sti.n);
+    CHECK_MSG(d <= 0.02 * (hi - lo) + 1.0, "STI poster and poster rig differ by %.2f N", d);
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 5) {
@@ -540,6 +742,7 @@ int main(int argc, char **argv)
     src_dir = argv[3], scratch = argv[4];
     snprintf(tir_a, sizeof tir_a, "%s/data/tyres/test_coarse.tir", src_dir);
     snprintf(tir_b, sizeof tir_b, "%s/sti_coarse_2bar.tir", scratch);
+    snprintf(tir_tight, sizeof tir_tight, "%s/sti_coarse_tight_%s.tir", scratch, argv[1]);
     snprintf(road_cleat, sizeof road_cleat, "%s/data/roads/cleat_4x200.rdf", src_dir);
     host H;
     if (open_host(&H, argv[2])) return 1;
@@ -552,6 +755,10 @@ int main(int argc, char **argv)
         test_multi(&H);
     else if (!strcmp(argv[1], "errors"))
         test_errors(&H);
+    else if (!strcmp(argv[1], "poster"))
+        test_poster(&H);
+    else if (!strcmp(argv[1], "poster_rig"))
+        test_poster_rig(&H);
     else
         return 2;
     fprintf(stderr, "%s: %.1f s\n", argv[1], now() - t0);
