@@ -155,12 +155,10 @@ int rt_model_rhs(rt_model *md, double t, const double *y, double *ydot)
     md->volume = shell_pressure_forces(m, md->pressure, md->x, s.c, md->fp);
     md->road_status = ROTYRE_OK;
     if (md->use_contact && md->road) {
+        /* the ground body: the model's own (a stepping host's), else the road's (fixed,
+         * or the poster rig's prescribed motion) */
         rt_ground_state gs;
-        if (md->ground) rt_ground_state_at(md->ground, t, &gs);
-        else {
-            memset(&gs, 0, sizeof gs);
-            gs.R[0] = gs.R[4] = gs.R[8] = 1.0;
-        }
+        rt_ground_state_at(md->ground ? md->ground : rt_road_ground_const(md->road), t, &gs);
         md->road_status = tread_contact_forces(m, p, md->road, &gs, t, md->x, md->v, &y[md->off_zb], md->hints,
                                                md->fc, ydot ? &ydot[md->off_zb] : NULL, md->tread, &md->contact);
     } else {
