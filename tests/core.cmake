@@ -19,3 +19,5 @@ rotyre_add_test(test_rolling_resistance SOURCES test_rolling_resistance.c LIBS r
 set_tests_properties(test_rolling_resistance PROPERTIES LABELS validation TIMEOUT 3600)
 rotyre_add_test(test_sim SOURCES test_sim.c LIBS rotyre_core rotyre_roads rotyre_base
                 ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/205_55R16.tir)
+rotyre_add_test(test_poster SOURCES test_poster.c LIBS rotyre_core rotyre_roads rotyre_base
+                ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/205_55R16.tir)
