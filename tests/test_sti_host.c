@@ -570,8 +570,8 @@ static void ground_at(double t, rotyre_ground_state *g)
 
 /* The test tyre with tight solver tolerances: at the shipped RTOL 1e-4 the stepping API's
  * restart at every accepted host step (reproducible mode) and the rig's one continuous run
- * differ by some 7 % of the Fz swing (the restarts' low-order start damps the tyre's
- * vibration); at RTOL 1e-6 both are within 0.6 % of each other. */
+ * differ by some 5 % of the Fz swing (the restarts' low-order start damps the tyre's
+ * vibration); at RTOL 1e-6 both are within 0.7 % of each other. */
 static int write_tyre_tight(void)
 {
     FILE *in = fopen(tir_a, "r"), *out = fopen(tir_tight, "w");
