@@ -14,10 +14,6 @@ foreach(part difference multi errors poster poster_rig)
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(test_sti_${part} PROPERTIES ENVIRONMENT "${ROTYRE_TEST_ENV}")
 endforeach()
-# The poster rig of `rotyre poster` (rotyre_roll_run) does not move the road yet: core/model.c
-# evaluates the contact on a fixed ground when the model has no ground of its own, instead of
-# the road's ground body (reported with issue 5). Enable when that is fixed.
-set_tests_properties(test_sti_poster_rig PROPERTIES DISABLED TRUE)
 # the Fortran 77 host (gfortran: lengths after the last argument), linked against the plugin,
 # with a C reference run
 if(ROTYRE_FORTRAN_TESTS AND NOT ROTYRE_STI_LEN_AFTER_EACH)
