@@ -427,11 +427,16 @@ static void do_model_call(sti_instance *inst, const sti_call *c, sti_result *r)
         }
         sti_result rk;
         memset(&rk, 0, sizeof rk);
-        if (!kinematics(c, &k, &rk)) {
+        const int valid = !kinematics(c, &k, &rk);
+        if (valid && c->time >= rotyre_sim_time(inst->sim)) {
             /* the accepted step is the one at TIME with this pose: the cached pending result
              * when the last normal call had them, else integrate to it now */
             if (advance(inst, c->time, &k, r)) return;
-        } else if (!inst->pending) {
+        } else if (inst->pending) {
+            /* no usable TIME or pose on this call: the pending result is the step */
+            set_msg(r, ROTYRE_STI_WARNING, "JOBFLG 4 with %s: accepted the pending state at t = %.9g s",
+                    valid ? "a TIME before the accepted one" : "an invalid pose", inst->t_pending);
+        } else {
             last_output(inst, r);
             set_msg(r, ROTYRE_STI_OK, "%s", inst->model_desc);
             return;

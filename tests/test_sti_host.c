@@ -535,15 +535,28 @@ static void test_errors(host *H)
     call(H, ROTYRE_STI_NO_EVALUATION, 1, 1, 2 * DT, &w, NULL, NULL, &r);
     CHECK(r.ierr == 0 && r.F[2] == s1.F[1][2]); /* the last result again */
     CHECK(sti_step(H, 1, &flat, 2, &o, &s1) == 0);
+    /* a JOBFLG 4 without a usable pose accepts the pending result */
+    wheel_at(&flat, 3 * DT, &w);
+    call(H, ROTYRE_STI_NORMAL, 1, 1, 3 * DT, &w, NULL, NULL, &r);
+    CHECK(r.ierr == 0);
+    keep(&s1, 3, &r);
+    s1.n = 4;
+    w.dis[0] = NAN;
+    call(H, ROTYRE_STI_STEP_ACCEPTED, 1, 1, 3 * DT, &w, NULL, NULL, &r);
+    EXPECT(r, ROTYRE_STI_WARNING, "accepted the pending state at t = 0.003 s");
+    wheel_at(&flat, 2 * DT, &w);
+    call(H, ROTYRE_STI_NORMAL, 1, 1, 2 * DT, &w, NULL, NULL, &r); /* so 3 ms was accepted */
+    EXPECT(r, ROTYRE_STI_ERROR, "earlier than the last accepted time 0.003 s");
     call(H, ROTYRE_STI_END, 1, 1, 2 * DT, NULL, NULL, NULL, &r);
     CHECK(r.ierr == 0);
     call(H, ROTYRE_STI_END, 1, 1, 2 * DT, NULL, NULL, NULL, &r); /* twice: harmless */
     CHECK(r.ierr == 0);
-    /* the same three calls without the refused ones */
+    /* the same steps without the refused calls */
     CHECK(sti_init(H, 2, tir_a, "") == 0);
     CHECK(sti_first(H, 2, &flat, &s2) == 0);
     CHECK(sti_step(H, 2, &flat, 1, &o, &s2) == 0);
     CHECK(sti_step(H, 2, &flat, 2, &o, &s2) == 0);
+    CHECK(sti_step(H, 2, &flat, 3, &o, &s2) == 0);
     call(H, ROTYRE_STI_END, 2, 1, 2 * DT, NULL, NULL, NULL, &r);
     CHECK_MSG(same(&s1, &s2), "refused calls changed the tyre");
     /* the failed inits left an instance (id 1 ended above); everything ended */
