@@ -15,6 +15,8 @@
  *   test_sti_host multi      LIB SRC SCRATCH  four tyres (two property files) interleaved
  *                                             equal their single-instance runs
  *   test_sti_host errors     LIB SRC SCRATCH  bad inputs: documented IERR and message
+ *   test_sti_host threads    LIB SRC SCRATCH  two tyres driven from two threads at once equal
+ *                                             their single runs
  *   test_sti_host poster     LIB SRC SCRATCH  standing tyre, free rim, ground moving vertically
  *                                             through the extended entry, against the native
  *                                             rotyre_sim_* run with the same ground states
@@ -23,6 +25,7 @@
  */
 #include <dlfcn.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -408,6 +411,47 @@ static void test_multi(host *H)
     CHECK(fabs(single[0].F[N][2] - single[1].F[N][2]) > 10.0);
 }
 
+
+/* ---- two host threads, one tyre each -------------------------------------------------- */
+
+typedef struct thread_job {
+    host *H;
+    int id;
+    const char *tir;
+    roll_case rc;
+    series s;
+    int status;
+} thread_job;
+
+static void *thread_run(void *arg)
+{
+    thread_job *j = arg;
+    const seq_opts o = {1, 0, 0};
+    j->status = sti_run(j->H, j->id, j->tir, road_cleat, &j->rc, 10, &o, &j->s);
+    return NULL;
+}
+
+static void test_threads(host *H)
+{
+    CHECK(write_tyre_b() == 0);
+    static thread_job job[2];
+    static series single[2];
+    const seq_opts o = {1, 0, 0};
+    job[0] = (thread_job){H, 201, tir_a, {0.300, 5.0, 0.88, 0.311}, {0}, -1};
+    job[1] = (thread_job){H, 202, tir_b, {0.298, 6.0, 0.86, 0.311}, {0}, -1};
+    for (int k = 0; k < 2; ++k) CHECK(sti_run(H, 1, job[k].tir, road_cleat, &job[k].rc, 10, &o, &single[k]) == 0);
+    pthread_t th[2];
+    for (int k = 0; k < 2; ++k) CHECK(pthread_create(&th[k], NULL, thread_run, &job[k]) == 0);
+    for (int k = 0; k < 2; ++k) pthread_join(th[k], NULL);
+    for (int k = 0; k < 2; ++k) {
+        fprintf(stderr, "threads: tyre %d: status %d, relative difference to its single run %.3g\n", job[k].id,
+                job[k].status, rel_diff(&job[k].s, &single[k]));
+        CHECK(job[k].status == 0);
+        CHECK_MSG(same(&job[k].s, &single[k]), "tyre %d run in a thread differs from its single run", job[k].id);
+    }
+    CHECK(H->count() == 0);
+}
+
 static int write_file(const char *path, const char *from, const char *key, const char *line_new)
 {
     FILE *in = fopen(from, "r"), *out = fopen(path, "w");
@@ -754,7 +798,7 @@ int main(int argc, char **argv)
     }
     src_dir = argv[3], scratch = argv[4];
     snprintf(tir_a, sizeof tir_a, "%s/data/tyres/test_coarse.tir", src_dir);
-    snprintf(tir_b, sizeof tir_b, "%s/sti_coarse_2bar.tir", scratch);
+    snprintf(tir_b, sizeof tir_b, "%s/sti_coarse_2bar_%s.tir", scratch, argv[1]); /* per part: ctest -j */
     snprintf(tir_tight, sizeof tir_tight, "%s/sti_coarse_tight_%s.tir", scratch, argv[1]);
     snprintf(road_cleat, sizeof road_cleat, "%s/data/roads/cleat_4x200.rdf", src_dir);
     host H;
@@ -768,6 +812,8 @@ int main(int argc, char **argv)
         test_multi(&H);
     else if (!strcmp(argv[1], "errors"))
         test_errors(&H);
+    else if (!strcmp(argv[1], "threads"))
+        test_threads(&H);
     else if (!strcmp(argv[1], "poster"))
         test_poster(&H);
     else if (!strcmp(argv[1], "poster_rig"))
