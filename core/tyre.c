@@ -60,6 +60,21 @@ int rt_tyre_derive(const rt_tyre_params *p, rt_cross_section *cs, rt_tyre_derive
     return ROTYRE_OK;
 }
 
+int rt_tyre_rederive(rotyre_tyre *t)
+{
+    rt_cross_section cs = {0};
+    rt_tyre_derived *d = malloc(sizeof *d);
+    if (!d) return rt_err_set(&t->obj.err, ROTYRE_E_NOMEM, "tyre: out of memory");
+    const int st = rt_tyre_derive(&t->p, &cs, d, &t->obj.err);
+    if (!st) {
+        rt_cross_section_free(&t->cs);
+        t->cs = cs;
+        t->d = *d;
+    }
+    free(d);
+    return st;
+}
+
 int rotyre_tyre_load(rotyre_tyre *t, const char *path)
 {
     if (!t) return ROTYRE_E_ARG;

@@ -40,4 +40,7 @@ struct rotyre_tyre {
 /** Compute cross section, laminates and masses from p into a fresh derived set. */
 int rt_tyre_derive(const rt_tyre_params *p, rt_cross_section *cs, rt_tyre_derived *d, rt_err *e);
 
+/** Re-derive a loaded tyre after its parameters were changed in place (tests: other meshes). */
+int rt_tyre_rederive(rotyre_tyre *t);
+
 #endif

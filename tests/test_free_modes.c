@@ -45,9 +45,8 @@ static int radial_modes(rotyre_tyre *t, double fr[10], const char *label)
 
 static int set_mesh(rotyre_tyre *t, int nc, int b, int s, int sh, int c)
 {
-    rt_err e = {{0}};
     t->p.nc = nc, t->p.nl_bead = b, t->p.nl_sidewall = s, t->p.nl_shoulder = sh, t->p.nl_crown = c;
-    return rt_tyre_derive(&t->p, &t->cs, &t->d, &e);
+    return rt_tyre_rederive(t);
 }
 
 int main(int argc, char **argv)

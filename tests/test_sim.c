@@ -26,10 +26,9 @@ static rotyre_tyre *coarse_tyre(const char *path, double pressure)
 {
     rotyre_tyre *t = rotyre_tyre_new();
     if (rotyre_tyre_load(t, path) < 0) return NULL;
-    rt_err e = {{0}};
     t->p.nc = 24, t->p.nl_bead = 1, t->p.nl_sidewall = 2, t->p.nl_shoulder = 1, t->p.nl_crown = 4;
     if (pressure > 0) t->p.inflation_pressure = pressure;
-    if (rt_tyre_derive(&t->p, &t->cs, &t->d, &e)) return NULL;
+    if (rt_tyre_rederive(t)) return NULL;
     return t;
 }
 
