@@ -246,7 +246,6 @@ static int run(roll_kind k, int argc, char **argv)
     ser.keep = k == JOB_POSTER; /* the spectra need the whole record */
     rotyre_run_stats stats;
     st = rotyre_roll_run(t, road, &a.o, cli_series_sample, &ser, &stats);
-    cli_series_close(&ser);
     FILE *js = cli_open_out(a.out, "summary.json");
     if (js) {
         fprintf(js, "{\n");
@@ -278,6 +277,7 @@ static int run(roll_kind k, int argc, char **argv)
         fprintf(js, "}\n");
         fclose(js);
     }
+    cli_series_close(&ser); /* after the summary: the spectra read the kept series */
     cli_gnuplot(a.out, "forces.gp",
                 "set terminal pngcairo size 900,700\nset output 'forces.png'\nset datafile separator ','\n"
                 "set multiplot layout 2,1\nset grid\nset xlabel 't [s]'\nset ylabel 'Fx [N]'\n"

@@ -377,7 +377,7 @@ int rotyre_sim_accept(rotyre_sim *s)
     if (!s->pending) return ROTYRE_OK;
     memcpy(s->y_acc, s->y_pend, (size_t)s->n * sizeof *s->y_acc);
     s->t_acc = s->t_pend, s->k_acc = s->k_pend, s->out_acc = s->out_pend, s->h_acc = s->h_pend;
-    if (s->ground_set) s->g_acc = s->g_next;
+    if (s->ground_set) s->g_acc = s->g_pend;
     s->pending = 0;
     s->at_pending = 0; /* the integrator's state is the accepted one: it continues from there */
     return ROTYRE_OK;
