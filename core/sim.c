@@ -15,6 +15,9 @@
 #include "transient.h"
 #include "tyre_internal.h"
 
+/* first step of a reproducible restart, relative to the last step of the accepted advance */
+#define RT_SIM_RESTART_STEP 0.1
+
 struct rotyre_sim {
     rt_object obj;
     int started;
@@ -326,7 +329,11 @@ int rotyre_sim_advance(rotyre_sim *s, double t, const rotyre_wheel_state *k, rot
      * corrector iterations and rejected steps see the same tyre); otherwise only when it
      * moved on to a discarded result */
     if (s->reproducible) {
-        st = rt_transient_restart(s->tr, s->t_acc, s->y_acc, s->h_acc, e);
+        /* the restart is of order 1: a first step of a tenth of the last one keeps its error
+         * (which shows as numerical damping of the tyre's vibration) small: on the coarse
+         * test tyre's 40 Hz poster at RTOL 1e-4 the gap to one continuous run fell from 5.2 %
+         * to 2.1 % of the Fz swing (first step = last step: 5.2 %; IDA's own choice: 3.5 %) */
+        st = rt_transient_restart(s->tr, s->t_acc, s->y_acc, RT_SIM_RESTART_STEP * s->h_acc, e);
         if (st) return st;
     } else if (s->at_pending) {
         st = rt_transient_reset(s->tr, s->t_acc, s->y_acc, e);

@@ -305,7 +305,7 @@ int rt_transient_restart(rt_transient *tr, double t, const double *y, double h0,
     int st = rt_transient_reset(tr, t, y, e);
     if (st) return st;
     tr->pc_ready = 0; /* rebuilt at the first step, from this state */
-    if (h0 > 0 && IDASetInitStep(tr->ida, h0))
+    if (IDASetInitStep(tr->ida, h0 > 0 ? h0 : 0.0)) /* 0: IDA's own estimate */
         return rt_err_set(e, ROTYRE_E_SOLVER, "transient restart: initial step %g s refused", h0);
     return ROTYRE_OK;
 }
