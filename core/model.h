@@ -66,6 +66,9 @@ typedef struct rt_model {
     rt_contact_totals contact;
     double volume;
     int road_status;
+    /* incremented whenever the carrier or ground motion functions are replaced (stepping
+     * hosts): cached evaluations at earlier times are then stale */
+    unsigned long input_epoch;
 } rt_model;
 
 /** Build a model for parameters p (mesh from the cross section); road/ground may be NULL (no contact). */

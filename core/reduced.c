@@ -34,6 +34,7 @@ typedef struct reduced {
     void *sym, *num;
     klu_l_common common;
     double cj, t;
+    unsigned long epoch;  /* md->input_epoch of g0 */
     double *y0, *g0, *g1, *yd, *rhs, *tb, *dx;
     long rhs_evals, setups;
 } reduced;
@@ -192,6 +193,7 @@ int rt_reduced_setup_at(SUNLinearSolver S, double t, const double *y, double cj)
     r->cj = cj, r->t = t;
     memcpy(r->y0, y, (size_t)r->n * sizeof *r->y0);
     if (rt_model_rhs(md, t, r->y0, r->g0) < 0) return SUNLS_PACKAGE_FAIL_UNREC;
+    r->epoch = md->input_epoch;
     const long ev0 = r->J.nevals;
     if (rt_jac_eval_combo(&r->J, md, t, r->y0, r->g0, cj) < 0) return SUNLS_PACKAGE_FAIL_REC;
     r->rhs_evals += r->J.nevals - ev0 + 2;
@@ -276,6 +278,13 @@ int rt_reduced_solve(SUNLinearSolver S, const double *b, double *out)
     double bmax = 0.0;
     for (int k = 0; k < r->np; ++k) bmax = fmax(bmax, fabs(b[r->pos_of_p[k]]));
     memset(r->g1, 0, (size_t)n * sizeof *r->g1);
+    /* the host replaced the rim / ground motion since the set-up: the difference below must
+     * see the same motion on both sides, so re-evaluate the set-up point once */
+    if (bmax > 0 && r->epoch != md->input_epoch) {
+        if (rt_model_rhs(md, r->t, r->y0, r->g0) < 0) return SUNLS_PACKAGE_FAIL_REC;
+        r->rhs_evals++;
+        r->epoch = md->input_epoch;
+    }
     if (bmax > 0) {
         const double eps = 1e-7 / bmax;
         memcpy(r->yd, r->y0, (size_t)n * sizeof *r->yd);

@@ -324,6 +324,7 @@ int rotyre_sim_advance(rotyre_sim *s, double t, const rotyre_wheel_state *k, rot
         if (st) return st;
         md->ground = &s->ground;
     }
+    md->input_epoch++; /* new motion functions: the preconditioner's cached point is stale */
     /* from the accepted state: reproducible stepping restarts the integrator there every
      * time (the result is then a function of the accepted state and the inputs only: host
      * corrector iterations and rejected steps see the same tyre); otherwise only when it

@@ -9,7 +9,10 @@
  *    results to the clean sequence;
  *  - two simulations of different tyres interleaved give the results each gives alone;
  *  - bad inputs (NaN, non-orthonormal rotation, time before the accepted one) are refused
- *    with a message.
+ *    with a message;
+ *  - a ground body moving at 40 Hz through rotyre_sim_set_ground gives the same Fz with
+ *    reproducible restarts and with a continuing integrator (within 2 % of the swing:
+ *    regression for a preconditioner that differenced across a change of the motion).
  */
 #include <math.h>
 #include <string.h>
@@ -98,6 +101,32 @@ static int run(rotyre_tyre *t, double h, double Re, const run_opts *ro, series *
 
 static int same(const series *a, const series *b) { return !memcmp(a, b, sizeof *a); }
 
+/* standing tyre, free rim, ground z = 0.5 mm sin(2 pi 40 t) given per 0.5 ms host step */
+static int ground_run(rotyre_tyre *t, double h, int reproducible, double fz[41])
+{
+    rotyre_sim *s = rotyre_sim_new();
+    rotyre_sim_set_reproducible(s, reproducible);
+    rotyre_wheel_state k;
+    memset(&k, 0, sizeof k);
+    k.c[2] = h, k.R[0] = k.R[4] = k.R[8] = 1.0;
+    int st = 0;
+    for (int i = 0; !st && i <= 40; ++i) {
+        const double tt = i * 5e-4, w = 2 * M_PI * 40.0;
+        rotyre_ground_state g;
+        memset(&g, 0, sizeof g);
+        g.R[0] = g.R[4] = g.R[8] = 1.0;
+        g.pos[2] = 5e-4 * sin(w * tt), g.vel[2] = 5e-4 * w * cos(w * tt);
+        rotyre_wheel_output o;
+        st = rotyre_sim_set_ground(s, &g);
+        if (!st) st = i == 0 ? rotyre_sim_start(s, t, NULL, 0.0, &k, 1, &o) : rotyre_sim_advance(s, tt, &k, &o);
+        if (!st) st = rotyre_sim_accept(s);
+        fz[i] = o.F[2];
+    }
+    if (st) fprintf(stderr, "ground run: %s\n", rotyre_last_error(s));
+    rotyre_sim_free(s);
+    return st;
+}
+
 int main(int argc, char **argv)
 {
     CHECK(argc >= 2);
@@ -153,6 +182,14 @@ int main(int argc, char **argv)
     wheel_at((NSTEP + 1) * DT, h, Re, &k);
     CHECK(rotyre_sim_advance(s1, (NSTEP + 1) * DT, &k, &o) == ROTYRE_OK);
     rotyre_sim_free(s1), rotyre_sim_free(s2);
+
+    double fa[41], fb[41], lo = 1e30, hi = -1e30, d = 0;
+    CHECK(ground_run(t, h, 1, fa) == 0);
+    CHECK(ground_run(t, h, 0, fb) == 0);
+    for (int i = 1; i <= 40; ++i) lo = fmin(lo, fa[i]), hi = fmax(hi, fa[i]), d = fmax(d, fabs(fa[i] - fb[i]));
+    fprintf(stderr, "moving ground: Fz %.1f .. %.1f N, reproducible vs continuing %.2f N\n", lo, hi, d);
+    CHECK(hi - lo > 100.0);
+    CHECK_MSG(d < 0.02 * (hi - lo), "continuing integrator differs by %.2f N", d);
     rotyre_tyre_free(t), rotyre_tyre_free(t2);
     CHECK_DONE();
 }
