@@ -238,3 +238,22 @@ double rt_model_kinetic_energy(const rt_model *md, const double *y)
     if (md->spin == RT_SPIN_FREE) T += 0.5 * md->p->rim_inertia * y[md->off_rim + 1] * y[md->off_rim + 1];
     return T;
 }
+
+void rt_model_motion_velocities(rt_model *md, double *y, const double c[3], const double vc[3], const double w[3],
+                                double spin)
+{
+    const rt_mesh *m = &md->mesh;
+    const double dth = 2.0 * M_PI / m->nc;
+    for (int f = 0; f < m->nfree; ++f) {
+        const int id = m->node_of_free[f];
+        const int i = id % m->nc, j = id / m->nc;
+        const int fe = m->free_of_node[rt_node_id(m, i + 1, j)], fw = m->free_of_node[rt_node_id(m, i - 1, j)];
+        const double *x = &y[md->off_x + 3 * f];
+        const double r[3] = {x[0] - c[0], x[1] - c[1], x[2] - c[2]};
+        const double wxr[3] = {w[1] * r[2] - w[2] * r[1], w[2] * r[0] - w[0] * r[2], w[0] * r[1] - w[1] * r[0]};
+        for (int a = 0; a < 3; ++a) {
+            const double dx = (y[md->off_x + 3 * fe + a] - y[md->off_x + 3 * fw + a]) / (2 * dth);
+            y[md->off_v + 3 * f + a] = vc[a] + wxr[a] + spin * dx;
+        }
+    }
+}

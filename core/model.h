@@ -81,6 +81,14 @@ int rt_model_layout(rt_model *md, rt_err *e);
 /** Undeformed state at time t (nodes at the reference shape moved rigidly with the rim). */
 void rt_model_initial_state(rt_model *md, double t, double *y);
 
+/**
+ * Velocities of steady motion in y: carrier translation vc and rotation w about the centre c
+ * plus the rim spin streaming the material along the current shape,
+ * v = vc + w x (x - c) + spin dx/dtheta (central differences around the grid).
+ */
+void rt_model_motion_velocities(rt_model *md, double *y, const double c[3], const double vc[3], const double w[3],
+                                double spin);
+
 /** y' = g(t, y); also updates md->spindle, md->contact, md->tread. Returns a status. */
 int rt_model_rhs(rt_model *md, double t, const double *y, double *ydot);
 

@@ -242,23 +242,6 @@ int rotyre_static_run(rotyre_tyre *t, rotyre_road *road, const rotyre_static_opt
 
 /* ------------------------------------------------------------------ public API: roll */
 
-/* Initial velocities for steady rolling: material streams along the current (static)
- * shape at the rim spin, v = v_c + Omega dx/dtheta (central difference around). */
-static void rolling_velocities(rt_model *md, double *y, const double vc[3], double omega)
-{
-    const rt_mesh *m = &md->mesh;
-    const double dth = 2.0 * M_PI / m->nc;
-    for (int f = 0; f < m->nfree; ++f) {
-        const int id = m->node_of_free[f];
-        const int i = id % m->nc, j = id / m->nc;
-        const int fe = m->free_of_node[rt_node_id(m, i + 1, j)], fw = m->free_of_node[rt_node_id(m, i - 1, j)];
-        for (int k = 0; k < 3; ++k) {
-            const double dx = (y[md->off_x + 3 * fe + k] - y[md->off_x + 3 * fw + k]) / (2 * dth);
-            y[md->off_v + 3 * f + k] = vc[k] + omega * dx;
-        }
-    }
-}
-
 /* an angular impulse on the free rim: a jump of its spin by impulse / Iyy, then a restart */
 static int apply_rim_impulse(rt_transient *tr, rt_model *md, double impulse, rt_err *e)
 {
@@ -344,8 +327,8 @@ int rotyre_roll_run(rotyre_tyre *t, rotyre_road *road, const rotyre_roll_opts *o
             }
         }
         if (!st) {
-            const double vc[3] = {o->speed, 0, 0};
-            rolling_velocities(md, rig.y, vc, spin);
+            const double vc[3] = {o->speed, 0, 0}, w0[3] = {0, 0, 0};
+            rt_model_motion_velocities(md, rig.y, md->rim.c, vc, w0, spin);
             st = rt_transient_init(&tr, md, tstart, rig.y, e);
         }
     }

@@ -180,28 +180,6 @@ static int static_at(rotyre_sim *s, const rotyre_wheel_state *kprev, const rotyr
     return rt_static_equilibrium(&s->rig.S, md, s->t_acc, s->rig.y, tol, 40, &it, &s->obj.err);
 }
 
-/* velocities of steady motion: carrier translation and rotation plus the rim spin streaming the
- * material along the current shape (dx/dtheta by central differences around) */
-static void motion_velocities(rotyre_sim *s, const rotyre_wheel_state *k)
-{
-    rt_model *md = &s->rig.md;
-    const rt_mesh *m = &md->mesh;
-    double *y = s->rig.y;
-    const double dth = 2.0 * M_PI / m->nc;
-    for (int f = 0; f < m->nfree; ++f) {
-        const int id = m->node_of_free[f];
-        const int i = id % m->nc, j = id / m->nc;
-        const int fe = m->free_of_node[rt_node_id(m, i + 1, j)], fw = m->free_of_node[rt_node_id(m, i - 1, j)];
-        const double *x = &y[md->off_x + 3 * f];
-        const double r[3] = {x[0] - k->c[0], x[1] - k->c[1], x[2] - k->c[2]};
-        const double wxr[3] = {k->w[1] * r[2] - k->w[2] * r[1], k->w[2] * r[0] - k->w[0] * r[2],
-                               k->w[0] * r[1] - k->w[1] * r[0]};
-        for (int a = 0; a < 3; ++a) {
-            const double dx = (y[md->off_x + 3 * fe + a] - y[md->off_x + 3 * fw + a]) / (2 * dth);
-            y[md->off_v + 3 * f + a] = k->v[a] + wxr[a] + k->spin * dx;
-        }
-    }
-}
 
 int rotyre_sim_start(rotyre_sim *s, rotyre_tyre *tyre, rotyre_road *road, double t0, const rotyre_wheel_state *k0,
                      int free_rim, rotyre_wheel_output *out)
@@ -272,7 +250,7 @@ int rotyre_sim_start(rotyre_sim *s, rotyre_tyre *tyre, rotyre_road *road, double
         s->rig.y = y2;
     }
     s->n = md->n;
-    motion_velocities(s, k0);
+    rt_model_motion_velocities(md, s->rig.y, k0->c, k0->v, k0->w, k0->spin);
     s->y_acc = malloc((size_t)s->n * sizeof *s->y_acc);
     s->y_pend = malloc((size_t)s->n * sizeof *s->y_pend);
     s->hint_save = malloc((size_t)(md->mesh.ntread > 0 ? md->mesh.ntread : 1) * sizeof *s->hint_save);

@@ -11,6 +11,7 @@
 #include "check.h"
 #include "free_modes.h"
 #include "rig.h"
+#include "test_mesh.h"
 #include "tyre_internal.h"
 
 #define MAXM 200
@@ -43,12 +44,6 @@ static int radial_modes(rotyre_tyre *t, double fr[10], const char *label)
     return ROTYRE_OK;
 }
 
-static int set_mesh(rotyre_tyre *t, int nc, int b, int s, int sh, int c)
-{
-    t->p.nc = nc, t->p.nl_bead = b, t->p.nl_sidewall = s, t->p.nl_shoulder = sh, t->p.nl_crown = c;
-    return rt_tyre_rederive(t);
-}
-
 int main(int argc, char **argv)
 {
     CHECK(argc >= 2);
@@ -66,9 +61,9 @@ int main(int argc, char **argv)
         /* 1.5x around, 1.5x across (every zone count), each on its own */
         const int nl_ref[4] = {(3 * b + 1) / 2, (3 * s + 1) / 2, (3 * sh + 1) / 2, (3 * c + 1) / 2};
         double f1[10], f2[10];
-        CHECK(set_mesh(t, (3 * nc) / 2, b, s, sh, c) == ROTYRE_OK);
+        CHECK(test_set_mesh(t, (3 * nc) / 2, b, s, sh, c) == ROTYRE_OK);
         CHECK(radial_modes(t, f1, "1.5x around") == ROTYRE_OK);
-        CHECK(set_mesh(t, nc, nl_ref[0], nl_ref[1], nl_ref[2], nl_ref[3]) == ROTYRE_OK);
+        CHECK(test_set_mesh(t, nc, nl_ref[0], nl_ref[1], nl_ref[2], nl_ref[3]) == ROTYRE_OK);
         CHECK(radial_modes(t, f2, "1.5x across") == ROTYRE_OK);
         fprintf(stderr, "| mode | shipped [Hz] | 1.5x around [Hz] | 1.5x across [Hz] |\n|---|---|---|---|\n");
         for (int n = 2; n <= 6; ++n) {

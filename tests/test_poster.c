@@ -11,7 +11,7 @@
 
 #include "check.h"
 #include "rotyre/rotyre.h"
-#include "tyre_internal.h"
+#include "test_mesh.h"
 
 #define NMAX 256
 typedef struct series {
@@ -31,8 +31,7 @@ int main(int argc, char **argv)
     CHECK(argc >= 2);
     rotyre_tyre *t = rotyre_tyre_new();
     CHECK(rotyre_tyre_load(t, argv[1]) >= 0);
-    t->p.nc = 24, t->p.nl_bead = 1, t->p.nl_sidewall = 2, t->p.nl_shoulder = 1, t->p.nl_crown = 4;
-    CHECK(rt_tyre_rederive(t) == ROTYRE_OK);
+    CHECK(test_set_coarse_mesh(t) == ROTYRE_OK);
     rotyre_static_opts so = {4000.0, 0.0, 0.0, 0};
     rotyre_static_result sr;
     CHECK_MSG(rotyre_static_run(t, NULL, &so, &sr) == ROTYRE_OK, "%s", rotyre_last_error(t));

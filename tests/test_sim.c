@@ -19,7 +19,7 @@
 
 #include "check.h"
 #include "rotyre/rotyre.h"
-#include "tyre_internal.h"
+#include "test_mesh.h"
 
 #define NSTEP 12
 #define DT 1e-3
@@ -29,9 +29,8 @@ static rotyre_tyre *coarse_tyre(const char *path, double pressure)
 {
     rotyre_tyre *t = rotyre_tyre_new();
     if (rotyre_tyre_load(t, path) < 0) return NULL;
-    t->p.nc = 24, t->p.nl_bead = 1, t->p.nl_sidewall = 2, t->p.nl_shoulder = 1, t->p.nl_crown = 4;
     if (pressure > 0) t->p.inflation_pressure = pressure;
-    if (rt_tyre_rederive(t)) return NULL;
+    if (test_set_coarse_mesh(t)) return NULL;
     return t;
 }
 

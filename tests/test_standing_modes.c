@@ -17,6 +17,7 @@
 #include "check.h"
 #include "rotyre/rotyre.h"
 #include "spectrum_peak.h"
+#include "test_mesh.h"
 #include "tyre_internal.h"
 
 #define RATE 10000.0
@@ -74,12 +75,6 @@ static int standing_modes(rotyre_tyre *t, double *f_foreaft, double *f_vertical,
     return st;
 }
 
-static int set_mesh(rotyre_tyre *t, int nc, int b, int s, int sh, int c)
-{
-    t->p.nc = nc, t->p.nl_bead = b, t->p.nl_sidewall = s, t->p.nl_shoulder = sh, t->p.nl_crown = c;
-    return rt_tyre_rederive(t);
-}
-
 int main(int argc, char **argv)
 {
     const char *src = argc > 1 ? argv[1] : "..";
@@ -95,9 +90,9 @@ int main(int argc, char **argv)
     if (refine) {
         const int nc = t->p.nc, b = t->p.nl_bead, s = t->p.nl_sidewall, sh = t->p.nl_shoulder, c = t->p.nl_crown;
         double fa1 = 0, fv1 = 0, fa2 = 0, fv2 = 0;
-        CHECK(set_mesh(t, (3 * nc) / 2, b, s, sh, c) == ROTYRE_OK);
+        CHECK(test_set_mesh(t, (3 * nc) / 2, b, s, sh, c) == ROTYRE_OK);
         CHECK(standing_modes(t, &fa1, &fv1, "1.5x around") == ROTYRE_OK);
-        CHECK(set_mesh(t, nc, (3 * b + 1) / 2, (3 * s + 1) / 2, (3 * sh + 1) / 2, (3 * c + 1) / 2) == ROTYRE_OK);
+        CHECK(test_set_mesh(t, nc, (3 * b + 1) / 2, (3 * s + 1) / 2, (3 * sh + 1) / 2, (3 * c + 1) / 2) == ROTYRE_OK);
         CHECK(standing_modes(t, &fa2, &fv2, "1.5x across") == ROTYRE_OK);
         fprintf(stderr, "| mode | shipped [Hz] | 1.5x around [Hz] | 1.5x across [Hz] |\n|---|---|---|---|\n");
         fprintf(stderr, "| fore-aft | %.2f | %.2f (%+.2f %%) | %.2f (%+.2f %%) |\n", fa0, fa1, 100 * (fa1 / fa0 - 1), fa2,
