@@ -127,8 +127,8 @@ static void describe_json(const rotyre_tyre *t, rt_buf *b)
     const rt_tyre_derived *d = &t->d;
     rt_buf_printf(b, "{\n  \"source\": ");
     rt_buf_json_string(b, p->source);
-    rt_buf_printf(b, ",\n  \"model\": \"%s\",\n  \"units\": \"SI (m, N, kg, s, rad, Pa)\",\n",
-                  p->model == RT_MODEL_SHELL ? "SHELL" : "LINEAR");
+    rt_buf_printf(b, ",\n  \"model\": \"%s\",\n  \"road_source\": \"%s\",\n  \"units\": \"SI (m, N, kg, s, rad, Pa)\",\n",
+                  p->model == RT_MODEL_SHELL ? "SHELL" : "LINEAR", p->road_source == RT_ROAD_SOURCE_HOST ? "HOST" : "FILE");
     rt_buf_printf(b, "  \"parameters\": {\n");
 #define NUM(key, v)                        \
     do {                                   \

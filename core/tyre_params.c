@@ -209,6 +209,13 @@ static int read_model(rt_teim *t, rt_tyre_params *p, rt_err *e)
     else
         return rt_err_set(e, ROTYRE_E_INPUT, "%s:%d: MODEL: '%s' is not SHELL or LINEAR", t->path,
                           key_line(t, "MODEL", NULL, "MODEL"), s);
+    st = rt_teim_string(t, "MODEL", NULL, "ROAD_SOURCE", OPT, "FILE", s, sizeof s, e);
+    if (st) return st;
+    if (!strcasecmp(s, "FILE")) p->road_source = RT_ROAD_SOURCE_FILE;
+    else if (!strcasecmp(s, "HOST")) p->road_source = RT_ROAD_SOURCE_HOST;
+    else
+        return rt_err_set(e, ROTYRE_E_INPUT, "%s:%d: ROAD_SOURCE: '%s' is not FILE or HOST", t->path,
+                          key_line(t, "MODEL", NULL, "ROAD_SOURCE"), s);
     /* informative keys the STI hosts read themselves; accepted so they raise no warning */
     static const char *const host_keys[] = {"PROPERTY_FILE_FORMAT", "FUNCTION_NAME", "TYRESIDE", NULL};
     for (const char *const *k = host_keys; *k; ++k) {

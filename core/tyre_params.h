@@ -43,10 +43,14 @@ typedef struct rt_zone_rubber {
 
 typedef enum rt_model_kind { RT_MODEL_SHELL = 0, RT_MODEL_LINEAR = 1 } rt_model_kind;
 
+/* Where an STI host's tyre gets its road: the file in CHRDST or the host's ROAD routine. */
+typedef enum rt_road_source { RT_ROAD_SOURCE_FILE = 0, RT_ROAD_SOURCE_HOST = 1 } rt_road_source;
+
 typedef struct rt_tyre_params {
     char source[512];             /* file the parameters came from */
     rt_model_kind model;
     int use_mode;
+    rt_road_source road_source;   /* [MODEL] ROAD_SOURCE (read by sti/) */
 
     /* [DIMENSION] */
     double unloaded_radius;       /* tread surface, inflated, unloaded [m] */

@@ -100,6 +100,7 @@ const char *rt_road_kind_name(rt_road_kind k)
     case RT_ROAD_ISO8608: return "ISO8608";
     case RT_ROAD_DRUM: return "DRUM";
     case RT_ROAD_CRG: return "CRG";
+    case RT_ROAD_FUNCTION: return "FUNCTION";
     }
     return "?";
 }
@@ -136,6 +137,18 @@ SETTER(rt_road_set_sine_sweep, rt_surf_sine_sweep, rt_sine_sweep)
 SETTER(rt_road_set_polyline, rt_surf_polyline, rt_polyline)
 SETTER(rt_road_set_iso8608, rt_surf_iso8608, rt_iso8608)
 SETTER(rt_road_set_drum, rt_surf_drum, rt_drum)
+
+int rt_road_set_function(rt_road *r, rt_road_height_fn fn, void *user, double gradient_step)
+{
+    if (!r) return ROTYRE_E_ARG;
+    rt_surface s;
+    rt_surf_init(&s);
+    int st = rt_surf_function(&s, fn, user, gradient_step, &r->obj.err);
+    if (st) return st;
+    rt_road_install(r, &s);
+    rt_buf_clear(&r->obj.warnings);
+    return ROTYRE_OK;
+}
 
 int rt_road_set_flat(rt_road *r)
 {
@@ -273,6 +286,7 @@ int rt_surf_eval_local(const rt_surface *s, double t, double x, double y, rt_roa
         o->mu = s->grid->mu;
         return ROTYRE_OK;
     case RT_ROAD_DRUM: return rt_drum_eval(s, t, x, y, o);
+    case RT_ROAD_FUNCTION: return rt_function_eval(s, t, x, y, o);
     case RT_ROAD_CRG: {
         o->mu = 1.0;
         int st = rt_crg_eval_xy(s->crg, x, y, h, &o->z, &o->dzdx, &o->dzdy);
@@ -357,6 +371,8 @@ int rotyre_road_eval(rotyre_road *road, double x, double y, double *z, double gr
     if (z) *z = s.z;
     if (grad) grad[0] = s.dzdx, grad[1] = s.dzdy;
     if (mu) *mu = s.mu;
+    if (st && road->s.kind == RT_ROAD_FUNCTION)
+        return rt_err_set(&road->obj.err, st, "rotyre_road_eval: the road's height function failed at (%g, %g)", x, y);
     if (st)
         return rt_err_set(&road->obj.err, st, "rotyre_road_eval: (%g, %g) is outside the %s road", x, y,
                           rt_road_kind_name(road->s.kind));

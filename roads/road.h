@@ -11,6 +11,7 @@
 
 #include <stdint.h>
 
+#include "rotyre/rotyre.h"
 #include "rt_error.h"
 #include "rt_object.h"
 
@@ -133,7 +134,8 @@ typedef enum rt_road_kind {
     RT_ROAD_GRID,
     RT_ROAD_ISO8608,
     RT_ROAD_DRUM,
-    RT_ROAD_CRG
+    RT_ROAD_CRG,
+    RT_ROAD_FUNCTION  /* heights from a caller's function (an MBS host's road routine) */
 } rt_road_kind;
 
 rt_road_kind rt_road_get_kind(const rt_road *r);
@@ -275,6 +277,16 @@ int rt_road_set_sine_sweep(rt_road *r, const rt_sine_sweep *p);
 int rt_road_set_polyline(rt_road *r, const rt_polyline *p); /* copies the arrays */
 int rt_road_set_iso8608(rt_road *r, const rt_iso8608 *p);   /* synthesises the road */
 int rt_road_set_drum(rt_road *r, const rt_drum *p);          /* copies the table */
+
+/**
+ * Heights from a function of the caller (road_function.c). fn returns 1 with z, grad and mu
+ * set, 0 with z (and mu) only: the gradient is then the central difference with step
+ * gradient_step [m] (> 0; 4 more calls), or < 0: the road is undefined at (x, y). mu is
+ * preset to 1 and grad to 0 before each call. The caller keeps its own record of why a call
+ * failed (user), the road reports only that it did.
+ */
+typedef rotyre_road_height_fn rt_road_height_fn; /* include/rotyre/rotyre.h */
+int rt_road_set_function(rt_road *r, rt_road_height_fn fn, void *user, double gradient_step);
 /** Every set_* validates, replaces the surface only on success and resets the placement. */
 
 /**

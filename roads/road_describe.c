@@ -255,6 +255,9 @@ int rt_road_describe(const rt_road *r, int json, rt_buf *out)
         }
         break;
     }
+    case RT_ROAD_FUNCTION:
+        num(&d, "gradient_step", s->fn_step, U_M);
+        break;
     case RT_ROAD_CRG:
         if (json) {
             rt_buf_printf(out, ", \"crg\": {");

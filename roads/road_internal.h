@@ -47,6 +47,11 @@ typedef struct rt_surface {
     /* CRG (owned) */
     rt_crg *crg;
 
+    /* FUNCTION (not owned: the caller's function and its data) */
+    rt_road_height_fn fn;
+    void *fn_user;
+    double fn_step;     /* central-difference step for a height-only function [m] */
+
     char source[RT_PATH_LEN]; /* file the surface came from ("" when set in code) */
     char data_file[RT_PATH_LEN]; /* grid/CRG data file referenced by an .rdf */
 } rt_surface;
@@ -78,6 +83,7 @@ int rt_surf_polyline(rt_surface *s, const rt_polyline *p, rt_err *e);
 int rt_surf_iso8608(rt_surface *s, const rt_iso8608 *p, rt_err *e);
 int rt_surf_drum(rt_surface *s, const rt_drum *p, rt_err *e);
 int rt_surf_grid(rt_surface *s, rt_grid *g, rt_err *e); /* takes g (freed on error) */
+int rt_surf_function(rt_surface *s, rt_road_height_fn fn, void *user, double gradient_step, rt_err *e);
 
 /* ---- evaluators in the type's own frame (u along travel, see road.h) ---- */
 void rt_plank_profile(const rt_plank *p, double u, double *z, double *dzdu);
@@ -90,6 +96,7 @@ void rt_sine_eval(const rt_surface *s, double x, double y, rt_road_sample *o);
 void rt_sweep_eval(const rt_surface *s, double x, double y, rt_road_sample *o);
 void rt_poly_eval(const rt_surface *s, double x, double y, rt_road_hint *h, rt_road_sample *o);
 int rt_drum_eval(const rt_surface *s, double t, double x, double y, rt_road_sample *o);
+int rt_function_eval(const rt_surface *s, double t, double x, double y, rt_road_sample *o);
 /** Travelled drum surface arc S(t) and the surface speed v(t). */
 void rt_drum_travel(const rt_surface *s, double t, double *arc, double *speed);
 

@@ -52,7 +52,7 @@ static void fortran_text(char *dst, size_t len, const char *msg)
 
 STI_EXPORT void tyr501_(ROTYRE_STI_ARGS)
 {
-    (void)ndev, (void)road, (void)idroad, (void)nropar, (void)ropar, (void)deqvar, (void)deqini, (void)deqder;
+    (void)ndev, (void)deqvar, (void)deqini, (void)deqder;
     (void)nwork, (void)wrkarr, (void)niwork, (void)iwrkar;
     sti_call c;
     sti_result r;
@@ -67,6 +67,13 @@ STI_EXPORT void tyr501_(ROTYRE_STI_ARGS)
     c.omega = omega;
     c.angtwc = angtwc ? *angtwc : 0.0;
     c.omegar = omegar ? *omegar : 0.0;
+    c.host.fn = road;
+    c.host.idroad = idroad;
+    c.host.nropar = nropar;
+    c.host.ropar = ropar;
+    c.host.nchrds = nchrds;
+    c.host.chrdst = chrdst;
+    c.host.len_chrdst = len_chrdst;
     if (c.jobflg == ROTYRE_STI_INIT || c.jobflg == ROTYRE_STI_REINIT) {
         if (fortran_string(c.tir, sizeof c.tir, chtdst, len_chtdst, nchtds))
             c.string_error = "CHTDST";

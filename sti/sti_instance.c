@@ -297,7 +297,14 @@ static void do_init(sti_instance *inst, const sti_call *c, sti_result *r)
         set_msg(r, ROTYRE_STI_FATAL, "ISWTCH = %d: mirrored tyres (negative ISWTCH) are not supported", sw);
         return;
     }
-    const int model_digit = (sw / 10) % 10, rim_digit = sw % 10;
+    const int road_digit = (sw / 100) % 10, model_digit = (sw / 10) % 10, rim_digit = sw % 10;
+    if (road_digit > 2) {
+        set_msg(r, ROTYRE_STI_FATAL,
+                "ISWTCH = %d: hundreds digit %d selects no road source (0 = [MODEL] ROAD_SOURCE of the property file, "
+                "1 = the road file in CHRDST, 2 = the host's ROAD routine)",
+                sw, road_digit);
+        return;
+    }
     if (model_digit > 2) {
         set_msg(r, ROTYRE_STI_FATAL,
                 "ISWTCH = %d: tens digit %d selects no model (0 = [MODEL] MODEL of the property file, 1 = SHELL, "
@@ -344,7 +351,29 @@ static void do_init(sti_instance *inst, const sti_call *c, sti_result *r)
                     c->tir, key_line(c->tir, "MODEL"));
         goto fail;
     }
-    if (!is_flat(c->road)) {
+    const int host_road = road_digit == 2 || (road_digit == 0 && json_string_is(json, "road_source", "HOST"));
+    if (host_road) {
+        if (!c->host.fn) {
+            set_msg(r, ROTYRE_STI_FATAL, "%s (%s): the host passed no ROAD routine (argument 18 is NULL)",
+                    road_digit == 2 ? "ISWTCH hundreds digit 2 selects the host's road" : "ROAD_SOURCE = 'HOST'",
+                    road_digit == 2 ? "ISWTCH" : c->tir);
+            goto fail;
+        }
+        if (rotyre_road_set_height_function(road, sti_host_road_height, inst, STI_ROAD_GRADIENT_STEP) < 0) {
+            set_msg(r, ROTYRE_STI_FATAL, "host road: %s", rotyre_last_error(road));
+            goto fail;
+        }
+        /* the TYDEX road's first-initialisation call, at the wheel centre if the host gave it */
+        char why[STI_MSG_MAX];
+        const double x0 = c->dis && isfinite(c->dis[0]) ? c->dis[0] : 0.0;
+        const double y0 = c->dis && isfinite(c->dis[1]) ? c->dis[1] : 0.0;
+        const int rerr = sti_host_road_event(inst, 1, isfinite(c->time) ? c->time : 0.0, x0, y0, why, sizeof why);
+        if (rerr >= ROTYRE_STI_ERROR) {
+            set_msg(r, ROTYRE_STI_FATAL, "%s", why);
+            goto fail;
+        }
+        if (rerr && !warn[0]) textf(warn, sizeof warn, "%s", why);
+    } else if (!is_flat(c->road)) {
         st = rotyre_road_load(road, c->road);
         if (st < 0) {
             set_msg(r, ROTYRE_STI_FATAL, "road file: %s", rotyre_last_error(road));
@@ -361,7 +390,8 @@ static void do_init(sti_instance *inst, const sti_call *c, sti_result *r)
     inst->sim = sim;
     inst->loaded = 1;
     snprintf(inst->tir_path, sizeof inst->tir_path, "%s", c->tir);
-    snprintf(inst->road_path, sizeof inst->road_path, "%s", is_flat(c->road) ? "" : c->road);
+    snprintf(inst->road_path, sizeof inst->road_path, "%s", is_flat(c->road) && !host_road ? "" : c->road);
+    inst->host_road = host_road;
     inst->iswtch = sw;
     inst->free_rim = rim_digit == 2;
     inst->unloaded_radius = json_number(json, "unloaded_radius_m", 0.0);
@@ -376,7 +406,9 @@ static void do_init(sti_instance *inst, const sti_call *c, sti_result *r)
     if (warn[0])
         set_msg(r, ROTYRE_STI_WARNING, "%s", warn);
     else
-        set_msg(r, ROTYRE_STI_OK, "%s; %s; road %s", inst->model_desc, c->tir, is_flat(c->road) ? "flat" : c->road);
+        set_msg(r, ROTYRE_STI_OK, "%s; %s; road %s%s", inst->model_desc, c->tir,
+                host_road ? "from the host's ROAD routine, CHRDST " : "",
+                is_flat(c->road) && !host_road ? "flat" : c->road);
     return;
 fail:
     free(json);
@@ -404,7 +436,7 @@ static void do_model_call(sti_instance *inst, const sti_call *c, sti_result *r)
         return;
     }
     if (jf == ROTYRE_STI_REINIT) {
-        const char *road_now = is_flat(c->road) ? "" : c->road;
+        const char *road_now = is_flat(c->road) && !inst->host_road ? "" : c->road;
         if (c->tir[0] && (strcmp(c->tir, inst->tir_path) || strcmp(road_now, inst->road_path))) {
             do_init(inst, c, r); /* other files: read them */
             if (r->ierr >= ROTYRE_STI_ERROR) return;
@@ -484,6 +516,15 @@ void sti_dispatch(const sti_call *c, sti_result *r)
         return;
     }
     if (jf == ROTYRE_STI_END) {
+        sti_instance *ending = sti_table_acquire(c->id, 0);
+        if (ending && ending->loaded && ending->host_road && c->host.fn) {
+            /* the TYDEX road's final call; its answer cannot change the end */
+            char why[STI_MSG_MAX];
+            ending->host = c->host;
+            sti_host_road_event(ending, 99, isfinite(c->time) ? c->time : 0.0, 0.0, 0.0, why, sizeof why);
+            ending->host.fn = NULL;
+        }
+        sti_table_release(ending);
         sti_table_remove(c->id);
         set_msg(r, ROTYRE_STI_OK, "rotyre: tyre %d ended", c->id);
         return;
@@ -497,6 +538,9 @@ void sti_dispatch(const sti_call *c, sti_result *r)
                     jf);
         goto prefix;
     }
+    /* the host road of this call (sampled only while it runs) */
+    inst->host = c->host;
+    inst->road_error[0] = inst->road_warning[0] = 0;
     if (c->string_error) {
         set_msg(r, ROTYRE_STI_FATAL, "%s is longer than %d characters", c->string_error, STI_PATH_MAX - 1);
     } else if (jf == ROTYRE_STI_INIT) {
@@ -507,6 +551,17 @@ void sti_dispatch(const sti_call *c, sti_result *r)
                 inst->init_error);
     } else {
         do_model_call(inst, c, r);
+    }
+    if (inst) {
+        if (r->ierr >= ROTYRE_STI_ERROR && inst->road_error[0]) {
+            /* the host's road is the cause: say so first (TYRMOD is often 256 characters) */
+            char tmp[STI_MSG_MAX];
+            textf(tmp, sizeof tmp, "%s (during: %s)", inst->road_error, r->msg);
+            memcpy(r->msg, tmp, sizeof tmp);
+        } else if (r->ierr == ROTYRE_STI_OK && inst->road_warning[0]) {
+            set_msg(r, ROTYRE_STI_WARNING, "%s", inst->road_warning);
+        }
+        inst->host.fn = NULL;
     }
 prefix:
     if (r->ierr) {

@@ -15,6 +15,15 @@
 #define STI_PATH_MAX 4096
 #define STI_MSG_MAX 1024
 
+/** The host's road routine and the road arguments of the TYR501 call in progress (sti_road.c). */
+typedef struct sti_host_road {
+    void (*fn)(void);           /* ROAD as passed; called as rotyre_sti_tydex_road_fn */
+    const int *idroad, *nropar, *nchrds;
+    double *ropar;
+    const char *chrdst;
+    size_t len_chrdst;
+} sti_host_road;
+
 /** One tyre (one IDTYRE): its model, road and stepping state. */
 typedef struct sti_instance {
     int id;
@@ -24,7 +33,11 @@ typedef struct sti_instance {
     rotyre_road *road;
     rotyre_sim *sim;
     char tir_path[STI_PATH_MAX];
-    char road_path[STI_PATH_MAX]; /* "" = flat road */
+    char road_path[STI_PATH_MAX]; /* "" = flat road; the host road's CHRDST when host_road */
+    int host_road;              /* the road is the host's ROAD routine */
+    sti_host_road host;         /* its arguments, valid only during a TYR501 call (else fn NULL) */
+    char road_error[STI_MSG_MAX]; /* why the host road failed during this call ("" = it did not) */
+    char road_warning[STI_MSG_MAX]; /* first host-road warning (IERR 1) of this call */
     int iswtch;                 /* ISWTCH seen at init */
     int free_rim;               /* ISWTCH units digit 2 */
     double unloaded_radius;     /* from the property file [m] */
@@ -63,6 +76,7 @@ typedef struct sti_call {
     double angtwc, omegar;
     char tir[STI_PATH_MAX];                   /* CHTDST, trimmed */
     char road[STI_PATH_MAX];                  /* CHRDST, trimmed */
+    sti_host_road host;                       /* the ROAD routine and its arguments */
     const char *string_error;                 /* name of a string argument that did not fit, or NULL */
 } sti_call;
 
@@ -85,6 +99,20 @@ int sti_set_ground(int id, const double pos[3], const double R[9], const double 
 
 /** Copy the last message of tyre `id` (see rotyre_sti_message). */
 int sti_message(int id, char *buf, size_t size);
+
+/* ---- the host's road routine (sti_road.c) -------------------------------------------- */
+
+/** Gradient step when the host road gives heights only (DFLAG 0) [m]; docs/sti.md. */
+#define STI_ROAD_GRADIENT_STEP 1e-3
+
+/** rotyre_road_height_fn calling the host's routine of the instance (user) with JFLAG 0. */
+int sti_host_road_height(void *user, double t, double x, double y, double *z, double grad[2], double *mu);
+
+/**
+ * The init (JFLAG 1) or final (JFLAG 99) call of the host road at (x, y); returns its IERR
+ * (0, 1 with the warning in why, >= 2 with the error in why).
+ */
+int sti_host_road_event(sti_instance *inst, int jflag, double t, double x, double y, char *why, size_t why_size);
 
 /* ---- helpers ----------------------------------------------------------------------- */
 

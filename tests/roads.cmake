@@ -1,5 +1,6 @@
 # Roads (issue 3): analytic shapes, .rdf/.rgd parsing and errors, ISO 8608 spectra and
-# coherence, ground motion and world contact, drum, Welch estimator, and the road CLI.
+# coherence, ground motion and world contact, drum, function roads (a host's road routine),
+# Welch estimator, and the road CLI.
 set(ROADS_TMP ${CMAKE_CURRENT_BINARY_DIR}/roads-tmp)
 file(MAKE_DIRECTORY ${ROADS_TMP})
 rotyre_add_test(test_welch SOURCES test_welch.c LIBS rotyre_base)
@@ -7,6 +8,7 @@ rotyre_add_test(test_road_shapes SOURCES test_road_shapes.c LIBS rotyre_roads ro
 rotyre_add_test(test_road_iso8608 SOURCES test_road_iso8608.c LIBS rotyre_roads rotyre_base)
 rotyre_add_test(test_road_ground SOURCES test_road_ground.c LIBS rotyre_roads rotyre_base)
 rotyre_add_test(test_road_drum SOURCES test_road_drum.c LIBS rotyre_roads rotyre_base)
+rotyre_add_test(test_road_function SOURCES test_road_function.c LIBS rotyre_roads rotyre_base)
 rotyre_add_test(test_road_rdf SOURCES test_road_rdf.c LIBS rotyre_roads rotyre_base
                 ARGS ${ROTYRE_SOURCE_DIR} ${ROADS_TMP})
 rotyre_add_test(test_road_grid SOURCES test_road_grid.c LIBS rotyre_roads rotyre_base ARGS ${ROADS_TMP})

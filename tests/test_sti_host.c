@@ -22,6 +22,9 @@
  *                                             rotyre_sim_* run with the same ground states
  *   test_sti_host poster_rig LIB SRC SCRATCH  the same against the poster rig of `rotyre
  *                                             poster` (rotyre_roll_run, ground signal on the road)
+ *   test_sti_host host_road  LIB SRC SCRATCH  the road from the host's TYDEX ROAD routine
+ *                                             (ROAD_SOURCE = 'HOST', ISWTCH 2xx) equals the
+ *                                             road read from the file; its failures and misuse
  */
 #include <dlfcn.h>
 #include <math.h>
@@ -40,6 +43,8 @@
 
 typedef struct host {
     void *dl;
+    void (*road)(void); /* passed as ROAD (argument 18); NULL: none */
+    const char *chrdst; /* CHRDST of the calls that name no road (a host repeats its road file on every call) */
     rotyre_sti_tyr501_fn tyr501;
     int (*set_ground)(int, const double *, const double *, const double *, const double *);
     int (*count)(void);
@@ -94,6 +99,7 @@ static void call(host *H, int jobflg, int id, int iswtch, double t, const wheel 
 {
     static const wheel zero;
     if (!w) w = &zero;
+    if (!road) road = H->chrdst;
     char chtdst[SLEN], chrdst[SLEN], tyrmod[SLEN];
     fstring(chtdst, tir ? tir : "");
     fstring(chrdst, road ? road : "");
@@ -105,12 +111,12 @@ static void call(host *H, int jobflg, int id, int iswtch, double t, const wheel 
     memset(r, 0, sizeof *r);
 #ifdef ROTYRE_STI_LEN_AFTER_EACH /* the plugin built for hosts that pass each length after its string */
     H->tyr501(&ndev, &iswtch, &jobflg, &id, &t, w->dis, w->tramat, &w->angtwc, w->vel, w->omega, &w->omegar, &ndeqvr,
-              deqvar, &ntypar, typarr, &nchtds, chtdst, (size_t)SLEN, NULL, &idroad, &nropar, ropar, &nchrds, chrdst,
+              deqvar, &ntypar, typarr, &nchtds, chtdst, (size_t)SLEN, H->road, &idroad, &nropar, ropar, &nchrds, chrdst,
               (size_t)SLEN, r->F, r->M, deqini, deqder, tyrmod, (size_t)SLEN, &nvars, r->varinf, &nwork, wrkarr,
               &niwork, iwrkar, &ierr);
 #else
     H->tyr501(&ndev, &iswtch, &jobflg, &id, &t, w->dis, w->tramat, &w->angtwc, w->vel, w->omega, &w->omegar, &ndeqvr,
-              deqvar, &ntypar, typarr, &nchtds, chtdst, NULL, &idroad, &nropar, ropar, &nchrds, chrdst, r->F, r->M,
+              deqvar, &ntypar, typarr, &nchtds, chtdst, H->road, &idroad, &nropar, ropar, &nchrds, chrdst, r->F, r->M,
               deqini, deqder, tyrmod, &nvars, r->varinf, &nwork, wrkarr, &niwork, iwrkar, &ierr, (size_t)SLEN,
               (size_t)SLEN, (size_t)SLEN);
 #endif
@@ -790,6 +796,135 @@ static void test_poster_rig(host *H)
     CHECK_MSG(d <= 0.02 * (hi - lo) + 1.0, "STI poster and poster rig differ by %.2f N", d);
 }
 
+/* ---- the host's road routine ------------------------------------------------------------- */
+
+/* The host's road for test_host_road: the TYDEX prototype answering with the heights of a
+ * road file read through rotyre's public API, and a record of how it was called. */
+static struct {
+    rotyre_road *road;
+    const char *chrdst; /* what CHRDST(1:NCHRDS) must say */
+    int idtyre;         /* and IDTYRE */
+    int dflag;          /* DFLAG to answer: 1 gradient given, 0 heights only */
+    long calls, init_calls, final_calls, bad_args, fail_from;
+    int warn; /* answer IERR 1 */
+} HR;
+
+static void host_road(ROTYRE_STI_TYDEX_ROAD_ARGS)
+{
+    (void)time, (void)ropar, (void)nropar, (void)idroad, (void)ddz;
+    const size_t n = (size_t)*nchrds;
+    if (*idtyre != HR.idtyre || *iflag != 1 || *nprsur < 1 || len_chrdst != SLEN || n != strlen(HR.chrdst) ||
+        memcmp(chrdst, HR.chrdst, n)) {
+        if (!HR.bad_args)
+            fprintf(stderr, "host road called with IDTYRE %d, IFLAG %d, NPRSUR %d, NCHRDS %d, length %zu, '%.*s'\n",
+                    *idtyre, *iflag, *nprsur, *nchrds, len_chrdst, (int)n, chrdst);
+        ++HR.bad_args;
+    }
+    if (*jflag == 1) ++HR.init_calls;
+    if (*jflag == 99) ++HR.final_calls;
+    ++HR.calls;
+    double g[2], mu;
+    *ierr = rotyre_road_eval(HR.road, xy[0], xy[1], z, g, &mu) ? 2 : 0;
+    if (HR.fail_from && HR.calls >= HR.fail_from) *ierr = 3;
+    if (HR.warn && !*ierr) *ierr = 1;
+    *nroad = 3;
+    *dflag = HR.dflag;
+    if (HR.dflag) dz[0] = g[0], dz[1] = g[1];
+    prsurf[0] = mu;
+}
+
+static void test_host_road(host *H)
+{
+    enum { N = 20 };
+    static series file_run, host_run;
+    const seq_opts o = {1, 0, 0};
+    result r;
+    char tir_host[4096 + 32];
+    snprintf(tir_host, sizeof tir_host, "%s/sti_host_road.tir", scratch);
+    CHECK(write_file(tir_host, tir_a, "MODEL",
+                     "MODEL              = 'SHELL'\nROAD_SOURCE        = 'HOST'   $ the host's ROAD routine\n") == 0);
+    HR.road = rotyre_road_new();
+    CHECK(HR.road && rotyre_road_load(HR.road, road_cleat) == 0);
+    HR.chrdst = "host cleat";
+
+    /* the reference: the same cleat read by the plugin from the file */
+    CHECK(sti_run(H, 11, tir_a, road_cleat, &CASE_A, N, &o, &file_run) == 0);
+    /* the host road with gradients: every sample is the file road's, so bit-identical */
+    H->road = (void (*)(void))host_road;
+    H->chrdst = HR.chrdst;
+    HR.idtyre = 12, HR.dflag = 1;
+    CHECK(sti_run(H, 12, tir_host, HR.chrdst, &CASE_A, N, &o, &host_run) == 0);
+    double fzmin = 1e30, fzmax = -1e30;
+    for (int i = 0; i < file_run.n; ++i) fzmin = fmin(fzmin, file_run.F[i][2]), fzmax = fmax(fzmax, file_run.F[i][2]);
+    fprintf(stderr,
+            "host road (DFLAG 1): %ld calls (JFLAG 1: %ld, 99: %ld, bad arguments %ld); Fz %.1f .. %.1f N; "
+            "against the file road %.3g relative (bit-identical: %s)\n",
+            HR.calls, HR.init_calls, HR.final_calls, HR.bad_args, fzmin, fzmax, rel_diff(&host_run, &file_run),
+            same(&host_run, &file_run) ? "yes" : "no");
+    CHECK(same(&host_run, &file_run));
+    CHECK(fzmax - fzmin > 50.0);
+    CHECK(HR.init_calls == 1 && HR.final_calls == 1 && HR.bad_args == 0 && HR.calls > 1000);
+
+    /* heights only (DFLAG 0): the plugin differences them (step 1 mm; its accuracy on smooth
+     * roads is test_road_function's). The cleat's four bevel corners are kinks: within 1 mm of
+     * them the difference quotient averages the slopes 0 and 1, so tread elements there get a
+     * tilted normal. Measured 1.6e-3 of the largest force; the check allows 3x that. */
+    HR.idtyre = 13, HR.dflag = 0, HR.calls = 0;
+    CHECK(sti_run(H, 13, tir_host, HR.chrdst, &CASE_A, N, &o, &host_run) == 0);
+    const double d0 = rel_diff(&host_run, &file_run);
+    fprintf(stderr, "host road (DFLAG 0): %ld calls; against the file road %.3g relative\n", HR.calls, d0);
+    CHECK_MSG(d0 > 0 && d0 < 5e-3, "differenced host road differs by %.3g", d0);
+
+    /* ISWTCH hundreds digit 2 selects the host road whatever the file says */
+    HR.idtyre = 14, HR.init_calls = 0;
+    call(H, ROTYRE_STI_INIT, 14, 201, 0.0, NULL, tir_a, HR.chrdst, &r);
+    EXPECT(r, ROTYRE_STI_OK, "road from the host's ROAD routine");
+    CHECK(HR.init_calls == 1);
+    /* and 1 the file, whatever the file says (host routine still passed: not called) */
+    HR.calls = 0;
+    call(H, ROTYRE_STI_INIT, 14, 101, 0.0, NULL, tir_host, road_cleat, &r);
+    EXPECT(r, ROTYRE_STI_OK, "cleat_4x200.rdf");
+    CHECK(HR.calls == 0);
+    call(H, ROTYRE_STI_END, 14, 1, 0.0, NULL, NULL, NULL, &r);
+    CHECK(HR.bad_args == 0);
+
+    fprintf(stderr, "host road errors:\n");
+    call(H, ROTYRE_STI_INIT, 15, 301, 0.0, NULL, tir_a, "", &r);
+    EXPECT(r, ROTYRE_STI_FATAL, "hundreds digit 3 selects no road source");
+    HR.idtyre = 15;
+    HR.fail_from = HR.calls + 1; /* the init call itself fails */
+    call(H, ROTYRE_STI_INIT, 15, 1, 0.0, NULL, tir_host, HR.chrdst, &r);
+    EXPECT(r, ROTYRE_STI_FATAL, "host ROAD routine, JFLAG 1");
+    HR.fail_from = 0;
+    call(H, ROTYRE_STI_INIT, 15, 1, 0.0, NULL, tir_host, HR.chrdst, &r);
+    EXPECT(r, ROTYRE_STI_OK, "ROAD routine");
+    /* the host road fails during the start: IERR 2 naming the point; the tyre stays usable */
+    wheel w;
+    wheel_at(&CASE_A, 0.0, &w);
+    HR.fail_from = HR.calls + 200;
+    call(H, ROTYRE_STI_NORMAL, 15, 1, 0.0, &w, NULL, NULL, &r);
+    EXPECT(r, ROTYRE_STI_ERROR, "host ROAD routine at x = ");
+    CHECK(strstr(r.tyrmod, "IERR 3") != NULL);
+    HR.fail_from = 0;
+    call(H, ROTYRE_STI_NORMAL, 15, 1, 0.0, &w, NULL, NULL, &r);
+    CHECK_MSG(r.ierr == 0 && memcmp(r.F, file_run.F[0], sizeof r.F) == 0, "after the failure: IERR %d, Fz %.6g vs %.6g",
+              r.ierr, r.F[2], file_run.F[0][2]);
+    /* a warning of the host road: the result stands, IERR 1 names the point */
+    HR.warn = 1;
+    call(H, ROTYRE_STI_DIFFERENCING, 15, 1, 0.0, &w, NULL, NULL, &r);
+    EXPECT(r, ROTYRE_STI_WARNING, "host ROAD routine warned (IERR 1) at x = ");
+    CHECK(memcmp(r.F, file_run.F[0], sizeof r.F) == 0);
+    HR.warn = 0;
+    call(H, ROTYRE_STI_END, 15, 1, 0.0, NULL, NULL, NULL, &r);
+    /* ROAD_SOURCE = 'HOST' but no routine */
+    H->road = NULL;
+    call(H, ROTYRE_STI_INIT, 16, 1, 0.0, NULL, tir_host, HR.chrdst, &r);
+    EXPECT(r, ROTYRE_STI_FATAL, "the host passed no ROAD routine");
+    call(H, ROTYRE_STI_END, 16, 1, 0.0, NULL, NULL, NULL, &r);
+    CHECK(H->count() == 0);
+    rotyre_road_free(HR.road);
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 5) {
@@ -818,6 +953,8 @@ int main(int argc, char **argv)
         test_poster(&H);
     else if (!strcmp(argv[1], "poster_rig"))
         test_poster_rig(&H);
+    else if (!strcmp(argv[1], "host_road"))
+        test_host_road(&H);
     else
         return 2;
     fprintf(stderr, "%s: %.1f s\n", argv[1], now() - t0);

@@ -109,6 +109,20 @@ int rotyre_road_load(rotyre_road *road, const char *path);
  */
 int rotyre_road_eval(rotyre_road *road, double x, double y, double *z, double grad[2], double *mu);
 
+/**
+ * A road height function of the caller (an MBS host's road routine, a program's own road):
+ * at (x, y) in the road frame and time t it sets the height *z [m] and returns 1 with the
+ * gradient grad = (dz/dx, dz/dy) set, or 0 without it (rotyre then differences the height,
+ * central, with the step given below: 4 more calls); *mu is the friction scale (preset to 1,
+ * grad to 0). A negative return means the road is undefined there: the tyre evaluation that
+ * asked fails; keep the reason in user. Called only from inside rotyre calls on the thread
+ * that makes them.
+ */
+typedef int (*rotyre_road_height_fn)(void *user, double t, double x, double y, double *z, double grad[2], double *mu);
+
+/** Make the road sample fn (type "FUNCTION"; gradient_step [m] > 0 for height-only answers). */
+int rotyre_road_set_height_function(rotyre_road *road, rotyre_road_height_fn fn, void *user, double gradient_step);
+
 /** Describe the road (type, extents, parameters) as JSON into buf, like snprintf. */
 long rotyre_road_describe_json(const rotyre_road *road, char *buf, size_t size);
 

@@ -76,8 +76,9 @@ extern "C" {
 
 /*
  * The STI tyre subroutine (docs/sti.md has the argument table). TYR501, tyr501 and tyr501_
- * are one function under three names. ROAD is accepted and never called: the road comes from
- * the file named in CHRDST (blank or 'flat' = flat road z = 0). NDEQVR is 0 (the tyre
+ * are one function under three names. The road comes from the file named in CHRDST (blank or
+ * 'flat' = flat road z = 0), or, by option, from the host's ROAD routine (below; then CHRDST
+ * is only passed on to it). NDEQVR is 0 (the tyre
  * integrates its own states); DEQVAR, DEQINI, DEQDER, WRKARR and IWRKAR are not touched.
  */
 #ifdef ROTYRE_STI_LEN_AFTER_EACH
@@ -108,6 +109,36 @@ void TYR501(ROTYRE_STI_ARGS);
 
 /** The same signature as a function pointer type, for hosts that dlsym() it. */
 typedef void (*rotyre_sti_tyr501_fn)(ROTYRE_STI_ARGS);
+
+/*
+ * The host's road routine (argument 18, ROAD), TYDEX / STI release 1.2 prototype, as TNO's
+ * DTYRE and FEDEM's FedemRoadMain use it. rotyre calls it only when the property file says
+ * [MODEL] ROAD_SOURCE = 'HOST' or ISWTCH's hundreds digit is 2 (docs/sti.md "The host's
+ * road routine"), and only from inside a TYR501 call:
+ *   TIME [s]; XY(2) query point in the road frame (global unless the extended entry moves
+ *   the ground) [m]; IFLAG = 1 (first derivatives wanted); JFLAG 1 once at init, 0 normal,
+ *   99 at the end; IDTYRE, IDROAD, NROPAR, ROPAR, NCHRDS, CHRDST as the host passed them to
+ *   TYR501 (CHRDST with its hidden length, placed as for TYR501); NPRSUR = 1.
+ * Out: NROAD (not used), Z [m], DZ(2) = dz/dx, dz/dy, DDZ(3) (not used), DFLAG (>= 1: DZ
+ * valid, else rotyre differences Z), PRSURF(1) friction scale (preset to 1), IERR 0 ok,
+ * 1 warning, 2 and 3 error (the tyre evaluation fails with the point and time in TYRMOD).
+ */
+#ifdef ROTYRE_STI_LEN_AFTER_EACH
+#define ROTYRE_STI_TYDEX_ROAD_ARGS                                                                       \
+    const double *time, const double *xy, const int *iflag, const int *jflag, const int *idtyre,         \
+        const int *idroad, const int *nropar, double *ropar, const int *nchrds, const char *chrdst,      \
+        size_t len_chrdst, const int *nprsur, int *nroad, double *z, double *dz, double *ddz, int *dflag, \
+        double *prsurf, int *ierr
+#else
+#define ROTYRE_STI_TYDEX_ROAD_ARGS                                                                       \
+    const double *time, const double *xy, const int *iflag, const int *jflag, const int *idtyre,         \
+        const int *idroad, const int *nropar, double *ropar, const int *nchrds, const char *chrdst,      \
+        const int *nprsur, int *nroad, double *z, double *dz, double *ddz, int *dflag, double *prsurf,   \
+        int *ierr, size_t len_chrdst
+#endif
+
+/** The host road routine's type; pass it as ROAD (TYR501 takes it as void (*)(void)). */
+typedef void (*rotyre_sti_tydex_road_fn)(ROTYRE_STI_TYDEX_ROAD_ARGS);
 
 /*
  * Extended entry: the kinematic state of the ground body that carries the road of tyre
