@@ -45,6 +45,8 @@ pkg_check_modules(ARPACK  REQUIRED IMPORTED_TARGET arpack)
 find_library(M_LIB m REQUIRED)
 # CHOLMOD (libsuitesparse-dev): nested-dissection fill ordering for the KLU factorisations
 find_library(CHOLMOD_LIB cholmod REQUIRED)
+# UMFPACK (libsuitesparse-dev): multifrontal LU for the Eulerian / linear-model matrices
+find_library(UMFPACK_LIB umfpack REQUIRED)
 
 set(ROTYRE_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 include_directories(${CMAKE_CURRENT_SOURCE_DIR}/include)

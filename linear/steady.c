@@ -1,27 +1,23 @@
 /* Newton on the Eulerian residual (docs/theory.md §15.3). */
 #include "steady.h"
 
-#include <klu.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "fill_ordering.h"
+#include "sparse_lu.h"
 #include "rotyre/rotyre.h"
 
 typedef struct newton_ws {
-    klu_l_common kc;
-    klu_l_symbolic *sym;
-    klu_l_numeric *num;
-    double *F, *dy, *yt, *Ft;
+    rt_lu lu;
+    double *F, *dy, *rhs, *yt, *Ft;
     char *frozen;
 } newton_ws;
 
 static void ws_free(newton_ws *w)
 {
-    if (w->num) klu_l_free_numeric(&w->num, &w->kc);
-    if (w->sym) klu_l_free_symbolic(&w->sym, &w->kc);
-    free(w->F), free(w->dy), free(w->yt), free(w->Ft), free(w->frozen);
+    rt_lu_free(&w->lu);
+    free(w->F), free(w->dy), free(w->rhs), free(w->yt), free(w->Ft), free(w->frozen);
 }
 
 /* frozen rows become identity rows: their unknowns do not move */
@@ -67,19 +63,12 @@ static int newton(rt_euler *E, double *y, const rt_steady_opts *o, newton_ws *w,
         int st = rt_euler_jacobian(E, y, e);
         if (!st) st = freeze_rows(E, w->frozen, e);
         if (st) return st;
-        if (!w->sym) {
-            w->sym = rt_klu_analyze_nd(n, E->Ap, E->Ai, &w->kc, e);
-            if (!w->sym) return rt_err_set(e, ROTYRE_E_SOLVER, "steady state: KLU analysis failed");
-        }
-        if (w->num) klu_l_free_numeric(&w->num, &w->kc);
-        w->num = klu_l_factor(E->Ap, E->Ai, E->Ax, w->sym, &w->kc);
+        st = rt_lu_factor(&w->lu, n, E->Ap, E->Ai, E->Ax, e);
         ++r->factorisations;
-        if (!w->num)
-            return rt_err_set(e, ROTYRE_E_SOLVER, "steady state: the Eulerian Jacobian is singular (KLU status %d)",
-                              (int)w->kc.status);
-        for (int k = 0; k < n; ++k) w->dy[k] = w->frozen[k] ? 0.0 : -w->F[k];
-        if (!klu_l_solve(w->sym, w->num, n, 1, w->dy, &w->kc))
-            return rt_err_set(e, ROTYRE_E_SOLVER, "steady state: KLU solve failed");
+        if (st) return rt_err_prefix(e, st, "steady state: the Eulerian Jacobian");
+        for (int k = 0; k < n; ++k) w->rhs[k] = w->frozen[k] ? 0.0 : -w->F[k];
+        st = rt_lu_solve(&w->lu, E->Ax, w->rhs, w->dy, 0, e);
+        if (st) return st;
         /* backtracking on the relative residual */
         double lam = 1.0, rt = INFINITY, blk[4];
         for (int bt = 0; bt < 8; ++bt, lam *= 0.5) {
@@ -113,12 +102,13 @@ int rt_steady_solve(rt_euler *E, double *y, const rt_steady_opts *opts, rt_stead
     const rt_model *md = E->md;
     newton_ws w;
     memset(&w, 0, sizeof w);
-    klu_l_defaults(&w.kc);
+    rt_lu_init(&w.lu);
     w.F = malloc((size_t)n * sizeof *w.F), w.dy = malloc((size_t)n * sizeof *w.dy);
+    w.rhs = malloc((size_t)n * sizeof *w.rhs);
     w.yt = malloc((size_t)n * sizeof *w.yt), w.Ft = malloc((size_t)n * sizeof *w.Ft);
     w.frozen = calloc((size_t)n, 1);
     double *y0 = malloc((size_t)n * sizeof *y0);
-    if (!w.F || !w.dy || !w.yt || !w.Ft || !w.frozen || !y0) {
+    if (!w.F || !w.dy || !w.rhs || !w.yt || !w.Ft || !w.frozen || !y0) {
         ws_free(&w), free(y0);
         return rt_err_set(e, ROTYRE_E_NOMEM, "steady state: out of memory");
     }
