@@ -19,8 +19,8 @@ void rt_cdiff_stencil(rt_cdiff_kind kind, int flow_sign, double w[5]);
 
 /**
  * The operator's symbol at the scaled wavenumber kh = n_harm h: D exp(i k theta) =
- * (re + i im) / h exp(i k theta), exact: re = 0, im = kh. Dispersion is im / kh - 1, numerical
- * damping re (< 0 for upwind against a positive flow).
+ * (re + i im) / h exp(i k theta), exact: re = 0, im = kh. Dispersion is im / kh - 1; UPWIND3
+ * has re = (1 - cos kh)^2 / 3 >= 0 for its flow direction, so the transport term -Omega0 D damps.
  */
 void rt_cdiff_symbol(rt_cdiff_kind kind, int flow_sign, double kh, double *re, double *im);
 
