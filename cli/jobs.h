@@ -15,5 +15,6 @@ int job_static(int argc, char **argv);
 int job_roll(int argc, char **argv);
 int job_cleat(int argc, char **argv);
 int job_poster(int argc, char **argv);
+int job_modes(int argc, char **argv);
 
 #endif

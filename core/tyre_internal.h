@@ -35,6 +35,7 @@ struct rotyre_tyre {
     rt_cross_section cs;
     rt_tyre_derived d;
     rt_static_store store;
+    rotyre_mode *modes_store;     /* behind the last rotyre_modes_result (linear/) */
 };
 
 /** Compute cross section, laminates and masses from p into a fresh derived set. */

@@ -1,17 +1,16 @@
 /* Eigenvalues of a real nonsymmetric sparse matrix in a band (docs/theory.md §16): ARPACK
- * znaupd/zneupd in shift-invert about shifts on the imaginary axis with complex KLU, merged
+ * znaupd/zneupd in shift-invert about shifts on the imaginary axis with complex UMFPACK, merged
  * disk by disk; LAPACK dgeev for small matrices. */
 #include "eig_band.h"
+#include "sparse_lu.h"
 
 #include <arpack.h>
-#include <klu.h>
 #include <lapacke.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
-#include "fill_ordering.h"
 #include "rotyre/rotyre.h"
 
 #define EIG_NEV_DEFAULT 40
@@ -236,21 +235,18 @@ done:
     return status;
 }
 
-/* ---- (A - sigma I)^-1 through complex KLU ---------------------------------------------------- */
+/* ---- (A - sigma I)^-1 through complex UMFPACK ---------------------------------------------------- */
 
 typedef struct zop {
     int n;
-    int64_t *Bp, *Bi, *dpos; /* pattern of A plus the diagonal; position of (c, c) */
+    int64_t *Bp, *Bi, *dpos; /* pattern of A plus the diagonal (rows sorted); position of (c, c) */
     double *Ba, *Bz;         /* A's values on that pattern; A - sigma I interleaved re/im */
-    klu_l_symbolic *sym;
-    klu_l_numeric *num;
-    klu_l_common kc;
+    rt_lu lu;                /* UMFPACK complex (§15.4: KLU's kernel is ~20x slower on the tyre) */
 } zop;
 
 static void zop_free(zop *z)
 {
-    if (z->num) klu_zl_free_numeric(&z->num, &z->kc);
-    if (z->sym) klu_l_free_symbolic(&z->sym, &z->kc);
+    rt_lu_free(&z->lu);
     free(z->Bp), free(z->Bi), free(z->dpos), free(z->Ba), free(z->Bz);
 }
 
@@ -259,7 +255,7 @@ static int zop_init(zop *z, const rt_sparse *A, rt_err *e)
     const int n = A->n;
     memset(z, 0, sizeof *z);
     z->n = n;
-    klu_l_defaults(&z->kc);
+    rt_lu_init(&z->lu);
     int64_t missing = 0;
     for (int c = 0; c < n; ++c) {
         int has = 0;
@@ -282,26 +278,31 @@ static int zop_init(zop *z, const rt_sparse *A, rt_err *e)
             z->Bi[k] = A->i[q], z->Ba[k++] = A->x[q];
         }
         if (z->dpos[c] < 0) z->dpos[c] = k, z->Bi[k] = c, z->Ba[k++] = 0;
+        /* UMFPACK wants the rows of a column in ascending order (insertion sort: nearly sorted) */
+        for (int64_t a = z->Bp[c] + 1; a < k; ++a)
+            for (int64_t b = a; b > z->Bp[c] && z->Bi[b - 1] > z->Bi[b]; --b) {
+                const int64_t ti = z->Bi[b];
+                const double tv = z->Ba[b];
+                z->Bi[b] = z->Bi[b - 1], z->Ba[b] = z->Ba[b - 1];
+                z->Bi[b - 1] = ti, z->Ba[b - 1] = tv;
+            }
+        for (int64_t q = z->Bp[c]; q < k; ++q)
+            if (z->Bi[q] == c) z->dpos[c] = q;
     }
     z->Bp[n] = k;
-    z->sym = rt_klu_analyze_nd(n, z->Bp, z->Bi, &z->kc, e);
-    if (!z->sym) return rt_err_prefix(e, ROTYRE_E_SOLVER, "eig band");
     return ROTYRE_OK;
 }
 
-/* A - sigma I; 1 when KLU finds it singular (an eigenvalue on the shift), < 0 on error */
+/* A - sigma I; 1 when the LU finds it singular (an eigenvalue on the shift), < 0 on error */
 static int zop_factor(zop *z, double complex sigma, rt_err *e)
 {
-    if (z->num) klu_zl_free_numeric(&z->num, &z->kc);
     const int64_t nnz = z->Bp[z->n];
     for (int64_t q = 0; q < nnz; ++q) z->Bz[2 * q] = z->Ba[q], z->Bz[2 * q + 1] = 0;
     for (int c = 0; c < z->n; ++c) z->Bz[2 * z->dpos[c]] -= creal(sigma), z->Bz[2 * z->dpos[c] + 1] = -cimag(sigma);
-    z->num = klu_zl_factor(z->Bp, z->Bi, z->Bz, z->sym, &z->kc);
-    if (z->num) return 0;
-    if (z->kc.status == KLU_SINGULAR) return 1;
-    return rt_err_set(e, z->kc.status == KLU_OUT_OF_MEMORY ? ROTYRE_E_NOMEM : ROTYRE_E_SOLVER,
-                      "eig band: complex LU of A - (%g + %g i) I failed (KLU status %d)", creal(sigma), cimag(sigma),
-                      (int)z->kc.status);
+    const int st = rt_lu_factor_complex(&z->lu, z->n, z->Bp, z->Bi, z->Bz, e);
+    if (!st) return 0;
+    if (z->lu.singular) return 1;
+    return rt_err_prefix(e, st, "eig band: complex LU of A - (%g + %g i) I", creal(sigma), cimag(sigma));
 }
 
 /* ---- one ARPACK run -------------------------------------------------------------------------- */
@@ -343,10 +344,8 @@ static int arpack_run(zop *zo, double complex sigma, double tol, uint64_t seed, 
         if (ido != -1 && ido != 1) break;
         const double complex *x = &workd[ipntr[0] - 1];
         double complex *y = &workd[ipntr[1] - 1];
-        memcpy(y, x, (size_t)n * sizeof *y);
-        if (!klu_zl_solve(zo->sym, zo->num, n, 1, (double *)y, &zo->kc)) {
-            status = rt_err_set(e, ROTYRE_E_SOLVER, "eig band: KLU solve at shift %g + %g i failed (status %d)",
-                                creal(sigma), cimag(sigma), (int)zo->kc.status);
+        if (rt_lu_solve(&zo->lu, zo->Bz, (const double *)x, (double *)y, 0, e)) {
+            status = rt_err_prefix(e, ROTYRE_E_SOLVER, "eig band: solve at shift %g + %g i", creal(sigma), cimag(sigma));
             goto done;
         }
     }

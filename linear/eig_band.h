@@ -7,7 +7,7 @@
  *     2 pi fmin <= Im(lambda) <= 2 pi fmax,   |Re(lambda)| <= max_decay,
  * one of each conjugate pair (Im >= 0; real eigenvalues once, when fmin = 0).
  * Method: ARPACK znaupd/zneupd, shift-invert about shifts sigma_k = i w_k on the imaginary
- * axis, (A - sigma_k I)^-1 through a complex KLU factorisation; each run's nev nearest
+ * axis, (A - sigma_k I)^-1 through a complex UMFPACK factorisation; each run's nev nearest
  * eigenvalues are trusted inside the disk they fill, disks are merged (one-to-one matching
  * of the copies two runs share) until their slabs of the rectangle cover the band. When
  * even 4 nev_per_shift eigenvalues do not reach across the strip, the strip is split into
@@ -55,9 +55,9 @@ typedef struct rt_eig_stats {
     int shifts;           /* ARPACK runs, including repeated ones */
     int columns;          /* columns of shifts across the strip (1: all on the imaginary axis) */
     int moves;            /* runs repeated at a moved shift (an eigenvalue too close, or poor residuals) */
-    int factorisations;   /* complex KLU numeric factorisations (incl. retries at a singular shift) */
+    int factorisations;   /* complex LU factorisations (incl. retries at a singular shift) */
     int arpack_iters;     /* Arnoldi restart iterations, summed over the runs */
-    long op_applies;      /* (A - sigma I)^-1 x applications (KLU solves), summed */
+    long op_applies;      /* (A - sigma I)^-1 x applications (LU solves), summed */
     int nev_max;          /* largest nev used */
     int in_band;          /* eigenvalues found in the rectangle (before truncation to max_modes) */
     int truncated;        /* 1: more than max_modes eigenvalues: the max_modes lowest are returned */

@@ -91,6 +91,8 @@ static int build_pattern(rt_euler *E, rt_err *e)
     const rt_jac *J = &E->J;
     int64_t nd = 0;
     for (int l = 0; l < E->nline; ++l) nd += 4LL * E->lines[l].len; /* both stencils have 4 nonzero weights */
+    const int64_t nd_transport = nd;
+    if (E->free_rim) nd += E->noff + 1; /* the spin column on every line sample, the pinned rim angle */
     trip *t = malloc((size_t)nd * sizeof *t);
     E->map_d = malloc((size_t)nd * sizeof *E->map_d);
     E->dval = malloc((size_t)nd * sizeof *E->dval);
@@ -113,8 +115,13 @@ static int build_pattern(rt_euler *E, rt_err *e)
                 ++k;
             }
     }
+    if (E->free_rim) {
+        const int col = E->md->off_rim + 1;
+        for (int q = 0; q < E->noff; ++q) t[k].row = E->off[q], t[k].col = col, t[k].v = 0.0, ++k;
+        t[k].row = E->md->off_rim, t[k].col = E->md->off_rim, t[k].v = 0.0, ++k;
+    }
     nd = k;
-    E->nd = nd;
+    E->nd = nd_transport; /* D entries; the free-rim extras follow them in map_d */
     /* keep the triplet order for map_d: sort an index instead of the triplets */
     trip *s = malloc((size_t)nd * sizeof *s);
     if (!s) {
@@ -147,6 +154,10 @@ static int build_pattern(rt_euler *E, rt_err *e)
     E->Ap[n] = p;
     E->nnz = p;
     for (int64_t q = 0; q < nd; ++q) E->dval[q] = t[q].v;
+    if (E->free_rim) {
+        E->map_spin = E->map_d + nd_transport;
+        E->pos_pin = E->map_d[nd - 1];
+    }
     free(t), free(s), free(order);
     E->Ax = calloc((size_t)p, sizeof *E->Ax);
     if (!E->Ax) return rt_err_set(e, ROTYRE_E_NOMEM, "Eulerian model: out of memory");
@@ -156,9 +167,9 @@ static int build_pattern(rt_euler *E, rt_err *e)
 int rt_euler_init(rt_euler *E, rt_model *md, rt_carrier_line *line, rt_err *e)
 {
     memset(E, 0, sizeof *E);
-    if (md->spin != RT_SPIN_DRIVEN)
-        return rt_err_set(e, ROTYRE_E_ARG, "Eulerian model: the rim must be driven (its rotation is the reference spin)");
     E->md = md;
+    E->free_rim = md->spin == RT_SPIN_FREE;
+    E->kappa1 = rt_euler_rigid_spin_factor(md->mesh.nc);
     E->line = line;
     E->n = md->n;
     rt_ground_init(&E->ground);
@@ -198,7 +209,7 @@ void rt_euler_set_operating(rt_euler *E, double omega0, double speed)
     /* the rim turns at the spin the discrete D gives a rigid rotation (harmonic 1), so that
      * bead and belt slots stream alike: with the exact Omega0 the rim would shear the first
      * free row by Omega0 (1 - kappa1) and the inner friction there would saturate (§15.1) */
-    E->line->spin = omega0 * rt_euler_rigid_spin_factor(E->md->mesh.nc);
+    E->line->spin = omega0 * E->kappa1;
     for (int k = 0; k < 3; ++k) E->line->vel[k] = 0.0;
     E->md->carrier = rt_carrier_line_eval;
     E->md->carrier_user = E->line;
@@ -258,11 +269,25 @@ static void transport(const rt_euler *E, const double *y, double *tr)
     }
 }
 
+/* free rim: the transport spin is the rim's state */
+static void follow_rim(rt_euler *E, const double *y)
+{
+    if (!E->free_rim) return;
+    const double w = y[E->md->off_rim + 1] / E->kappa1;
+    if ((w >= 0) != (E->omega0 >= 0)) {
+        const double V = E->speed;
+        rt_euler_set_operating(E, w, V); /* flips the upwind stencils */
+    }
+    E->omega0 = w;
+}
+
 int rt_euler_rhs(rt_euler *E, const double *y, double *F)
 {
+    follow_rim(E, y);
     const int st = rt_model_rhs(E->md, 0.0, y, E->g);
     transport(E, y, E->tr);
     for (int k = 0; k < E->n; ++k) F[k] = E->g[k] - E->omega0 * E->tr[k];
+    if (E->free_rim) F[E->md->off_rim] = y[E->md->off_rim]; /* rim angle pinned at 0 */
     /* scales: the terms that cancel, but never below a physical reference of the block (a
      * block whose terms all vanish, such as inner friction at zero strain rate, would
      * otherwise compare round-off with round-off) */
@@ -277,7 +302,7 @@ int rt_euler_rhs(rt_euler *E, const double *y, double *F)
     }
     const double ref[4] = {vref, aref, md->p->inner_friction_strain * fmax(fabs(E->omega0), 1.0), vref};
     for (int b = 0; b < 4; ++b) E->last_scale[b] = ref[b];
-    for (int k = 0; k < E->n; ++k) {
+    for (int k = 0; k < md->off_rim; ++k) {
         const int b = block_of(md, k);
         E->last_scale[b] = fmax(E->last_scale[b], fabs(E->g[k]) + fabs(E->omega0 * E->tr[k]));
     }
@@ -286,14 +311,21 @@ int rt_euler_rhs(rt_euler *E, const double *y, double *F)
 
 double rt_euler_relative_residual(const rt_euler *E, const double *F, double block[4])
 {
+    const rt_model *md = E->md;
     double r[4] = {0, 0, 0, 0};
-    for (int k = 0; k < E->n; ++k) {
-        const int b = block_of(E->md, k);
+    for (int k = 0; k < md->off_rim; ++k) {
+        const int b = block_of(md, k);
         r[b] = fmax(r[b], fabs(F[k]));
     }
     double worst = 0;
     for (int b = 0; b < 4; ++b) {
-        const double rel = r[b] / E->last_scale[b];
+        double rel = r[b] / E->last_scale[b];
+        if (b == 3 && E->free_rim) {
+            /* the spin row, I dOmega/dt = My: the moment against the load times the radius */
+            const double *Fs = md->spindle.F;
+            const double load = fmax(sqrt(Fs[0] * Fs[0] + Fs[1] * Fs[1] + Fs[2] * Fs[2]), 1.0);
+            rel = fmax(rel, fabs(F[md->off_rim + 1]) * md->p->rim_inertia / (load * md->p->unloaded_radius));
+        }
         if (block) block[b] = rel;
         worst = fmax(worst, rel);
     }
@@ -302,11 +334,22 @@ double rt_euler_relative_residual(const rt_euler *E, const double *F, double blo
 
 int rt_euler_jacobian(rt_euler *E, const double *y, rt_err *e)
 {
+    follow_rim(E, y);
     if (rt_jac_eval(&E->J, E->md, 0.0, y, NULL) < 0)
         return rt_err_set(e, ROTYRE_E_SOLVER, "Eulerian Jacobian: the model could not be evaluated");
     memset(E->Ax, 0, (size_t)E->nnz * sizeof *E->Ax);
     for (int64_t q = 0; q < E->J.nnz; ++q) E->Ax[E->map_j[q]] += E->J.val[q];
     for (int64_t q = 0; q < E->nd; ++q) E->Ax[E->map_d[q]] -= E->omega0 * E->dval[q];
+    if (E->free_rim) {
+        /* d(-Omega0 D y)/d(spin state) = -D y / kappa1; the pinned rim-angle row is the identity */
+        transport(E, y, E->tr);
+        for (int q = 0; q < E->noff; ++q) E->Ax[E->map_spin[q]] -= E->tr[E->off[q]] / E->kappa1;
+        const int r0 = E->md->off_rim;
+        for (int c = 0; c < E->n; ++c)
+            for (int64_t q = E->Ap[c]; q < E->Ap[c + 1]; ++q)
+                if (E->Ai[q] == r0) E->Ax[q] = 0.0;
+        E->Ax[E->pos_pin] = 1.0;
+    }
     return ROTYRE_OK;
 }
 

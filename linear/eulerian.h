@@ -47,9 +47,19 @@ typedef struct rt_euler {
     double *dval;            /* D entries (without -Omega0) */
     double *g, *tr;          /* work: Lagrangian rhs, transport term */
     double last_scale[4];    /* block scales of the last residual (x, v, ef, zb) */
+    /* free rim (md->spin == RT_SPIN_FREE, steady rolling): y[off_rim + 1] is the rim's spin
+     * kappa1 Omega0, an unknown closed by its row My = 0; the transport spin follows it, and
+     * the rim angle beyond Omega0 t is pinned to 0 (the belt's windup is in the positions) */
+    int free_rim;
+    double kappa1;
+    int64_t *map_spin;       /* position in Ax of (row off[k], column off_rim + 1) per line sample */
+    int64_t pos_pin;         /* position of (off_rim, off_rim) */
 } rt_euler;
 
-/** Build lines and patterns for the model md (layout as it is: driven rim). */
+/**
+ * Build lines and patterns for the model md, layout as it is: driven rim (the spin is the
+ * operating point's), or free rim (the spin is the state y[off_rim + 1], see free_rim).
+ */
 int rt_euler_init(rt_euler *E, rt_model *md, rt_carrier_line *line, rt_err *e);
 void rt_euler_free(rt_euler *E);
 

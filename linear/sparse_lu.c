@@ -63,6 +63,7 @@ static int factor(rt_lu *lu, int64_t n, const int64_t *Ap, const int64_t *Ai, co
     }
     st = cplx ? umfpack_zl_numeric(Ap, Ai, Ax, NULL, lu->symbolic, &lu->numeric, control, info)
               : umfpack_dl_numeric(Ap, Ai, Ax, lu->symbolic, &lu->numeric, control, info);
+    lu->singular = st == UMFPACK_WARNING_singular_matrix;
     if (st != UMFPACK_OK) {
         drop_numeric(lu);
         return rt_err_set(e, ROTYRE_E_SOLVER, "sparse LU (n = %lld): factorisation failed: %s (status %d)", (long long)n,

@@ -20,6 +20,7 @@ typedef struct rt_lu {
     void *symbolic, *numeric;
     double flops, lnz, unz;  /* of the last factorisation */
     int factorisations;
+    int singular;            /* the last factorisation failed because the matrix is singular */
 } rt_lu;
 
 void rt_lu_init(rt_lu *lu);

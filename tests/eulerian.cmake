@@ -1,3 +1,15 @@
 # The Eulerian description and the linear model of the rolling tyre (issue 6).
 rotyre_add_test(test_spinning SOURCES test_spinning.c LIBS rotyre_linear rotyre_core rotyre_roads rotyre_base
                 ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/205_55R16.tir --mesh coarse)
+set_tests_properties(test_spinning PROPERTIES TIMEOUT 600)
+# the shipped mesh: converged figures (geometric mean of the branches), `make validation`
+add_test(NAME test_spinning_shipped COMMAND test_spinning ${ROTYRE_SOURCE_DIR}/data/tyres/205_55R16.tir --mesh shipped
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(test_spinning_shipped PROPERTIES LABELS validation TIMEOUT 3600 ENVIRONMENT "${ROTYRE_TEST_ENV}")
+# `rotyre modes` on the coarse test tyre: the R2 branches in the table
+if(TARGET rotyre)
+  add_test(NAME test_cli_modes COMMAND rotyre modes --tyre ${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir --unloaded
+           --spin 100 --fmax 250 --out ${CMAKE_CURRENT_BINARY_DIR}/modes-out)
+  set_tests_properties(test_cli_modes PROPERTIES ENVIRONMENT "${ROTYRE_TEST_ENV}"
+                       PASS_REGULAR_EXPRESSION "steady residual [0-9.e-]+;.*R2 backward.*R2 forward")
+endif()

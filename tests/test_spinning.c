@@ -1,7 +1,9 @@
 /*
  * The spinning free inflated tyre in the Eulerian description (issue 6): the steady state at
- * 100 rad/s is a true zero of the discrete Eulerian residual (relative residual < 1e-8),
- * the tyre grows under the centrifugal load, and its velocities are the rigid rotation.
+ * 100 rad/s is a true zero of the discrete Eulerian residual (relative residual < 1e-8) and
+ * the tyre grows under the centrifugal load; the radial modes R2..R4 of its linear model
+ * split into forward and backward branches with 2 (n - 1) Omega <= 2 pi (F - B) <= 2 (n + 1)
+ * Omega, and (shipped mesh) their geometric mean stays within 2 % of the standing frequency.
  * Usage: test_spinning TYRE.tir [--mesh coarse|shipped]
  */
 #include <math.h>
@@ -10,12 +12,15 @@
 
 #include "check.h"
 #include "eulerian.h"
+#include "rolling_modes.h"
 #include "rig.h"
 #include "steady.h"
 #include "test_mesh.h"
 #include "tyre_internal.h"
 
 #define OMEGA 100.0
+#define FMIN 20.0
+#define FMAX 320.0
 
 static double mean_crown_radius(const rt_model *md, const double *y)
 {
@@ -69,7 +74,59 @@ int main(int argc, char **argv)
             (r1 - r0) * 1e3);
     CHECK_MSG(res < 1e-8, "relative residual %.3g", res);
     CHECK(r1 > r0);
+
+    /* modes: the same Eulerian model standing (Omega0 = 0, the inflated state) and spinning */
+    enum { MAXM = 400 };
+    static rt_rolling_mode m0[MAXM], m1[MAXM];
+    int n0 = 0, n1 = 0;
+    rt_eig_stats es;
+    double *ys = malloc((size_t)E.n * sizeof *ys);
+    memcpy(ys, rig.y, (size_t)E.n * sizeof *ys);
+    CHECK_MSG(rt_rolling_modes(&E, ys, FMIN, FMAX, MAXM, m1, &n1, &es, &e) == ROTYRE_OK, "%s", e.msg);
+    fprintf(stderr, "spinning: %d modes in %g-%g Hz (%d shifts, %d factorisations)\n", n1, FMIN, FMAX, es.shifts,
+            es.factorisations);
     rt_euler_free(&E);
+    rt_rig_free(&rig);
+    /* the standing reference: a fresh inflation, Omega0 = 0 */
+    CHECK(rt_rig_init(&rig, t, NULL, 1, &e) == ROTYRE_OK);
+    CHECK_MSG(rt_rig_inflate(&rig, &e) == ROTYRE_OK, "%s", e.msg);
+    rt_euler E0;
+    CHECK_MSG(rt_euler_init(&E0, &rig.md, &rig.line, &e) == ROTYRE_OK, "%s", e.msg);
+    rt_euler_set_operating(&E0, 0.0, 0.0);
+    CHECK_MSG(rt_rolling_modes(&E0, rig.y, FMIN, FMAX, MAXM, m0, &n0, &es, &e) == ROTYRE_OK, "%s", e.msg);
+    fprintf(stderr, "standing: %d modes\n", n0);
+    for (int k = 0; k < n1; ++k)
+        if (m1[k].structural >= 0.5)
+            fprintf(stderr, "  spin %8.2f Hz  zeta %.4f  %-16s (n %d, in-plane %.2f, structural %.2f)\n", m1[k].freq_hz,
+                    m1[k].damping_ratio, m1[k].name, m1[k].cls.harmonic, m1[k].cls.symmetric, m1[k].structural);
+    for (int k = 0; k < n0; ++k)
+        if (m0[k].structural >= 0.5)
+            fprintf(stderr, "  rest %8.2f Hz  zeta %.4f  %-16s\n", m0[k].freq_hz, m0[k].damping_ratio, m0[k].name);
+    /* R2..R4: forward/backward branches, the split within the kinematic bound, the geometric
+     * mean close to the standing frequency */
+    for (int nh = 2; nh <= 4; ++nh) {
+        double fF = 0, fB = 0, fS = 0;
+        char want[16];
+        snprintf(want, sizeof want, "R%d", nh);
+        for (int k = n1 - 1; k >= 0; --k) {
+            if (m1[k].structural < 0.5 || strcmp(m1[k].cls.name, want)) continue;
+            if (m1[k].direction > 0) fF = m1[k].freq_hz;
+            if (m1[k].direction < 0) fB = m1[k].freq_hz;
+        }
+        for (int k = n0 - 1; k >= 0; --k)
+            if (m0[k].structural >= 0.5 && !strcmp(m0[k].cls.name, want)) fS = m0[k].freq_hz;
+        const double split = 2 * M_PI * (fF - fB), gm = sqrt(fF * fB);
+        fprintf(stderr, "R%d: standing %.2f Hz, forward %.2f, backward %.2f: 2 pi (F - B) = %.1f rad/s in [%.0f, %.0f]; "
+                        "sqrt(F B) / standing - 1 = %+.4f\n",
+                nh, fS, fF, fB, split, 2 * (nh - 1) * OMEGA, 2 * (nh + 1) * OMEGA, fS > 0 ? gm / fS - 1 : NAN);
+        CHECK_MSG(fF > 0 && fB > 0 && fS > 0, "R%d branches not found", nh);
+        CHECK_MSG(split >= 2 * (nh - 1) * OMEGA && split <= 2 * (nh + 1) * OMEGA, "R%d split %.1f rad/s", nh, split);
+        /* the geometric mean is a converged-mesh figure: asserted on the shipped mesh only (the
+         * coarse 24 x 13 mesh is an interface check, not converged) */
+        if (!coarse) CHECK_MSG(fabs(gm / fS - 1) < 0.02, "R%d geometric mean %.2f vs standing %.2f Hz", nh, gm, fS);
+    }
+    free(ys);
+    rt_euler_free(&E0);
     free(F);
     rt_rig_free(&rig);
     rotyre_tyre_free(t);

@@ -191,6 +191,42 @@ typedef struct rotyre_static_result {
 int rotyre_static_run(rotyre_tyre *tyre, rotyre_road *road, const rotyre_static_opts *opts,
                       rotyre_static_result *result);
 
+/* ------------------------------------------------------------------------------------ */
+/* Modes of the spinning tyre (the Eulerian linear model; docs/theory.md §15)           */
+/* ------------------------------------------------------------------------------------ */
+
+/** Options of rotyre_modes_run: the free-hanging inflated tyre on its rim, spinning. */
+typedef struct rotyre_modes_opts {
+    double spin;          /**< rim spin [rad/s] (0: standing) */
+    double fmin_hz, fmax_hz; /**< band; 0, 0: 1-350 Hz */
+    int max_modes;        /**< 0: 400 */
+} rotyre_modes_opts;
+
+typedef struct rotyre_mode {
+    double freq_hz;       /**< damped frequency, ground frame */
+    double damping_ratio; /**< -Re(lambda) / |lambda| */
+    int harmonic;         /**< circumferential order n */
+    int direction;        /**< +1 forward (with the rotation), -1 backward, 0 standing */
+    char name[64];        /**< "R3 forward", "L2 backward", "rotation", "lateral", ... */
+} rotyre_mode;
+
+typedef struct rotyre_modes_result {
+    int n;                       /**< modes in the band, ascending */
+    const rotyre_mode *modes;    /**< valid until the next run on the tyre */
+    double steady_residual;      /**< relative residual of the Eulerian steady state */
+    double crown_radius_growth;  /**< centrifugal growth of the crown radius [m] */
+    int states;                  /**< states of the linear model */
+    double wall_steady_s, wall_modes_s;
+} rotyre_modes_result;
+
+/**
+ * Inflate, solve the Eulerian steady state at the spin (no road contact) and compute the
+ * modes of its linear model in the band. Listed are the tyre's modes: eigenvectors mostly in
+ * transported internal states and waves of more than nc/4 around (not resolved by the grid)
+ * are left out. Returns a status; the message says where and why.
+ */
+int rotyre_modes_run(rotyre_tyre *tyre, const rotyre_modes_opts *opts, rotyre_modes_result *res);
+
 /** Transient roll (and poster, cleat): static preload first, then the axle held at that height. */
 typedef struct rotyre_roll_opts {
     double speed;         /**< forward speed of the wheel centre [m/s] */

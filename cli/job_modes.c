@@ -1,0 +1,127 @@
+/* rotyre modes: the modes of the spinning free tyre from its Eulerian linear model. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli_util.h"
+#include "jobs.h"
+#include "rig_output.h"
+#include "rotyre/rotyre.h"
+
+static void help(FILE *f)
+{
+    fprintf(f, "usage: rotyre modes --unloaded [--spin RAD_PER_S] [--tyre FILE.tir] [--fmin HZ] [--fmax HZ]\n"
+               "                    [--out DIR]\n\n"
+               "Inflate the tyre on its rim (no road contact), solve the Eulerian steady state at the spin\n"
+               "(default 0: standing) and compute the modes of its linear model in the band (default 1-350 Hz):\n"
+               "frequency, damping ratio and a name from the shape (R<n>, L<n>, rotation, lateral, yaw/camber,\n"
+               "breathing; 'forward' / 'backward' for waves running with / against the rotation).\n"
+               "Writes to DIR (default out/modes):\n"
+               "  summary.json  modes: [{freq_hz, damping_ratio, name}], spin_rad_s, steady_residual, ...\n"
+               "  modes.csv     the same table\n"
+               "The loaded rolling tyre (--load, --speed) needs the loaded Eulerian steady state, which is\n"
+               "not built yet.\n");
+}
+
+int job_modes(int argc, char **argv)
+{
+    const char *tyre_file = cli_default_tyre(), *out = "out/modes", *v;
+    rotyre_modes_opts o = {0, 1.0, 350.0, 0};
+    for (int i = 1; i < argc; ++i) {
+        int r;
+        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+            help(stdout);
+            return 0;
+        } else if (!strcmp(argv[i], "--unloaded")) {
+            continue;
+        } else if (!strcmp(argv[i], "--load") || !strcmp(argv[i], "--speed")) {
+            fprintf(stderr,
+                    "rotyre modes: %s: the loaded rolling tyre needs the loaded Eulerian steady state, which is not "
+                    "built yet; use --unloaded [--spin RAD_PER_S]\n",
+                    argv[i]);
+            return 2;
+        } else if ((r = cli_opt(argc, argv, &i, "--tyre", &v))) {
+            if (r < 0) return 2;
+            tyre_file = v;
+        } else if ((r = cli_opt(argc, argv, &i, "--out", &v))) {
+            if (r < 0) return 2;
+            out = v;
+        } else if ((r = cli_opt(argc, argv, &i, "--spin", &v))) {
+            if (r < 0 || cli_double("modes", "--spin", v, &o.spin)) return 2;
+        } else if ((r = cli_opt(argc, argv, &i, "--fmin", &v))) {
+            if (r < 0 || cli_double("modes", "--fmin", v, &o.fmin_hz)) return 2;
+        } else if ((r = cli_opt(argc, argv, &i, "--fmax", &v))) {
+            if (r < 0 || cli_double("modes", "--fmax", v, &o.fmax_hz)) return 2;
+        } else {
+            fprintf(stderr, "rotyre modes: unknown option %s (see --help)\n", argv[i]);
+            return 2;
+        }
+    }
+    if (!(o.fmin_hz > 0) || !(o.fmax_hz > o.fmin_hz)) {
+        fprintf(stderr, "rotyre modes: the band %g-%g Hz needs 0 < fmin < fmax\n", o.fmin_hz, o.fmax_hz);
+        return 2;
+    }
+    rotyre_tyre *t = rotyre_tyre_new();
+    if (!t) return 1;
+    int st = rotyre_tyre_load(t, tyre_file);
+    if (st < 0) {
+        fprintf(stderr, "rotyre modes: %s\n", rotyre_last_error(t));
+        rotyre_tyre_free(t);
+        return 1;
+    }
+    if (st == ROTYRE_WARNING) fprintf(stderr, "%s", rotyre_warnings(t));
+    if (cli_mkdir_p(out)) {
+        fprintf(stderr, "rotyre modes: cannot create %s\n", out);
+        rotyre_tyre_free(t);
+        return 1;
+    }
+    rotyre_modes_result r;
+    const double w0 = cli_wall();
+    st = rotyre_modes_run(t, &o, &r);
+    const double wall = cli_wall() - w0;
+    FILE *js = cli_open_out(out, "summary.json");
+    if (js) {
+        fprintf(js, "{\n");
+        cli_json_str(js, "job", "modes", 0);
+        cli_json_str(js, "tyre", tyre_file, 0);
+        cli_json_str(js, "status", rotyre_status_name(st), 0);
+        if (st) cli_json_str(js, "message", rotyre_last_error(t), 0);
+        cli_json_str(js, "operating_point", "unloaded, fixed rim, spinning", 0);
+        cli_json_num(js, "spin_rad_s", o.spin, 0);
+        cli_json_num(js, "fmin_hz", o.fmin_hz, 0);
+        cli_json_num(js, "fmax_hz", o.fmax_hz, 0);
+        cli_json_num(js, "steady_residual", r.steady_residual, 0);
+        cli_json_num(js, "crown_radius_growth_m", r.crown_radius_growth, 0);
+        cli_json_num(js, "states", r.states, 0);
+        cli_json_num(js, "wall_steady_s", r.wall_steady_s, 0);
+        cli_json_num(js, "wall_modes_s", r.wall_modes_s, 0);
+        cli_json_num(js, "wall_s", wall, 0);
+        fprintf(js, "  \"modes\": [");
+        for (int k = 0; k < r.n; ++k)
+            fprintf(js, "%s\n    {\"freq_hz\": %.6g, \"damping_ratio\": %.6g, \"name\": \"%s\"}", k ? "," : "",
+                    r.modes[k].freq_hz, r.modes[k].damping_ratio, r.modes[k].name);
+        fprintf(js, "\n  ]\n}\n");
+        fclose(js);
+    }
+    FILE *c = cli_open_out(out, "modes.csv");
+    if (c) {
+        fprintf(c, "freq_Hz,damping_ratio,harmonic,direction,name\n");
+        for (int k = 0; k < r.n; ++k)
+            fprintf(c, "%.6g,%.6g,%d,%d,%s\n", r.modes[k].freq_hz, r.modes[k].damping_ratio, r.modes[k].harmonic,
+                    r.modes[k].direction, r.modes[k].name);
+        fclose(c);
+    }
+    if (st) {
+        fprintf(stderr, "rotyre modes: %s\n", rotyre_last_error(t));
+        rotyre_tyre_free(t);
+        return 1;
+    }
+    printf("%d modes in %g-%g Hz at %g rad/s (steady residual %.2g; %.1f s)\n", r.n, o.fmin_hz, o.fmax_hz, o.spin,
+           r.steady_residual, wall);
+    for (int k = 0; k < r.n; ++k)
+        printf("  %8.2f Hz  zeta %.4f  %s\n", r.modes[k].freq_hz, r.modes[k].damping_ratio, r.modes[k].name);
+    printf("results in %s/\n", out);
+    rotyre_tyre_free(t);
+    return 0;
+}

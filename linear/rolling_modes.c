@@ -1,0 +1,133 @@
+/* Modes of the rolling tyre: eigenvalues of the Eulerian state matrix, named from their shapes (§15.5). */
+#include "rolling_modes.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "rotyre/rotyre.h"
+
+/* travelling sense of harmonic n in the position part u (complex, 3 per free node, world axes):
+ * e^{-i n theta} e^{i w t} runs towards +theta (forward), e^{+i n theta} towards -theta */
+static int travel_direction(const rt_model *md, const double complex *u, int n, double *purity)
+{
+    const rt_mesh *m = &md->mesh;
+    const double *R = md->rim.R;
+    double complex cp = 0, cm = 0;
+    for (int j = 1; j < m->nl - 1; ++j)
+        for (int i = 0; i < m->nc; ++i) {
+            const int id = rt_node_id(m, i, j), f = m->free_of_node[id];
+            const double *X = &m->X[3 * id];
+            const double r = hypot(X[0], X[2]);
+            /* radial and tangential unit vectors of the slot (rim at angle 0), world axes */
+            const double er_c[3] = {X[0] / r, 0, X[2] / r}, et_c[3] = {X[2] / r, 0, -X[0] / r};
+            double er[3], et[3];
+            for (int a = 0; a < 3; ++a) {
+                er[a] = R[a] * er_c[0] + R[a + 3] * er_c[1] + R[a + 6] * er_c[2];
+                et[a] = R[a] * et_c[0] + R[a + 3] * et_c[1] + R[a + 6] * et_c[2];
+            }
+            double complex ur = 0, ut = 0;
+            for (int a = 0; a < 3; ++a) ur += er[a] * u[3 * f + a], ut += et[a] * u[3 * f + a];
+            const double th = 2.0 * M_PI * i / m->nc;
+            const double complex ep = cexp(-I * n * th), em = cexp(I * n * th);
+            const double w = m->mass[id];
+            /* radial and tangential together: the in-plane wave; lateral parts travel alike */
+            cp += w * (ur + I * ut) * ep, cm += w * (ur + I * ut) * em;
+        }
+    const double a = cabs(cp), b = cabs(cm);
+    *purity = (a + b) > 0 ? fabs(a - b) / (a + b) : 0.0;
+    if (*purity < 0.2) return 0;
+    return b > a ? 1 : -1;
+}
+
+int rt_rolling_modes(rt_euler *E, const double *y, double fmin_hz, double fmax_hz, int max_modes,
+                     rt_rolling_mode *modes, int *nmodes, rt_eig_stats *stats, rt_err *e)
+{
+    *nmodes = 0;
+    int st = rt_euler_jacobian(E, y, e);
+    if (st) return st;
+    const rt_model *md = E->md;
+    const int nx = 3 * md->mesh.nfree;
+    /* the linear model's states: all but the inner-friction fields (§15.5: their perturbation
+     * is not linearisable in a useful way and, transported, fills the band with clusters) */
+    int *old_of = malloc((size_t)E->n * sizeof *old_of), *new_of = malloc((size_t)E->n * sizeof *new_of);
+    int64_t *Sp = malloc(((size_t)E->n + 1) * sizeof *Sp), *Si = malloc((size_t)E->nnz * sizeof *Si);
+    double *Sx = malloc((size_t)E->nnz * sizeof *Sx);
+    if (!old_of || !new_of || !Sp || !Si || !Sx) {
+        free(old_of), free(new_of), free(Sp), free(Si), free(Sx);
+        return rt_err_set(e, ROTYRE_E_NOMEM, "rolling modes: out of memory");
+    }
+    int n = 0;
+    for (int k = 0; k < E->n; ++k) {
+        const int keep = k < md->off_ef || k >= md->off_zb;
+        new_of[k] = keep ? n : -1;
+        if (keep) old_of[n++] = k;
+    }
+    int64_t nz = 0;
+    for (int c = 0; c < n; ++c) {
+        Sp[c] = nz;
+        const int oc = old_of[c];
+        for (int64_t q = E->Ap[oc]; q < E->Ap[oc + 1]; ++q)
+            if (new_of[E->Ai[q]] >= 0) Si[nz] = new_of[E->Ai[q]], Sx[nz++] = E->Ax[q];
+    }
+    Sp[n] = nz;
+    rt_sparse A = {n, Sp, Si, Sx};
+    rt_eig_opts o;
+    memset(&o, 0, sizeof o);
+    o.fmin_hz = fmin_hz, o.fmax_hz = fmax_hz, o.max_modes = max_modes;
+    /* |Re(lambda)| up to 0.15 w_max: damping ratios to 0.15 at the top of the band, more below
+     * (0.5 at 30 % of it); a wider strip costs off-axis shift columns (§16) */
+    o.max_decay = 0.15 * 2.0 * M_PI * fmax_hz;
+    double complex *lam = malloc((size_t)max_modes * sizeof *lam);
+    double complex *vec = malloc((size_t)max_modes * n * sizeof *vec);
+    double *ur = malloc((size_t)nx * sizeof *ur), *ui = malloc((size_t)nx * sizeof *ui);
+    if (!lam || !vec || !ur || !ui) {
+        free(lam), free(vec), free(ur), free(ui), free(old_of), free(new_of), free(Sp), free(Si), free(Sx);
+        return rt_err_set(e, ROTYRE_E_NOMEM, "rolling modes: out of memory for %d modes of %d states", max_modes, n);
+    }
+    int nf = 0;
+    st = rt_eig_band(&A, &o, &nf, lam, vec, stats, e);
+    for (int k = 0; !st && k < nf; ++k) {
+        rt_rolling_mode *md_k = &modes[k];
+        memset(md_k, 0, sizeof *md_k);
+        const double complex l = lam[k];
+        md_k->lambda = l;
+        md_k->freq_hz = cimag(l) / (2.0 * M_PI);
+        md_k->damping_ratio = cabs(l) > 0 ? -creal(l) / cabs(l) : 0.0;
+        const double complex *v = &vec[(size_t)n * k];
+        /* shares in comparable units: velocities over |lambda| (a displacement), friction
+         * strains times a cell length, bristle deflections as they are */
+        const double al = cabs(l) > 0 ? cabs(l) : 1.0;
+        const double lc = 2.0 * M_PI * md->p->unloaded_radius / md->mesh.nc;
+        double sx = 0, sv = 0, other = 0, nr = 0, ni = 0;
+        for (int q = 0; q < n; ++q) {
+            const double a2 = creal(v[q] * conj(v[q]));
+            const int oq = old_of[q];
+            if (oq < md->off_v) sx += a2;
+            else if (oq < md->off_ef) sv += a2 / (al * al);
+            else if (oq < md->off_zb) other += a2 * lc * lc;
+            else other += a2;
+        }
+        const double pv = sx + sv;
+        md_k->structural = pv / (pv + other + 1e-300);
+        for (int q = 0; q < nx; ++q) ur[q] = creal(v[md->off_x + q]), ui[q] = cimag(v[md->off_x + q]);
+        for (int q = 0; q < nx; ++q) nr += ur[q] * ur[q], ni += ui[q] * ui[q];
+        rt_mode_classify(&md->mesh, md->rim.R, 0.0, nr >= ni ? ur : ui, &md_k->cls);
+        double purity = 0;
+        md_k->direction = md_k->cls.harmonic >= 1 ? travel_direction(md, &v[md->off_x], md_k->cls.harmonic, &purity) : 0;
+        if (E->omega0 == 0.0) md_k->direction = 0; /* standing: a degenerate pair, no sense */
+        md_k->resolved = 4 * md_k->cls.harmonic <= md->mesh.nc;
+        if (md_k->structural < 0.5)
+            snprintf(md_k->name, sizeof md_k->name, "internal");
+        else if (!md_k->resolved)
+            snprintf(md_k->name, sizeof md_k->name, "unresolved %s", md_k->cls.name);
+        else if (md_k->direction)
+            snprintf(md_k->name, sizeof md_k->name, "%s %s", md_k->cls.name, md_k->direction > 0 ? "forward" : "backward");
+        else
+            snprintf(md_k->name, sizeof md_k->name, "%s", md_k->cls.name);
+    }
+    if (!st) *nmodes = nf;
+    free(lam), free(vec), free(ur), free(ui), free(old_of), free(new_of), free(Sp), free(Si), free(Sx);
+    return st;
+}
