@@ -16,5 +16,7 @@ int job_roll(int argc, char **argv);
 int job_cleat(int argc, char **argv);
 int job_poster(int argc, char **argv);
 int job_modes(int argc, char **argv);
+int job_steady(int argc, char **argv);
+int job_campbell(int argc, char **argv);
 
 #endif

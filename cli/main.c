@@ -12,7 +12,9 @@ static const cli_job JOBS[] = {
     {"roll", "transient roll over any road at a speed, axle at the preloaded height", job_roll},
     {"cleat", "transient roll over a plank (default the 4 mm x 200 mm trapeze) at a speed", job_cleat},
     {"poster", "fixed axle, free rim, ground moving vertically: sine, sweep or pink noise", job_poster},
-    {"modes", "modes of the spinning free tyre from its Eulerian linear model (--unloaded --spin)", job_modes},
+    {"steady", "steady free rolling on a flat road (Eulerian description): spin, rolling radius, resistance", job_steady},
+    {"modes", "modes of the linear model: rolling on the road (--load --speed) or spinning free (--unloaded)", job_modes},
+    {"campbell", "modes of the rolling tyre over a list of speeds (table, CSV, PNG)", job_campbell},
 };
 static const int NJOBS = (int)(sizeof JOBS / sizeof JOBS[0]);
 

@@ -169,6 +169,7 @@ int rt_euler_init(rt_euler *E, rt_model *md, rt_carrier_line *line, rt_err *e)
     memset(E, 0, sizeof *E);
     E->md = md;
     E->free_rim = md->spin == RT_SPIN_FREE;
+    E->pin_rim = E->free_rim;
     E->kappa1 = rt_euler_rigid_spin_factor(md->mesh.nc);
     E->line = line;
     E->n = md->n;
@@ -272,7 +273,7 @@ static void transport(const rt_euler *E, const double *y, double *tr)
 /* free rim: the transport spin is the rim's state */
 static void follow_rim(rt_euler *E, const double *y)
 {
-    if (!E->free_rim) return;
+    if (!E->free_rim || !E->pin_rim) return;
     const double w = y[E->md->off_rim + 1] / E->kappa1;
     if ((w >= 0) != (E->omega0 >= 0)) {
         const double V = E->speed;
@@ -287,7 +288,8 @@ int rt_euler_rhs(rt_euler *E, const double *y, double *F)
     const int st = rt_model_rhs(E->md, 0.0, y, E->g);
     transport(E, y, E->tr);
     for (int k = 0; k < E->n; ++k) F[k] = E->g[k] - E->omega0 * E->tr[k];
-    if (E->free_rim) F[E->md->off_rim] = y[E->md->off_rim]; /* rim angle pinned at 0 */
+    if (E->free_rim && E->pin_rim) F[E->md->off_rim] = y[E->md->off_rim]; /* rim angle pinned at 0 */
+    if (E->free_rim && !E->pin_rim) F[E->md->off_rim] -= E->kappa1 * E->omega0; /* beyond Omega0 t */
     /* scales: the terms that cancel, but never below a physical reference of the block (a
      * block whose terms all vanish, such as inner friction at zero strain rate, would
      * otherwise compare round-off with round-off) */
@@ -340,7 +342,7 @@ int rt_euler_jacobian(rt_euler *E, const double *y, rt_err *e)
     memset(E->Ax, 0, (size_t)E->nnz * sizeof *E->Ax);
     for (int64_t q = 0; q < E->J.nnz; ++q) E->Ax[E->map_j[q]] += E->J.val[q];
     for (int64_t q = 0; q < E->nd; ++q) E->Ax[E->map_d[q]] -= E->omega0 * E->dval[q];
-    if (E->free_rim) {
+    if (E->free_rim && E->pin_rim) {
         /* d(-Omega0 D y)/d(spin state) = -D y / kappa1; the pinned rim-angle row is the identity */
         transport(E, y, E->tr);
         for (int q = 0; q < E->noff; ++q) E->Ax[E->map_spin[q]] -= E->tr[E->off[q]] / E->kappa1;

@@ -51,6 +51,9 @@ typedef struct rt_euler {
      * kappa1 Omega0, an unknown closed by its row My = 0; the transport spin follows it, and
      * the rim angle beyond Omega0 t is pinned to 0 (the belt's windup is in the positions) */
     int free_rim;
+    int pin_rim;             /* free rim: 1 steady problem (spin unknown, angle pinned); 0 linear
+                              * model (Omega0 fixed, the rim angle beyond Omega0 t a state:
+                              * d(dphi)/dt = spin - kappa1 Omega0) */
     double kappa1;
     int64_t *map_spin;       /* position in Ax of (row off[k], column off_rim + 1) per line sample */
     int64_t pos_pin;         /* position of (off_rim, off_rim) */

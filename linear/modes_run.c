@@ -1,6 +1,7 @@
 /*
- * rotyre_modes_run (public API): the free inflated tyre spinning on its rim, its Eulerian
- * steady state and the modes of its linear model (docs/theory.md §15).
+ * The public runs of the Eulerian linear model (docs/theory.md §15): rotyre_steady_run
+ * (steady free rolling) and rotyre_modes_run (modes of the spinning free tyre, or of the
+ * tyre rolling on the road).
  */
 #include <math.h>
 #include <stdlib.h>
@@ -12,6 +13,7 @@
 #include "rolling_modes.h"
 #include "rotyre/rotyre.h"
 #include "steady.h"
+#include "steady_rolling.h"
 #include "tyre_internal.h"
 
 static double wall(void)
@@ -33,58 +35,45 @@ static double crown_radius(const rt_model *md, const double *y)
     return s / m->nc;
 }
 
-int rotyre_modes_run(rotyre_tyre *t, const rotyre_modes_opts *opts, rotyre_modes_result *res)
+static void steady_result(const rt_rolling *R, rotyre_steady_result *r)
 {
-    if (!t || !opts || !res) return ROTYRE_E_ARG;
+    r->speed = R->speed;
+    r->omega0 = R->omega0;
+    r->effective_radius = R->effective_radius;
+    r->rolling_resistance = R->rolling_resistance;
+    r->axle_height = R->axle_height;
+    r->Fx = R->Fx, r->Fz = R->Fz, r->My = R->My;
+    r->residual = R->residual;
+    r->newton = R->newton;
+    r->continuation_steps = R->continuation;
+}
+
+int rotyre_steady_run(rotyre_tyre *t, const rotyre_steady_opts *o, rotyre_steady_result *res)
+{
+    if (!t || !o || !res) return ROTYRE_E_ARG;
     rt_err *e = &t->obj.err;
     memset(res, 0, sizeof *res);
-    if (!t->loaded) return rt_err_set(e, ROTYRE_E_STATE, "rotyre_modes_run: no tyre loaded");
-    rotyre_modes_opts o = *opts;
-    if (o.fmin_hz == 0 && o.fmax_hz == 0) o.fmin_hz = 1.0, o.fmax_hz = 350.0;
-    if (o.max_modes <= 0) o.max_modes = 400;
-    if (!isfinite(o.spin) || !(o.fmin_hz > 0) || !(o.fmax_hz > o.fmin_hz))
-        return rt_err_set(e, ROTYRE_E_ARG,
-                          "rotyre_modes_run: spin %g rad/s, band %g-%g Hz (need a finite spin and 0 < fmin < fmax)",
-                          o.spin, o.fmin_hz, o.fmax_hz);
-    rt_rig rig;
-    int st = rt_rig_init(&rig, t, NULL, 1, e);
-    if (st) return st;
-    rt_euler E;
-    memset(&E, 0, sizeof E);
-    rt_rolling_mode *modes = malloc((size_t)o.max_modes * sizeof *modes);
-    rotyre_mode *out = NULL;
-    double w0 = wall();
-    if (!modes) st = rt_err_set(e, ROTYRE_E_NOMEM, "rotyre_modes_run: out of memory");
-    if (!st) st = rt_rig_inflate(&rig, e);
-    const double r0 = st ? 0.0 : crown_radius(&rig.md, rig.y);
-    if (!st) st = rt_euler_init(&E, &rig.md, &rig.line, e);
-    if (!st) {
-        rt_euler_set_operating(&E, o.spin, 0.0);
-        rt_euler_stream_velocities(&E, rig.y);
-        rt_steady_opts so = {1e-10, 30, 1};
-        rt_steady_report rep;
-        st = rt_steady_solve(&E, rig.y, &so, &rep, e);
-        if (st) rt_err_prefix(e, st, "rotyre_modes_run: steady state");
-        res->steady_residual = rep.residual;
-    }
-    res->wall_steady_s = wall() - w0;
-    int nm = 0;
-    if (!st) {
-        res->crown_radius_growth = crown_radius(&rig.md, rig.y) - r0;
-        w0 = wall();
-        rt_eig_stats es;
-        st = rt_rolling_modes(&E, rig.y, o.fmin_hz, o.fmax_hz, o.max_modes, modes, &nm, &es, e);
-        if (st) rt_err_prefix(e, st, "rotyre_modes_run: modes");
-        res->wall_modes_s = wall() - w0;
-        res->states = E.n - (rig.md.off_zb - rig.md.off_ef);
-    }
-    if (!st) {
-        out = malloc((size_t)(nm > 0 ? nm : 1) * sizeof *out);
-        if (!out) st = rt_err_set(e, ROTYRE_E_NOMEM, "rotyre_modes_run: out of memory");
-    }
+    if (!t->loaded) return rt_err_set(e, ROTYRE_E_STATE, "rotyre_steady_run: no tyre loaded");
+    const double w0 = wall();
+    rt_rolling R;
+    int st = rt_rolling_init(&R, t, NULL, e);
+    if (st) return rt_err_prefix(e, st, "rotyre_steady_run");
+    rt_rolling_opts ro = {o->speed, o->load, 0, 0};
+    st = rt_rolling_solve(&R, &ro, e);
+    if (st) rt_err_prefix(e, st, "rotyre_steady_run");
+    else steady_result(&R, res);
+    res->wall_s = wall() - w0;
+    rt_rolling_free(&R);
+    return st;
+}
+
+/* the tyre's modes of the list (not transported internal fields, not grid-scale waves) */
+static int publish(rotyre_tyre *t, const rt_rolling_mode *modes, int nm, rotyre_modes_result *res, rt_err *e)
+{
+    rotyre_mode *out = malloc((size_t)(nm > 0 ? nm : 1) * sizeof *out);
+    if (!out) return rt_err_set(e, ROTYRE_E_NOMEM, "rotyre_modes_run: out of memory");
     int k = 0;
-    for (int q = 0; !st && q < nm; ++q) {
-        /* transported internal fields and grid-scale waves are not tyre modes */
+    for (int q = 0; q < nm; ++q) {
         if (modes[q].structural < 0.5 || !modes[q].resolved) continue;
         rotyre_mode *m = &out[k++];
         memset(m, 0, sizeof *m);
@@ -95,16 +84,98 @@ int rotyre_modes_run(rotyre_tyre *t, const rotyre_modes_opts *opts, rotyre_modes
         memcpy(m->name, modes[q].name, sizeof m->name);
         m->name[sizeof m->name - 1] = 0;
     }
+    free(t->modes_store);
+    t->modes_store = out;
+    res->n = k;
+    res->modes = out;
+    return ROTYRE_OK;
+}
+
+static int modes_unloaded(rotyre_tyre *t, const rotyre_modes_opts *o, rt_rolling_mode *modes, int *nm,
+                          rotyre_modes_result *res, rt_err *e)
+{
+    rt_rig rig;
+    int st = rt_rig_init(&rig, t, NULL, 1, e);
+    if (st) return st;
+    rt_euler E;
+    memset(&E, 0, sizeof E);
+    double w0 = wall();
+    st = rt_rig_inflate(&rig, e);
+    const double r0 = st ? 0.0 : crown_radius(&rig.md, rig.y);
+    if (!st) st = rt_euler_init(&E, &rig.md, &rig.line, e);
     if (!st) {
-        free(t->modes_store);
-        t->modes_store = out;
-        res->n = k;
-        res->modes = out;
-    } else {
-        free(out);
+        rt_euler_set_operating(&E, o->spin, 0.0);
+        rt_euler_stream_velocities(&E, rig.y);
+        rt_steady_opts so = {1e-10, 30, 1};
+        rt_steady_report rep;
+        st = rt_steady_solve(&E, rig.y, &so, &rep, e);
+        if (st) rt_err_prefix(e, st, "steady state");
+        res->steady_residual = rep.residual;
+        res->steady.residual = rep.residual;
+        res->steady.newton = rep.newton;
+        res->steady.omega0 = o->spin;
     }
-    free(modes);
+    res->wall_steady_s = wall() - w0;
+    if (!st) {
+        res->crown_radius_growth = crown_radius(&rig.md, rig.y) - r0;
+        w0 = wall();
+        rt_eig_stats es;
+        st = rt_rolling_modes(&E, rig.y, o->fmin_hz, o->fmax_hz, o->max_modes, modes, nm, &es, e);
+        if (st) rt_err_prefix(e, st, "modes");
+        res->wall_modes_s = wall() - w0;
+        res->states = E.n - (rig.md.off_zb - rig.md.off_ef);
+    }
     rt_euler_free(&E);
     rt_rig_free(&rig);
+    return st;
+}
+
+static int modes_rolling(rotyre_tyre *t, const rotyre_modes_opts *o, rt_rolling_mode *modes, int *nm,
+                         rotyre_modes_result *res, rt_err *e)
+{
+    rt_rolling R;
+    double w0 = wall();
+    int st = rt_rolling_init(&R, t, NULL, e);
+    if (st) return st;
+    rt_rolling_opts ro = {o->speed, o->load, 0, 0};
+    st = rt_rolling_solve(&R, &ro, e);
+    if (st) rt_err_prefix(e, st, "steady rolling");
+    else steady_result(&R, &res->steady);
+    res->steady.wall_s = res->wall_steady_s = wall() - w0;
+    res->steady_residual = R.residual;
+    if (!st) {
+        w0 = wall();
+        rt_eig_stats es;
+        st = rt_rolling_modes(&R.E, R.y, o->fmin_hz, o->fmax_hz, o->max_modes, modes, nm, &es, e);
+        if (st) rt_err_prefix(e, st, "modes");
+        res->wall_modes_s = wall() - w0;
+        res->states = R.E.n - (R.rig.md.off_zb - R.rig.md.off_ef);
+    }
+    rt_rolling_free(&R);
+    return st;
+}
+
+int rotyre_modes_run(rotyre_tyre *t, const rotyre_modes_opts *opts, rotyre_modes_result *res)
+{
+    if (!t || !opts || !res) return ROTYRE_E_ARG;
+    rt_err *e = &t->obj.err;
+    memset(res, 0, sizeof *res);
+    if (!t->loaded) return rt_err_set(e, ROTYRE_E_STATE, "rotyre_modes_run: no tyre loaded");
+    rotyre_modes_opts o = *opts;
+    if (o.fmin_hz == 0 && o.fmax_hz == 0) o.fmin_hz = 1.0, o.fmax_hz = 350.0;
+    if (o.max_modes <= 0) o.max_modes = 400;
+    if (!isfinite(o.spin) || !(o.fmin_hz > 0) || !(o.fmax_hz > o.fmin_hz) || !(o.load >= 0) || !(o.speed >= 0) ||
+        !isfinite(o.speed))
+        return rt_err_set(e, ROTYRE_E_ARG,
+                          "rotyre_modes_run: spin %g rad/s, load %g N, speed %g m/s, band %g-%g Hz (need finite values, "
+                          "load and speed >= 0, 0 < fmin < fmax)",
+                          o.spin, o.load, o.speed, o.fmin_hz, o.fmax_hz);
+    rt_rolling_mode *modes = malloc((size_t)o.max_modes * sizeof *modes);
+    if (!modes) return rt_err_set(e, ROTYRE_E_NOMEM, "rotyre_modes_run: out of memory");
+    int nm = 0;
+    int st = o.load > 0 ? modes_rolling(t, &o, modes, &nm, res, e) : modes_unloaded(t, &o, modes, &nm, res, e);
+    if (st) rt_err_prefix(e, st, "rotyre_modes_run");
+    if (!st) st = publish(t, modes, nm, res, e);
+    free(modes);
     return st;
 }

@@ -41,13 +41,49 @@ static int travel_direction(const rt_model *md, const double complex *u, int n, 
     return b > a ? 1 : -1;
 }
 
+/* On the road, the belt's rigid in-plane motions get the names of the standing/rolling loaded
+ * tyre: the mass-weighted mean displacement of the crown rows along carrier z ("vertical")
+ * against its mean along x and its mean tangential (rotation) part ("fore-aft"). */
+static const char *loaded_inplane_name(const rt_model *md, const double complex *u)
+{
+    const rt_mesh *m = &md->mesh;
+    const double *R = md->rim.R;
+    double complex ux = 0, uz = 0, ut = 0;
+    double msum = 0;
+    for (int j = 1; j < m->nl - 1; ++j)
+        for (int i = 0; i < m->nc; ++i) {
+            const int id = rt_node_id(m, i, j), f = m->free_of_node[id];
+            const double *X = &m->X[3 * id];
+            const double r = hypot(X[0], X[2]);
+            const double et_c[3] = {X[2] / r, 0, -X[0] / r};
+            double complex c[3] = {0, 0, 0}; /* carrier components */
+            for (int a = 0; a < 3; ++a)
+                for (int b = 0; b < 3; ++b) c[a] += R[3 * a + b] * u[3 * f + b];
+            const double w = m->mass[id];
+            ux += w * c[0], uz += w * c[2];
+            ut += w * (et_c[0] * c[0] + et_c[2] * c[2]);
+            msum += w;
+        }
+    const double ax = cabs(ux) / msum, az = cabs(uz) / msum, at = cabs(ut) / msum;
+    return az > fmax(ax, at) ? "vertical" : "fore-aft";
+}
+
 int rt_rolling_modes(rt_euler *E, const double *y, double fmin_hz, double fmax_hz, int max_modes,
                      rt_rolling_mode *modes, int *nmodes, rt_eig_stats *stats, rt_err *e)
 {
     *nmodes = 0;
-    int st = rt_euler_jacobian(E, y, e);
+    /* a free rim: the linear model's rim angle and spin are states about the fixed Omega0 */
+    const int pin = E->pin_rim;
+    E->pin_rim = 0;
+    double *yl = malloc((size_t)E->n * sizeof *yl);
+    if (!yl) return rt_err_set(e, ROTYRE_E_NOMEM, "rolling modes: out of memory");
+    memcpy(yl, y, (size_t)E->n * sizeof *yl);
+    int st = rt_euler_jacobian(E, yl, e);
+    E->pin_rim = pin;
+    free(yl);
     if (st) return st;
     const rt_model *md = E->md;
+    const int on_road = md->use_contact && md->road && md->contact.in_contact > 0;
     const int nx = 3 * md->mesh.nfree;
     /* the linear model's states: all but the inner-friction fields (§15.5: their perturbation
      * is not linearisable in a useful way and, transported, fills the band with clusters) */
@@ -97,17 +133,21 @@ int rt_rolling_modes(rt_euler *E, const double *y, double fmin_hz, double fmax_h
         md_k->damping_ratio = cabs(l) > 0 ? -creal(l) / cabs(l) : 0.0;
         const double complex *v = &vec[(size_t)n * k];
         /* shares in comparable units: velocities over |lambda| (a displacement), friction
-         * strains times a cell length, bristle deflections as they are */
+         * strains times a cell length, bristle deflections as they are, the rim angle (and spin
+         * over |lambda|) times the radius; positions, velocities and the rim are structural */
         const double al = cabs(l) > 0 ? cabs(l) : 1.0;
         const double lc = 2.0 * M_PI * md->p->unloaded_radius / md->mesh.nc;
         double sx = 0, sv = 0, other = 0, nr = 0, ni = 0;
         for (int q = 0; q < n; ++q) {
             const double a2 = creal(v[q] * conj(v[q]));
             const int oq = old_of[q];
+            const double R0 = md->p->unloaded_radius;
             if (oq < md->off_v) sx += a2;
             else if (oq < md->off_ef) sv += a2 / (al * al);
             else if (oq < md->off_zb) other += a2 * lc * lc;
-            else other += a2;
+            else if (oq < md->off_rim) other += a2;
+            else if (oq == md->off_rim) sx += a2 * R0 * R0;       /* rim angle: arc at the tread */
+            else sv += a2 * R0 * R0 / (al * al);                   /* rim spin */
         }
         const double pv = sx + sv;
         md_k->structural = pv / (pv + other + 1e-300);
@@ -122,6 +162,9 @@ int rt_rolling_modes(rt_euler *E, const double *y, double fmin_hz, double fmax_h
             snprintf(md_k->name, sizeof md_k->name, "internal");
         else if (!md_k->resolved)
             snprintf(md_k->name, sizeof md_k->name, "unresolved %s", md_k->cls.name);
+        else if (on_road && md_k->cls.inplane > 0.5 && md_k->cls.meridional == 1 &&
+                 (md_k->cls.harmonic == 0 || md_k->cls.harmonic == 1))
+            snprintf(md_k->name, sizeof md_k->name, "%s", loaded_inplane_name(md, &v[md->off_x]));
         else if (md_k->direction)
             snprintf(md_k->name, sizeof md_k->name, "%s %s", md_k->cls.name, md_k->direction > 0 ? "forward" : "backward");
         else

@@ -116,7 +116,7 @@ int rt_steady_solve(rt_euler *E, double *y, const rt_steady_opts *opts, rt_stead
         for (int k = md->off_ef; k < md->off_zb; ++k) w.frozen[k] = 1;
     memcpy(y0, y, (size_t)n * sizeof *y);
     int st = newton(E, y, &o, &w, &rep, e);
-    if (st == ROTYRE_E_SOLVER && E->omega0 != 0.0) {
+    if (st == ROTYRE_E_SOLVER && E->omega0 != 0.0 && !E->free_rim) { /* a free rim's caller continues itself */
         /* continuation in the spin: from rest to the target in growing steps */
         const double target = E->omega0, speed = E->speed;
         memcpy(y, y0, (size_t)n * sizeof *y);

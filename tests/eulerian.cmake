@@ -13,3 +13,7 @@ if(TARGET rotyre)
   set_tests_properties(test_cli_modes PROPERTIES ENVIRONMENT "${ROTYRE_TEST_ENV}"
                        PASS_REGULAR_EXPRESSION "steady residual [0-9.e-]+;.*R2 backward.*R2 forward")
 endif()
+# steady free rolling (continuation from the static preload) and the loaded modes, coarse mesh
+rotyre_add_test(test_steady_rolling SOURCES test_steady_rolling.c LIBS rotyre_linear rotyre_core rotyre_roads rotyre_base
+                ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/205_55R16.tir)
+set_tests_properties(test_steady_rolling PROPERTIES TIMEOUT 900)

@@ -195,11 +195,40 @@ int rotyre_static_run(rotyre_tyre *tyre, rotyre_road *road, const rotyre_static_
 /* Modes of the spinning tyre (the Eulerian linear model; docs/theory.md §15)           */
 /* ------------------------------------------------------------------------------------ */
 
-/** Options of rotyre_modes_run: the free-hanging inflated tyre on its rim, spinning. */
+/** Steady free rolling on a flat road (rotyre_steady_run). */
+typedef struct rotyre_steady_opts {
+    double load;          /**< vertical load [N] */
+    double speed;         /**< road speed [m/s] (0: the static preload) */
+} rotyre_steady_opts;
+
+typedef struct rotyre_steady_result {
+    double speed;               /**< [m/s] */
+    double omega0;              /**< free-rolling spin [rad/s] */
+    double effective_radius;    /**< speed / omega0 [m] */
+    double rolling_resistance;  /**< coefficient -Fx / Fz (My = 0) */
+    double axle_height;         /**< loaded radius [m] */
+    double Fx, Fz, My;          /**< spindle, carrier axes [N, N m] */
+    double residual;            /**< relative residual of the Eulerian steady state */
+    int newton, continuation_steps;
+    double wall_s;
+} rotyre_steady_result;
+
+/**
+ * Static preload on a flat road, then continuation in speed to the steady free rolling state
+ * of the Eulerian description (Newton; spin closed by My = 0, axle height by Fz = load).
+ */
+int rotyre_steady_run(rotyre_tyre *tyre, const rotyre_steady_opts *opts, rotyre_steady_result *res);
+
+/**
+ * Options of rotyre_modes_run: the free-hanging inflated tyre on its rim, spinning (load 0),
+ * or the tyre rolling freely on a flat road at a load and speed.
+ */
 typedef struct rotyre_modes_opts {
-    double spin;          /**< rim spin [rad/s] (0: standing) */
+    double spin;          /**< unloaded: rim spin [rad/s] (0: standing) */
     double fmin_hz, fmax_hz; /**< band; 0, 0: 1-350 Hz */
     int max_modes;        /**< 0: 400 */
+    double load;          /**< > 0: on the road at this vertical load [N] ... */
+    double speed;         /**< ... and this road speed [m/s] (free rolling, free rim) */
 } rotyre_modes_opts;
 
 typedef struct rotyre_mode {
@@ -211,6 +240,7 @@ typedef struct rotyre_mode {
 } rotyre_mode;
 
 typedef struct rotyre_modes_result {
+    rotyre_steady_result steady; /**< the operating point (loaded runs) */
     int n;                       /**< modes in the band, ascending */
     const rotyre_mode *modes;    /**< valid until the next run on the tyre */
     double steady_residual;      /**< relative residual of the Eulerian steady state */
@@ -220,8 +250,9 @@ typedef struct rotyre_modes_result {
 } rotyre_modes_result;
 
 /**
- * Inflate, solve the Eulerian steady state at the spin (no road contact) and compute the
- * modes of its linear model in the band. Listed are the tyre's modes: eigenvectors mostly in
+ * Inflate, solve the Eulerian steady state at the spin (no road contact; or, with a load,
+ * the steady free rolling of rotyre_steady_run) and compute the modes of its linear model in
+ * the band. Listed are the tyre's modes: eigenvectors mostly in
  * transported internal states and waves of more than nc/4 around (not resolved by the grid)
  * are left out. Returns a status; the message says where and why.
  */

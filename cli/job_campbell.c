@@ -1,0 +1,148 @@
+/* rotyre campbell: modes of the rolling tyre over a list of speeds (table, CSV, PNG). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli_util.h"
+#include "jobs.h"
+#include "rig_output.h"
+#include "rotyre/rotyre.h"
+
+#define MAX_SPEEDS 32
+
+static void help(FILE *f)
+{
+    fprintf(f, "usage: rotyre campbell [--load N] [--speeds V1,V2,...] [--tyre FILE.tir] [--fmin HZ] [--fmax HZ]\n"
+               "                       [--out DIR]\n\n"
+               "Modes of the tyre rolling freely on a flat road (rotyre modes --load N --speed V) at each speed\n"
+               "(default 0,10,20,30,40 m/s at the nominal load, band 5-130 Hz). Writes to DIR (default\n"
+               "out/campbell): summary.json (campbell: [{speed_mps, spin_rad_s, modes: [...]}]),\n"
+               "campbell.csv (speed_mps, freq_Hz, damping_ratio, name) and campbell.png (gnuplot).\n");
+}
+
+static int parse_speeds(const char *s, double *v, int *n)
+{
+    *n = 0;
+    const char *p = s;
+    while (*p && *n < MAX_SPEEDS) {
+        char *end;
+        const double x = strtod(p, &end);
+        if (end == p || !isfinite(x) || x < 0) return -1;
+        v[(*n)++] = x;
+        p = *end == ',' ? end + 1 : end;
+        if (*end && *end != ',') return -1;
+    }
+    return *n > 0 && !*p ? 0 : -1;
+}
+
+int job_campbell(int argc, char **argv)
+{
+    const char *tyre_file = cli_default_tyre(), *out = "out/campbell", *v;
+    double speeds[MAX_SPEEDS] = {0, 10, 20, 30, 40}, load = 0, fmin = 5, fmax = 130;
+    int ns = 5;
+    for (int i = 1; i < argc; ++i) {
+        int r;
+        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+            help(stdout);
+            return 0;
+        } else if ((r = cli_opt(argc, argv, &i, "--tyre", &v))) {
+            if (r < 0) return 2;
+            tyre_file = v;
+        } else if ((r = cli_opt(argc, argv, &i, "--out", &v))) {
+            if (r < 0) return 2;
+            out = v;
+        } else if ((r = cli_opt(argc, argv, &i, "--load", &v))) {
+            if (r < 0 || cli_double("campbell", "--load", v, &load)) return 2;
+        } else if ((r = cli_opt(argc, argv, &i, "--fmin", &v))) {
+            if (r < 0 || cli_double("campbell", "--fmin", v, &fmin)) return 2;
+        } else if ((r = cli_opt(argc, argv, &i, "--fmax", &v))) {
+            if (r < 0 || cli_double("campbell", "--fmax", v, &fmax)) return 2;
+        } else if ((r = cli_opt(argc, argv, &i, "--speeds", &v))) {
+            if (r < 0) return 2;
+            if (parse_speeds(v, speeds, &ns)) {
+                fprintf(stderr, "rotyre campbell: --speeds: '%s' is not a list of speeds >= 0 (at most %d)\n", v,
+                        MAX_SPEEDS);
+                return 2;
+            }
+        } else {
+            fprintf(stderr, "rotyre campbell: unknown option %s (see --help)\n", argv[i]);
+            return 2;
+        }
+    }
+    rotyre_tyre *t = rotyre_tyre_new();
+    if (!t) return 1;
+    int st = rotyre_tyre_load(t, tyre_file);
+    if (st < 0) {
+        fprintf(stderr, "rotyre campbell: %s\n", rotyre_last_error(t));
+        rotyre_tyre_free(t);
+        return 1;
+    }
+    if (load <= 0) {
+        char js[1 << 16];
+        rotyre_tyre_describe_json(t, js, sizeof js);
+        const char *k = strstr(js, "\"nominal_load_N\": ");
+        load = k ? atof(k + strlen("\"nominal_load_N\": ")) : 4000.0;
+    }
+    if (cli_mkdir_p(out)) {
+        fprintf(stderr, "rotyre campbell: cannot create %s\n", out);
+        rotyre_tyre_free(t);
+        return 1;
+    }
+    FILE *js = cli_open_out(out, "summary.json"), *csv = cli_open_out(out, "campbell.csv");
+    if (!js || !csv) {
+        if (js) fclose(js);
+        if (csv) fclose(csv);
+        rotyre_tyre_free(t);
+        return 1;
+    }
+    fprintf(csv, "speed_mps,freq_Hz,damping_ratio,name\n");
+    fprintf(js, "{\n");
+    cli_json_str(js, "job", "campbell", 0);
+    cli_json_str(js, "tyre", tyre_file, 0);
+    cli_json_num(js, "load_N", load, 0);
+    fprintf(js, "  \"campbell\": [");
+    int failed = 0;
+    const double w0 = cli_wall();
+    for (int s = 0; s < ns; ++s) {
+        rotyre_modes_opts o = {0, fmin, fmax, 0, load, speeds[s]};
+        rotyre_modes_result r;
+        st = rotyre_modes_run(t, &o, &r);
+        fprintf(js, "%s\n    {\"speed_mps\": %g, \"status\": \"%s\"", s ? "," : "", speeds[s], rotyre_status_name(st));
+        if (st) {
+            fprintf(stderr, "rotyre campbell: %g m/s: %s\n", speeds[s], rotyre_last_error(t));
+            fprintf(js, "}");
+            failed = 1;
+            continue;
+        }
+        fprintf(js, ", \"spin_rad_s\": %.6g, \"rolling_resistance\": %.6g, \"modes\": [", r.steady.omega0,
+                r.steady.rolling_resistance);
+        printf("%5.1f m/s (spin %.4g rad/s):", speeds[s], r.steady.omega0);
+        for (int k = 0; k < r.n; ++k) {
+            const rotyre_mode *m = &r.modes[k];
+            fprintf(js, "%s{\"freq_hz\": %.6g, \"damping_ratio\": %.6g, \"name\": \"%s\"}", k ? ", " : "", m->freq_hz,
+                    m->damping_ratio, m->name);
+            fprintf(csv, "%g,%.6g,%.6g,%s\n", speeds[s], m->freq_hz, m->damping_ratio, m->name);
+            if (!strcmp(m->name, "fore-aft") || !strcmp(m->name, "vertical"))
+                printf("  %s %.2f Hz (zeta %.3f)", m->name, m->freq_hz, m->damping_ratio);
+        }
+        printf("  [%d modes]\n", r.n);
+        fprintf(js, "]}");
+        fflush(stdout);
+    }
+    fprintf(js, "\n  ],\n");
+    cli_json_num(js, "wall_s", cli_wall() - w0, 1);
+    fprintf(js, "}\n");
+    fclose(js);
+    fclose(csv);
+    cli_gnuplot(out, "campbell.gp",
+                "set terminal pngcairo size 900,650\nset output 'campbell.png'\nset datafile separator ','\n"
+                "set grid\nset xlabel 'speed [m/s]'\nset ylabel 'frequency [Hz]'\nset key outside right\n"
+                "set title 'Campbell diagram (free rolling, linear model)'\n"
+                "plot 'campbell.csv' every ::1 using 1:(strcol(4) eq 'fore-aft' ? $2 : 1/0) w lp pt 7 lw 2 t 'fore-aft', \\\n"
+                "     '' every ::1 using 1:(strcol(4) eq 'vertical' ? $2 : 1/0) w lp pt 5 lw 2 t 'vertical', \\\n"
+                "     '' every ::1 using 1:2 w p pt 1 lc 'gray' t 'all modes'\n");
+    printf("results in %s/\n", out);
+    rotyre_tyre_free(t);
+    return failed;
+}

@@ -1,0 +1,101 @@
+/* rotyre steady: steady free rolling on a flat road in the Eulerian description. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli_util.h"
+#include "jobs.h"
+#include "rig_output.h"
+#include "rotyre/rotyre.h"
+
+static void help(FILE *f)
+{
+    fprintf(f, "usage: rotyre steady --load N --speed M_PER_S [--tyre FILE.tir] [--out DIR]\n\n"
+               "Static preload on a flat road, then continuation in speed to the steady free-rolling state of\n"
+               "the Eulerian description (a true fixed point: Newton on its residual, the spin closed by\n"
+               "My = 0, the axle height by Fz = load). Writes DIR/summary.json (default out/steady):\n"
+               "  residual, omega0_rad_s, effective_rolling_radius_m, rolling_resistance, axle_height_m,\n"
+               "  Fx_N, Fz_N, My_Nm, newton_iterations, continuation_steps, wall_s\n");
+}
+
+int job_steady(int argc, char **argv)
+{
+    const char *tyre_file = cli_default_tyre(), *out = "out/steady", *v;
+    rotyre_steady_opts o = {0, -1};
+    for (int i = 1; i < argc; ++i) {
+        int r;
+        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+            help(stdout);
+            return 0;
+        } else if ((r = cli_opt(argc, argv, &i, "--tyre", &v))) {
+            if (r < 0) return 2;
+            tyre_file = v;
+        } else if ((r = cli_opt(argc, argv, &i, "--out", &v))) {
+            if (r < 0) return 2;
+            out = v;
+        } else if ((r = cli_opt(argc, argv, &i, "--load", &v))) {
+            if (r < 0 || cli_double("steady", "--load", v, &o.load)) return 2;
+        } else if ((r = cli_opt(argc, argv, &i, "--speed", &v))) {
+            if (r < 0 || cli_double("steady", "--speed", v, &o.speed)) return 2;
+        } else {
+            fprintf(stderr, "rotyre steady: unknown option %s (see --help)\n", argv[i]);
+            return 2;
+        }
+    }
+    if (!(o.load > 0) || !(o.speed >= 0)) {
+        fprintf(stderr, "rotyre steady: give --load N (> 0) and --speed M_PER_S (>= 0)\n");
+        return 2;
+    }
+    rotyre_tyre *t = rotyre_tyre_new();
+    if (!t) return 1;
+    int st = rotyre_tyre_load(t, tyre_file);
+    if (st < 0) {
+        fprintf(stderr, "rotyre steady: %s\n", rotyre_last_error(t));
+        rotyre_tyre_free(t);
+        return 1;
+    }
+    if (st == ROTYRE_WARNING) fprintf(stderr, "%s", rotyre_warnings(t));
+    if (cli_mkdir_p(out)) {
+        fprintf(stderr, "rotyre steady: cannot create %s\n", out);
+        rotyre_tyre_free(t);
+        return 1;
+    }
+    rotyre_steady_result r;
+    st = rotyre_steady_run(t, &o, &r);
+    FILE *js = cli_open_out(out, "summary.json");
+    if (js) {
+        fprintf(js, "{\n");
+        cli_json_str(js, "job", "steady", 0);
+        cli_json_str(js, "tyre", tyre_file, 0);
+        cli_json_str(js, "status", rotyre_status_name(st), 0);
+        if (st) cli_json_str(js, "message", rotyre_last_error(t), 0);
+        cli_json_num(js, "load_N", o.load, 0);
+        cli_json_num(js, "speed_mps", o.speed, 0);
+        cli_json_num(js, "residual", r.residual, 0);
+        cli_json_num(js, "omega0_rad_s", r.omega0, 0);
+        cli_json_num(js, "effective_rolling_radius_m", r.effective_radius, 0);
+        cli_json_num(js, "rolling_resistance", r.rolling_resistance, 0);
+        cli_json_num(js, "axle_height_m", r.axle_height, 0);
+        cli_json_num(js, "Fx_N", r.Fx, 0);
+        cli_json_num(js, "Fz_N", r.Fz, 0);
+        cli_json_num(js, "My_Nm", r.My, 0);
+        cli_json_num(js, "newton_iterations", r.newton, 0);
+        cli_json_num(js, "continuation_steps", r.continuation_steps, 0);
+        cli_json_num(js, "wall_s", r.wall_s, 1);
+        fprintf(js, "}\n");
+        fclose(js);
+    }
+    if (st) {
+        fprintf(stderr, "rotyre steady: %s\n", rotyre_last_error(t));
+        rotyre_tyre_free(t);
+        return 1;
+    }
+    printf("steady free rolling at %g m/s, %g N: residual %.2g, spin %.5g rad/s, effective radius %.5f m, rolling "
+           "resistance %.5f, axle %.5f m, Fx %.2f N, My %.2g N m (%.1f s)\n",
+           o.speed, o.load, r.residual, r.omega0, r.effective_radius, r.rolling_resistance, r.axle_height, r.Fx, r.My,
+           r.wall_s);
+    printf("results in %s/\n", out);
+    rotyre_tyre_free(t);
+    return 0;
+}

@@ -1,0 +1,136 @@
+/* Steady free rolling: static preload, continuation in speed, Newton, secant on the axle height (§15.6). */
+#include "steady_rolling.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "rotyre/rotyre.h"
+#include "steady.h"
+
+int rt_rolling_init(rt_rolling *R, rotyre_tyre *t, const rt_road *road, rt_err *e)
+{
+    memset(R, 0, sizeof *R);
+    if (!road) {
+        R->own_road = rt_road_new();
+        if (!R->own_road) return rt_err_set(e, ROTYRE_E_NOMEM, "steady rolling: out of memory");
+        road = R->own_road;
+    }
+    int st = rt_rig_init(&R->rig, t, road, 1, e);
+    if (!st) st = rt_rig_inflate(&R->rig, e);
+    if (st) {
+        rt_rig_free(&R->rig);
+        rt_road_free(R->own_road);
+        R->own_road = NULL;
+    }
+    return st;
+}
+
+void rt_rolling_free(rt_rolling *R)
+{
+    rt_euler_free(&R->E);
+    rt_rig_free(&R->rig);
+    rt_road_free(R->own_road);
+    free(R->y);
+    memset(R, 0, sizeof *R);
+}
+
+/* Newton at the current axle height; then the spindle figures */
+static int solve_at_height(rt_rolling *R, double h, int *newton, rt_err *e)
+{
+    rt_model *md = &R->rig.md;
+    const double dz = h - R->rig.line.c0[2];
+    for (int f = 0; f < md->mesh.nfree; ++f) R->y[md->off_x + 3 * f + 2] += dz; /* rigid predictor */
+    R->rig.line.c0[2] = h;
+    rt_steady_opts so = {1e-10, 30, 0};
+    rt_steady_report rep;
+    const int st = rt_steady_solve(&R->E, R->y, &so, &rep, e);
+    *newton += rep.newton;
+    R->residual = rep.residual;
+    return st;
+}
+
+int rt_rolling_solve(rt_rolling *R, const rt_rolling_opts *o, rt_err *e)
+{
+    if (!(o->load > 0) || !(o->speed >= 0) || !isfinite(o->speed))
+        return rt_err_set(e, ROTYRE_E_ARG, "steady rolling: load %g N, speed %g m/s", o->load, o->speed);
+    const double tol = o->load_tol > 0 ? o->load_tol : 1e-4;
+    rt_rig *rig = &R->rig;
+    rt_model *md = &rig->md;
+    int st = rt_rig_static_load(rig, o->load, 0, NULL, NULL, NULL, e);
+    if (st) return rt_err_prefix(e, st, "steady rolling: static preload");
+    /* the free-rim layout: rim angle (pinned) and spin appended */
+    const int nold = md->n, rim_old = md->off_rim;
+    md->spin = RT_SPIN_FREE;
+    rt_model_layout(md, e);
+    R->y = calloc((size_t)md->n, sizeof *R->y);
+    if (!R->y) return rt_err_set(e, ROTYRE_E_NOMEM, "steady rolling: out of memory");
+    memcpy(R->y, rig->y, (size_t)rim_old * sizeof *R->y);
+    (void)nold;
+    st = rt_euler_init(&R->E, md, &rig->line, e);
+    if (st) return st;
+    R->ready = 1;
+    const int steps = o->speed_steps > 0 ? o->speed_steps : (int)fmax(2.0, ceil(o->speed / 4.0));
+    double h = rig->axle_height, re = md->p->unloaded_radius - (rig->inflated_radius - h) / 3.0;
+    double slope = -2.5e5; /* dFz/dh [N/m], refined by the secant */
+    /* continuation in speed; a step that fails is retried from the last converged state with
+     * half the increment (the stick/slip and contact-boundary laws are only piecewise smooth) */
+    double *ygood = malloc((size_t)md->n * sizeof *ygood);
+    if (!ygood) return rt_err_set(e, ROTYRE_E_NOMEM, "steady rolling: out of memory");
+    memcpy(ygood, R->y, (size_t)md->n * sizeof *ygood);
+    double Vgood = 0.0, hgood = h, dV = o->speed / steps;
+    int halvings = 0;
+    while (Vgood < o->speed && !st) {
+        const double V = fmin(o->speed, Vgood + dV);
+        const double w = re > 0 ? V / re : 0.0;
+        R->y[md->off_rim] = 0.0;
+        R->y[md->off_rim + 1] = w * R->E.kappa1;
+        rt_euler_set_operating(&R->E, w, V);
+        rt_euler_stream_velocities(&R->E, R->y);
+        ++R->continuation;
+        st = solve_at_height(R, h, &R->newton, e);
+        /* the load: secant on the axle height */
+        double hp = h, Fp = md->spindle.F[2];
+        for (int it = 0; !st && it < 12 && fabs(md->spindle.F[2] - o->load) > tol * o->load; ++it) {
+            const double Fz = md->spindle.F[2];
+            const double hn = h + (o->load - Fz) / slope;
+            st = solve_at_height(R, hn, &R->newton, e);
+            if (st) break;
+            ++R->outer;
+            const double Fn = md->spindle.F[2];
+            if (hn != hp && Fn != Fp) slope = (Fn - Fp) / (hn - hp);
+            hp = hn, Fp = Fn, h = hn;
+        }
+        if (!st && fabs(md->spindle.F[2] - o->load) > tol * o->load)
+            st = rt_err_set(e, ROTYRE_E_SOLVER, "steady rolling at %g m/s: Fz %.6g N, not %g N after 12 secant steps", V,
+                            md->spindle.F[2], o->load);
+        if (st == ROTYRE_E_SOLVER && halvings < 6) {
+            /* back to the last converged state, half the increment */
+            memcpy(R->y, ygood, (size_t)md->n * sizeof *R->y);
+            h = hgood;
+            R->rig.line.c0[2] = h;
+            dV *= 0.5;
+            ++halvings;
+            st = ROTYRE_OK;
+            continue;
+        }
+        if (st) {
+            st = rt_err_prefix(e, st, "steady rolling at %g m/s (continuation from %g m/s, %d halvings)", V, Vgood,
+                               halvings);
+            break;
+        }
+        R->omega0 = R->E.omega0;
+        if (R->omega0 > 0) re = V / R->omega0;
+        memcpy(ygood, R->y, (size_t)md->n * sizeof *ygood);
+        Vgood = V, hgood = h;
+    }
+    free(ygood);
+    if (st) return st;
+    const rt_spindle *sp = &md->spindle;
+    R->speed = o->speed;
+    R->axle_height = h;
+    R->Fx = sp->F[0], R->Fy = sp->F[1], R->Fz = sp->F[2], R->My = sp->M[1];
+    R->effective_radius = R->omega0 > 0 ? o->speed / R->omega0 : NAN;
+    R->rolling_resistance = R->Fz != 0 ? -R->Fx / R->Fz : NAN;
+    return ROTYRE_OK;
+}
