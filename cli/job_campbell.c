@@ -104,31 +104,34 @@ int job_campbell(int argc, char **argv)
     fprintf(js, "  \"campbell\": [");
     int failed = 0;
     const double w0 = cli_wall();
+    rotyre_modes_opts o = {0, fmin, fmax, 0, load, 0};
+    rotyre_modes_result res[MAX_SPEEDS];
+    st = rotyre_campbell_run(t, &o, speeds, ns, res);
+    if (st) {
+        fprintf(stderr, "rotyre campbell: %s\n", rotyre_last_error(t));
+        failed = 1;
+    }
     for (int s = 0; s < ns; ++s) {
-        rotyre_modes_opts o = {0, fmin, fmax, 0, load, speeds[s]};
-        rotyre_modes_result r;
-        st = rotyre_modes_run(t, &o, &r);
-        fprintf(js, "%s\n    {\"speed_mps\": %g, \"status\": \"%s\"", s ? "," : "", speeds[s], rotyre_status_name(st));
-        if (st) {
-            fprintf(stderr, "rotyre campbell: %g m/s: %s\n", speeds[s], rotyre_last_error(t));
+        const rotyre_modes_result *r = &res[s];
+        const int ok = r->modes != NULL;
+        fprintf(js, "%s\n    {\"speed_mps\": %g, \"status\": \"%s\"", s ? "," : "", speeds[s], ok ? "OK" : "not reached");
+        if (!ok) {
             fprintf(js, "}");
-            failed = 1;
             continue;
         }
-        fprintf(js, ", \"spin_rad_s\": %.6g, \"rolling_resistance\": %.6g, \"modes\": [", r.steady.omega0,
-                r.steady.rolling_resistance);
-        printf("%5.1f m/s (spin %.4g rad/s):", speeds[s], r.steady.omega0);
-        for (int k = 0; k < r.n; ++k) {
-            const rotyre_mode *m = &r.modes[k];
+        fprintf(js, ", \"spin_rad_s\": %.6g, \"rolling_resistance\": %.6g, \"steady_residual\": %.3g, \"modes\": [",
+                r->steady.omega0, r->steady.rolling_resistance, r->steady_residual);
+        printf("%5.1f m/s (spin %.4g rad/s, RRC %.4f):", speeds[s], r->steady.omega0, r->steady.rolling_resistance);
+        for (int k = 0; k < r->n; ++k) {
+            const rotyre_mode *m = &r->modes[k];
             fprintf(js, "%s{\"freq_hz\": %.6g, \"damping_ratio\": %.6g, \"name\": \"%s\"}", k ? ", " : "", m->freq_hz,
                     m->damping_ratio, m->name);
             fprintf(csv, "%g,%.6g,%.6g,%s\n", speeds[s], m->freq_hz, m->damping_ratio, m->name);
             if (!strcmp(m->name, "fore-aft") || !strcmp(m->name, "vertical"))
                 printf("  %s %.2f Hz (zeta %.3f)", m->name, m->freq_hz, m->damping_ratio);
         }
-        printf("  [%d modes]\n", r.n);
+        printf("  [%d modes]\n", r->n);
         fprintf(js, "]}");
-        fflush(stdout);
     }
     fprintf(js, "\n  ],\n");
     cli_json_num(js, "wall_s", cli_wall() - w0, 1);

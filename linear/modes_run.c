@@ -106,7 +106,7 @@ static int modes_unloaded(rotyre_tyre *t, const rotyre_modes_opts *o, rt_rolling
     if (!st) {
         rt_euler_set_operating(&E, o->spin, 0.0);
         rt_euler_stream_velocities(&E, rig.y);
-        rt_steady_opts so = {1e-10, 30, 1};
+        rt_steady_opts so = {1e-10, 30, 1, 0, 0};
         rt_steady_report rep;
         st = rt_steady_solve(&E, rig.y, &so, &rep, e);
         if (st) rt_err_prefix(e, st, "steady state");
@@ -177,5 +177,73 @@ int rotyre_modes_run(rotyre_tyre *t, const rotyre_modes_opts *opts, rotyre_modes
     if (st) rt_err_prefix(e, st, "rotyre_modes_run");
     if (!st) st = publish(t, modes, nm, res, e);
     free(modes);
+    return st;
+}
+
+int rotyre_campbell_run(rotyre_tyre *t, const rotyre_modes_opts *opts, const double *speeds, int n,
+                        rotyre_modes_result *res)
+{
+    if (!t || !opts || !speeds || !res || n < 1) return ROTYRE_E_ARG;
+    rt_err *e = &t->obj.err;
+    if (!t->loaded) return rt_err_set(e, ROTYRE_E_STATE, "rotyre_campbell_run: no tyre loaded");
+    rotyre_modes_opts o = *opts;
+    if (o.fmin_hz == 0 && o.fmax_hz == 0) o.fmin_hz = 5.0, o.fmax_hz = 130.0;
+    if (o.max_modes <= 0) o.max_modes = 400;
+    if (!(o.load > 0) || !(o.fmin_hz > 0) || !(o.fmax_hz > o.fmin_hz))
+        return rt_err_set(e, ROTYRE_E_ARG, "rotyre_campbell_run: load %g N, band %g-%g Hz", o.load, o.fmin_hz, o.fmax_hz);
+    for (int s = 0; s < n; ++s)
+        if (!(speeds[s] >= 0) || !isfinite(speeds[s]))
+            return rt_err_set(e, ROTYRE_E_ARG, "rotyre_campbell_run: speed %d is %g m/s", s + 1, speeds[s]);
+    memset(res, 0, (size_t)n * sizeof *res);
+    rt_rolling_mode *modes = malloc((size_t)o.max_modes * sizeof *modes);
+    rotyre_mode *all = malloc((size_t)n * o.max_modes * sizeof *all);
+    if (!modes || !all) {
+        free(modes), free(all);
+        return rt_err_set(e, ROTYRE_E_NOMEM, "rotyre_campbell_run: out of memory");
+    }
+    rt_rolling R;
+    int st = rt_rolling_init(&R, t, NULL, e);
+    const int inited = st == ROTYRE_OK;
+    for (int s = 0; !st && s < n; ++s) {
+        double w0 = wall();
+        rt_rolling_opts ro = {speeds[s], o.load, 0, 0};
+        st = rt_rolling_solve(&R, &ro, e);
+        if (st) {
+            rt_err_prefix(e, st, "rotyre_campbell_run at %g m/s", speeds[s]);
+            break;
+        }
+        steady_result(&R, &res[s].steady);
+        res[s].steady.wall_s = res[s].wall_steady_s = wall() - w0;
+        res[s].steady_residual = R.residual;
+        w0 = wall();
+        rt_eig_stats es;
+        int nm = 0;
+        st = rt_rolling_modes(&R.E, R.y, o.fmin_hz, o.fmax_hz, o.max_modes, modes, &nm, &es, e);
+        if (st) {
+            rt_err_prefix(e, st, "rotyre_campbell_run: modes at %g m/s", speeds[s]);
+            break;
+        }
+        res[s].wall_modes_s = wall() - w0;
+        res[s].states = R.E.n - (R.rig.md.off_zb - R.rig.md.off_ef);
+        rotyre_mode *out = &all[(size_t)s * o.max_modes];
+        int k = 0;
+        for (int q = 0; q < nm; ++q) {
+            if (modes[q].structural < 0.5 || !modes[q].resolved) continue;
+            rotyre_mode *m = &out[k++];
+            memset(m, 0, sizeof *m);
+            m->freq_hz = modes[q].freq_hz;
+            m->damping_ratio = modes[q].damping_ratio;
+            m->harmonic = modes[q].cls.harmonic;
+            m->direction = modes[q].direction;
+            memcpy(m->name, modes[q].name, sizeof m->name);
+            m->name[sizeof m->name - 1] = 0;
+        }
+        res[s].n = k;
+        res[s].modes = out;
+    }
+    if (inited) rt_rolling_free(&R);
+    free(modes);
+    free(t->modes_store);
+    t->modes_store = all;
     return st;
 }

@@ -90,7 +90,7 @@ static int newton(rt_euler *E, double *y, const rt_steady_opts *o, newton_ws *w,
 
 int rt_steady_solve(rt_euler *E, double *y, const rt_steady_opts *opts, rt_steady_report *r, rt_err *e)
 {
-    rt_steady_opts o = {1e-10, 30, 0};
+    rt_steady_opts o = {1e-10, 30, 0, 0, 0};
     if (opts) {
         o = *opts;
         if (!(o.tol > 0)) o.tol = 1e-10;
@@ -114,6 +114,10 @@ int rt_steady_solve(rt_euler *E, double *y, const rt_steady_opts *opts, rt_stead
     }
     if (o.freeze_friction)
         for (int k = md->off_ef; k < md->off_zb; ++k) w.frozen[k] = 1;
+    if (o.freeze_bristles)
+        for (int k = md->off_zb; k < md->off_rim; ++k) w.frozen[k] = 1;
+    if (o.freeze_rim)
+        for (int k = md->off_rim; k < n; ++k) w.frozen[k] = 1;
     memcpy(y0, y, (size_t)n * sizeof *y);
     int st = newton(E, y, &o, &w, &rep, e);
     if (st == ROTYRE_E_SOLVER && E->omega0 != 0.0 && !E->free_rim) { /* a free rim's caller continues itself */

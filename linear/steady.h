@@ -11,6 +11,8 @@ typedef struct rt_steady_opts {
     double tol;            /* relative residual (rt_euler_relative_residual) to reach; default 1e-10 */
     int maxit;             /* Newton iterations per continuation step; default 30 */
     int freeze_friction;   /* keep the inner-friction states as they are (see rt_steady_solve) */
+    int freeze_bristles;   /* keep the bristle states as they are (at rest: no slip, no transport) */
+    int freeze_rim;        /* keep the rim states (free rim at rest: the spin is 0 by symmetry) */
 } rt_steady_opts;
 
 typedef struct rt_steady_report {

@@ -42,7 +42,10 @@ static int solve_at_height(rt_rolling *R, double h, int *newton, rt_err *e)
     const double dz = h - R->rig.line.c0[2];
     for (int f = 0; f < md->mesh.nfree; ++f) R->y[md->off_x + 3 * f + 2] += dz; /* rigid predictor */
     R->rig.line.c0[2] = h;
-    rt_steady_opts so = {1e-10, 30, 0};
+    /* at rest the inner-friction and bristle rate equations hold for any state (no strain
+     * rate, no slip, no transport): those states stay as they are (§15.3) */
+    const int rest = R->E.omega0 == 0.0;
+    rt_steady_opts so = {1e-10, 30, rest, rest, rest};
     rt_steady_report rep;
     const int st = rt_steady_solve(&R->E, R->y, &so, &rep, e);
     *newton += rep.newton;
@@ -57,31 +60,50 @@ int rt_rolling_solve(rt_rolling *R, const rt_rolling_opts *o, rt_err *e)
     const double tol = o->load_tol > 0 ? o->load_tol : 1e-4;
     rt_rig *rig = &R->rig;
     rt_model *md = &rig->md;
-    int st = rt_rig_static_load(rig, o->load, 0, NULL, NULL, NULL, e);
-    if (st) return rt_err_prefix(e, st, "steady rolling: static preload");
-    /* the free-rim layout: rim angle (pinned) and spin appended */
-    const int nold = md->n, rim_old = md->off_rim;
-    md->spin = RT_SPIN_FREE;
-    rt_model_layout(md, e);
-    R->y = calloc((size_t)md->n, sizeof *R->y);
-    if (!R->y) return rt_err_set(e, ROTYRE_E_NOMEM, "steady rolling: out of memory");
-    memcpy(R->y, rig->y, (size_t)rim_old * sizeof *R->y);
-    (void)nold;
-    st = rt_euler_init(&R->E, md, &rig->line, e);
-    if (st) return st;
-    R->ready = 1;
-    const int steps = o->speed_steps > 0 ? o->speed_steps : (int)fmax(2.0, ceil(o->speed / 4.0));
-    double h = rig->axle_height, re = md->p->unloaded_radius - (rig->inflated_radius - h) / 3.0;
+    int st = ROTYRE_OK;
+    double Vgood = 0.0, h, re;
+    if (R->ready && o->load == R->load) {
+        /* continue from the last steady state (a speed list: Campbell) */
+        Vgood = R->speed;
+        h = R->axle_height;
+        re = R->effective_radius > 0 ? R->effective_radius : md->p->unloaded_radius;
+    } else {
+        if (R->ready) return rt_err_set(e, ROTYRE_E_STATE, "steady rolling: another load needs a fresh start");
+        st = rt_rig_static_load(rig, o->load, 0, NULL, NULL, NULL, e);
+        if (st) return rt_err_prefix(e, st, "steady rolling: static preload");
+        /* the free-rim layout: rim angle (pinned) and spin appended */
+        const int rim_old = md->off_rim;
+        md->spin = RT_SPIN_FREE;
+        rt_model_layout(md, e);
+        R->y = calloc((size_t)md->n, sizeof *R->y);
+        if (!R->y) return rt_err_set(e, ROTYRE_E_NOMEM, "steady rolling: out of memory");
+        memcpy(R->y, rig->y, (size_t)rim_old * sizeof *R->y);
+        st = rt_euler_init(&R->E, md, &rig->line, e);
+        if (st) return st;
+        R->ready = 1;
+        R->load = o->load;
+        h = rig->axle_height;
+        re = md->p->unloaded_radius - (rig->inflated_radius - h) / 3.0;
+        /* the static state is the steady state at rest */
+        rt_euler_set_operating(&R->E, 0.0, 0.0);
+        if (o->speed == 0.0) {
+            /* polish the static equilibrium into a fixed point of the Eulerian residual */
+            st = solve_at_height(R, h, &R->newton, e);
+            if (st) return rt_err_prefix(e, st, "steady rolling at rest");
+        }
+    }
+    const double span = fabs(o->speed - Vgood);
+    const int steps = o->speed_steps > 0 ? o->speed_steps : (int)fmax(span > 0 ? 2.0 : 1.0, ceil(span / 4.0));
     double slope = -2.5e5; /* dFz/dh [N/m], refined by the secant */
     /* continuation in speed; a step that fails is retried from the last converged state with
      * half the increment (the stick/slip and contact-boundary laws are only piecewise smooth) */
     double *ygood = malloc((size_t)md->n * sizeof *ygood);
     if (!ygood) return rt_err_set(e, ROTYRE_E_NOMEM, "steady rolling: out of memory");
     memcpy(ygood, R->y, (size_t)md->n * sizeof *ygood);
-    double Vgood = 0.0, hgood = h, dV = o->speed / steps;
+    double hgood = h, dV = (o->speed - Vgood) / steps;
     int halvings = 0;
-    while (Vgood < o->speed && !st) {
-        const double V = fmin(o->speed, Vgood + dV);
+    while (fabs(o->speed - Vgood) > 1e-12 * (1.0 + o->speed) && !st) {
+        const double V = dV > 0 ? fmin(o->speed, Vgood + dV) : fmax(o->speed, Vgood + dV);
         const double w = re > 0 ? V / re : 0.0;
         R->y[md->off_rim] = 0.0;
         R->y[md->off_rim + 1] = w * R->E.kappa1;
@@ -126,6 +148,8 @@ int rt_rolling_solve(rt_rolling *R, const rt_rolling_opts *o, rt_err *e)
     }
     free(ygood);
     if (st) return st;
+    /* the spindle loads of the final state (a zero-speed request evaluates the static one) */
+    rt_euler_rhs(&R->E, R->y, R->E.g);
     const rt_spindle *sp = &md->spindle;
     R->speed = o->speed;
     R->axle_height = h;

@@ -22,7 +22,8 @@ typedef struct rt_rolling {
     rt_euler E;
     rt_road *own_road;   /* flat road when the caller gives none */
     double *y;           /* the Eulerian steady state (E.n) */
-    int ready;
+    int ready;           /* switched to the free-rim Eulerian layout at this load */
+    double load;
     /* results */
     double speed, omega0, axle_height, residual;
     double Fx, Fy, Fz, My;        /* spindle, carrier axes [N, N m] */
@@ -35,7 +36,10 @@ typedef struct rt_rolling {
 int rt_rolling_init(rt_rolling *R, rotyre_tyre *t, const rt_road *road, rt_err *e);
 void rt_rolling_free(rt_rolling *R);
 
-/** Static preload, then continuation in speed to the steady free rolling of o. */
+/**
+ * Static preload, then continuation in speed to the steady free rolling of o. Called again on
+ * a solved R with the same load, it continues from the last speed (a speed list).
+ */
 int rt_rolling_solve(rt_rolling *R, const rt_rolling_opts *o, rt_err *e);
 
 #endif

@@ -17,3 +17,10 @@ endif()
 rotyre_add_test(test_steady_rolling SOURCES test_steady_rolling.c LIBS rotyre_linear rotyre_core rotyre_roads rotyre_base
                 ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/205_55R16.tir)
 set_tests_properties(test_steady_rolling PROPERTIES TIMEOUT 900)
+# `rotyre campbell` on the coarse test tyre: continuation over a speed list, fore-aft and vertical named
+if(TARGET rotyre)
+  add_test(NAME test_cli_campbell COMMAND rotyre campbell --tyre ${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir
+           --load 4000 --speeds 0,10 --out ${CMAKE_CURRENT_BINARY_DIR}/campbell-out)
+  set_tests_properties(test_cli_campbell PROPERTIES ENVIRONMENT "${ROTYRE_TEST_ENV}" TIMEOUT 600
+                       PASS_REGULAR_EXPRESSION " 0.0 m/s.*fore-aft [0-9.]+ Hz.*vertical [0-9.]+ Hz.*10.0 m/s.*fore-aft")
+endif()

@@ -258,6 +258,15 @@ typedef struct rotyre_modes_result {
  */
 int rotyre_modes_run(rotyre_tyre *tyre, const rotyre_modes_opts *opts, rotyre_modes_result *res);
 
+/**
+ * Campbell: the modes of the tyre rolling freely on a flat road at opts->load for each of the
+ * n speeds, continuing the steady state from one speed to the next (give them in order).
+ * res has n entries; their mode lists stay valid until the next run on the tyre. Returns the
+ * status of the first speed that failed (the entries before it are filled).
+ */
+int rotyre_campbell_run(rotyre_tyre *tyre, const rotyre_modes_opts *opts, const double *speeds, int n,
+                        rotyre_modes_result *res);
+
 /** Transient roll (and poster, cleat): static preload first, then the axle held at that height. */
 typedef struct rotyre_roll_opts {
     double speed;         /**< forward speed of the wheel centre [m/s] */
