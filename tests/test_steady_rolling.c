@@ -9,6 +9,7 @@
  * Usage: test_steady_rolling TYRE.tir
  */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "check.h"
@@ -54,6 +55,36 @@ int main(int argc, char **argv)
     CHECK(roll(t, 0.5, &slow) == ROTYRE_OK);
     /* the viscoelastic losses grow with the strain rates: more resistance at speed */
     if (roll(t, 20.0, &fast) == ROTYRE_OK) CHECK(fast.rolling_resistance > 5 * slow.rolling_resistance);
+
+    /* the linearisation's finite-difference error: the state matrix at 20 m/s with the
+     * coloured-difference steps halved changes by less than 1e-4 of its norm */
+    if (fast.ready) {
+        rt_euler *E = &fast.E;
+        const int pin = E->pin_rim;
+        E->pin_rim = 0;
+        rt_err ej = {{0}};
+        CHECK(rt_euler_jacobian(E, fast.y, &ej) == ROTYRE_OK);
+        double *A1 = malloc((size_t)E->nnz * sizeof *A1);
+        memcpy(A1, E->Ax, (size_t)E->nnz * sizeof *A1);
+        for (int c = 0; c < E->J.ncols; ++c) E->J.h[c] *= 0.5;
+        CHECK(rt_euler_jacobian(E, fast.y, &ej) == ROTYRE_OK);
+        for (int c = 0; c < E->J.ncols; ++c) E->J.h[c] *= 2.0;
+        E->pin_rim = pin;
+        double dn = 0, an = 0;
+        const rt_model *md = E->md;
+        for (int c = 0; c < E->n; ++c) {
+            if (c >= md->off_ef && c < md->off_zb) continue; /* friction fields: not states of the linear model */
+            for (int64_t q = E->Ap[c]; q < E->Ap[c + 1]; ++q) {
+                const int64_t r = E->Ai[q];
+                if (r >= md->off_ef && r < md->off_zb) continue;
+                dn += (E->Ax[q] - A1[q]) * (E->Ax[q] - A1[q]);
+                an += A1[q] * A1[q];
+            }
+        }
+        fprintf(stderr, "state matrix, steps halved: |A(h/2) - A(h)|_F / |A(h)|_F = %.3g\n", sqrt(dn / an));
+        CHECK_MSG(sqrt(dn / an) < 1e-4, "finite-difference error %.3g", sqrt(dn / an));
+        free(A1);
+    }
 
     /* loaded modes at 0.5 m/s: the fore-aft (belt rotation against the free rim) and vertical modes */
     enum { MAXM = 100 };
