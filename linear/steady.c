@@ -8,6 +8,8 @@
 #include "sparse_lu.h"
 #include "rotyre/rotyre.h"
 
+#define STEADY_REUSE_RATIO 0.3
+
 typedef struct newton_ws {
     rt_lu lu;
     double *F, *dy, *rhs, *yt, *Ft;
@@ -57,15 +59,26 @@ static int newton(rt_euler *E, double *y, const rt_steady_opts *o, newton_ws *w,
     const int n = E->n;
     rt_euler_rhs(E, y, w->F);
     double res = active_residual(E, w, w->F, r->block);
+    /* modified Newton: the factorisation is kept while each iteration cuts the residual at
+     * least STEADY_REUSE_RATIO times (as in statics, §10); a kept one that does not descend
+     * is replaced before giving up */
+    int fresh = 0, have = 0;
+    double ratio = 1.0;
     for (int it = 0; it < o->maxit; ++it) {
         r->residual = res;
         if (res <= o->tol) return ROTYRE_OK;
-        int st = rt_euler_jacobian(E, y, e);
-        if (!st) st = freeze_rows(E, w->frozen, e);
-        if (st) return st;
-        st = rt_lu_factor(&w->lu, n, E->Ap, E->Ai, E->Ax, e);
-        ++r->factorisations;
-        if (st) return rt_err_prefix(e, st, "steady state: the Eulerian Jacobian");
+        int st;
+        if (!have || ratio > STEADY_REUSE_RATIO) {
+            st = rt_euler_jacobian(E, y, e);
+            if (!st) st = freeze_rows(E, w->frozen, e);
+            if (st) return st;
+            st = rt_lu_factor(&w->lu, n, E->Ap, E->Ai, E->Ax, e);
+            ++r->factorisations;
+            if (st) return rt_err_prefix(e, st, "steady state: the Eulerian Jacobian");
+            have = fresh = 1;
+        } else {
+            fresh = 0;
+        }
         for (int k = 0; k < n; ++k) w->rhs[k] = w->frozen[k] ? 0.0 : -w->F[k];
         st = rt_lu_solve(&w->lu, E->Ax, w->rhs, w->dy, 0, e);
         if (st) return st;
@@ -78,7 +91,12 @@ static int newton(rt_euler *E, double *y, const rt_steady_opts *o, newton_ws *w,
             if (rt < res) break;
         }
         ++r->newton;
+        if (!(rt < res) && !fresh) {
+            ratio = 1.0; /* a kept factorisation: try a fresh one */
+            continue;
+        }
         if (!(rt < res)) return ROTYRE_E_SOLVER; /* no descent: the caller may continue in spin */
+        ratio = rt / res;
         memcpy(y, w->yt, (size_t)n * sizeof *y);
         memcpy(w->F, w->Ft, (size_t)n * sizeof *w->F);
         memcpy(r->block, blk, sizeof blk);
