@@ -70,25 +70,10 @@ int job_campbell(int argc, char **argv)
             return 2;
         }
     }
-    rotyre_tyre *t = rotyre_tyre_new();
+    rotyre_tyre *t = cli_open_tyre("campbell", tyre_file, out);
     if (!t) return 1;
-    int st = rotyre_tyre_load(t, tyre_file);
-    if (st < 0) {
-        fprintf(stderr, "rotyre campbell: %s\n", rotyre_last_error(t));
-        rotyre_tyre_free(t);
-        return 1;
-    }
-    if (load <= 0) {
-        char js[1 << 16];
-        rotyre_tyre_describe_json(t, js, sizeof js);
-        const char *k = strstr(js, "\"nominal_load_N\": ");
-        load = k ? atof(k + strlen("\"nominal_load_N\": ")) : 4000.0;
-    }
-    if (cli_mkdir_p(out)) {
-        fprintf(stderr, "rotyre campbell: cannot create %s\n", out);
-        rotyre_tyre_free(t);
-        return 1;
-    }
+    int st;
+    if (load <= 0) load = cli_nominal_load(t);
     FILE *js = cli_open_out(out, "summary.json"), *csv = cli_open_out(out, "campbell.csv");
     if (!js || !csv) {
         if (js) fclose(js);

@@ -73,20 +73,9 @@ int job_modes(int argc, char **argv)
         fprintf(stderr, "rotyre modes: the band %g-%g Hz needs 0 < fmin < fmax\n", o.fmin_hz, o.fmax_hz);
         return 2;
     }
-    rotyre_tyre *t = rotyre_tyre_new();
+    rotyre_tyre *t = cli_open_tyre("modes", tyre_file, out);
     if (!t) return 1;
-    int st = rotyre_tyre_load(t, tyre_file);
-    if (st < 0) {
-        fprintf(stderr, "rotyre modes: %s\n", rotyre_last_error(t));
-        rotyre_tyre_free(t);
-        return 1;
-    }
-    if (st == ROTYRE_WARNING) fprintf(stderr, "%s", rotyre_warnings(t));
-    if (cli_mkdir_p(out)) {
-        fprintf(stderr, "rotyre modes: cannot create %s\n", out);
-        rotyre_tyre_free(t);
-        return 1;
-    }
+    int st;
     rotyre_modes_result r;
     const double w0 = cli_wall();
     st = rotyre_modes_run(t, &o, &r);

@@ -46,27 +46,10 @@ int job_static(int argc, char **argv)
             return 2;
         }
     }
-    rotyre_tyre *t = rotyre_tyre_new();
+    rotyre_tyre *t = cli_open_tyre("static", tyre_file, out);
     if (!t) return 1;
-    int st = rotyre_tyre_load(t, tyre_file);
-    if (st < 0) {
-        fprintf(stderr, "rotyre static: %s\n", rotyre_last_error(t));
-        rotyre_tyre_free(t);
-        return 1;
-    }
-    if (st == ROTYRE_WARNING) fprintf(stderr, "%s", rotyre_warnings(t));
-    if (cli_mkdir_p(out)) {
-        fprintf(stderr, "rotyre static: cannot create %s\n", out);
-        rotyre_tyre_free(t);
-        return 1;
-    }
-    if (load <= 0 && height <= 0) {
-        /* FNOMIN from the file */
-        char js[1 << 16];
-        rotyre_tyre_describe_json(t, js, sizeof js);
-        const char *k = strstr(js, "\"nominal_load_N\": ");
-        load = k ? atof(k + strlen("\"nominal_load_N\": ")) : 4000.0;
-    }
+    int st;
+    if (load <= 0 && height <= 0) load = cli_nominal_load(t); /* FNOMIN from the file */
     rotyre_static_opts o = {load, height, camber * M_PI / 180.0, 0};
     rotyre_static_result r;
     const double w0 = cli_wall();

@@ -47,20 +47,9 @@ int job_steady(int argc, char **argv)
         fprintf(stderr, "rotyre steady: give --load N (> 0) and --speed M_PER_S (>= 0)\n");
         return 2;
     }
-    rotyre_tyre *t = rotyre_tyre_new();
+    rotyre_tyre *t = cli_open_tyre("steady", tyre_file, out);
     if (!t) return 1;
-    int st = rotyre_tyre_load(t, tyre_file);
-    if (st < 0) {
-        fprintf(stderr, "rotyre steady: %s\n", rotyre_last_error(t));
-        rotyre_tyre_free(t);
-        return 1;
-    }
-    if (st == ROTYRE_WARNING) fprintf(stderr, "%s", rotyre_warnings(t));
-    if (cli_mkdir_p(out)) {
-        fprintf(stderr, "rotyre steady: cannot create %s\n", out);
-        rotyre_tyre_free(t);
-        return 1;
-    }
+    int st;
     rotyre_steady_result r;
     st = rotyre_steady_run(t, &o, &r);
     FILE *js = cli_open_out(out, "summary.json");

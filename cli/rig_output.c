@@ -28,6 +28,34 @@ double cli_wall(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+rotyre_tyre *cli_open_tyre(const char *job, const char *file, const char *out)
+{
+    rotyre_tyre *t = rotyre_tyre_new();
+    if (!t) return NULL;
+    const int st = rotyre_tyre_load(t, file);
+    if (st < 0) {
+        fprintf(stderr, "rotyre %s: %s\n", job, rotyre_last_error(t));
+        rotyre_tyre_free(t);
+        return NULL;
+    }
+    if (st == ROTYRE_WARNING) fprintf(stderr, "%s", rotyre_warnings(t));
+    if (out && cli_mkdir_p(out)) {
+        fprintf(stderr, "rotyre %s: cannot create %s\n", job, out);
+        rotyre_tyre_free(t);
+        return NULL;
+    }
+    return t;
+}
+
+double cli_nominal_load(const rotyre_tyre *t)
+{
+    static const char key[] = "\"nominal_load_N\": ";
+    char js[1 << 16];
+    rotyre_tyre_describe_json(t, js, sizeof js);
+    const char *k = strstr(js, key);
+    return k ? atof(k + strlen(key)) : 4000.0;
+}
+
 FILE *cli_open_out(const char *dir, const char *name)
 {
     char path[4096];

@@ -9,6 +9,15 @@
 /** Default tyre: the shipped 205/55 R16 (path fixed at build time). */
 const char *cli_default_tyre(void);
 
+/**
+ * Load the property file for job `job` and create the output folder `out` (NULL: none):
+ * prints the file's warnings, and on failure the reason. NULL on failure.
+ */
+rotyre_tyre *cli_open_tyre(const char *job, const char *file, const char *out);
+
+/** FNOMIN of the loaded tyre [N] (4000 N when the file has none). */
+double cli_nominal_load(const rotyre_tyre *t);
+
 /** Open out/name for writing; prints the reason on failure. */
 FILE *cli_open_out(const char *dir, const char *name);
 

@@ -67,11 +67,10 @@ int rotyre_steady_run(rotyre_tyre *t, const rotyre_steady_opts *o, rotyre_steady
     return st;
 }
 
-/* the tyre's modes of the list (not transported internal fields, not grid-scale waves) */
-static int publish(rotyre_tyre *t, const rt_rolling_mode *modes, int nm, rotyre_modes_result *res, rt_err *e)
+/* The tyre's modes of the list into out (not transported internal fields, not grid-scale
+ * waves); returns how many. */
+static int public_modes(const rt_rolling_mode *modes, int nm, rotyre_mode *out)
 {
-    rotyre_mode *out = malloc((size_t)(nm > 0 ? nm : 1) * sizeof *out);
-    if (!out) return rt_err_set(e, ROTYRE_E_NOMEM, "rotyre_modes_run: out of memory");
     int k = 0;
     for (int q = 0; q < nm; ++q) {
         if (modes[q].structural < 0.5 || !modes[q].resolved) continue;
@@ -84,9 +83,17 @@ static int publish(rotyre_tyre *t, const rt_rolling_mode *modes, int nm, rotyre_
         memcpy(m->name, modes[q].name, sizeof m->name);
         m->name[sizeof m->name - 1] = 0;
     }
+    return k;
+}
+
+/* The list kept in the tyre (valid until its next run). */
+static int publish(rotyre_tyre *t, const rt_rolling_mode *modes, int nm, rotyre_modes_result *res, rt_err *e)
+{
+    rotyre_mode *out = malloc((size_t)(nm > 0 ? nm : 1) * sizeof *out);
+    if (!out) return rt_err_set(e, ROTYRE_E_NOMEM, "rotyre_modes_run: out of memory");
     free(t->modes_store);
     t->modes_store = out;
-    res->n = k;
+    res->n = public_modes(modes, nm, out);
     res->modes = out;
     return ROTYRE_OK;
 }
@@ -226,19 +233,7 @@ int rotyre_campbell_run(rotyre_tyre *t, const rotyre_modes_opts *opts, const dou
         res[s].wall_modes_s = wall() - w0;
         res[s].states = R.E.n - (R.rig.md.off_zb - R.rig.md.off_ef);
         rotyre_mode *out = &all[(size_t)s * o.max_modes];
-        int k = 0;
-        for (int q = 0; q < nm; ++q) {
-            if (modes[q].structural < 0.5 || !modes[q].resolved) continue;
-            rotyre_mode *m = &out[k++];
-            memset(m, 0, sizeof *m);
-            m->freq_hz = modes[q].freq_hz;
-            m->damping_ratio = modes[q].damping_ratio;
-            m->harmonic = modes[q].cls.harmonic;
-            m->direction = modes[q].direction;
-            memcpy(m->name, modes[q].name, sizeof m->name);
-            m->name[sizeof m->name - 1] = 0;
-        }
-        res[s].n = k;
+        res[s].n = public_modes(modes, nm, out);
         res[s].modes = out;
     }
     if (inited) rt_rolling_free(&R);
