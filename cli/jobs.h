@@ -18,5 +18,7 @@ int job_poster(int argc, char **argv);
 int job_modes(int argc, char **argv);
 int job_steady(int argc, char **argv);
 int job_campbell(int argc, char **argv);
+int job_linearise(int argc, char **argv);
+int job_tf(int argc, char **argv);
 
 #endif

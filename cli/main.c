@@ -15,6 +15,8 @@ static const cli_job JOBS[] = {
     {"steady", "steady free rolling on a flat road (Eulerian description): spin, rolling radius, resistance", job_steady},
     {"modes", "modes of the linear model: rolling on the road (--load --speed) or spinning free (--unloaded)", job_modes},
     {"campbell", "modes of the rolling tyre over a list of speeds (table, CSV, PNG)", job_campbell},
+    {"linearise", "the linear state-space model at steady rolling (A, B, B', C, D, D') into model.mat", job_linearise},
+    {"tf", "transfer functions of the linear model, exact or modal (CSV, Bode PNG)", job_tf},
 };
 static const int NJOBS = (int)(sizeof JOBS / sizeof JOBS[0]);
 

@@ -17,7 +17,7 @@ static inline double ramp(double d, double e)
 }
 
 int tread_contact_forces(const rt_mesh *m, const rt_tyre_params *p, const rt_road *road,
-                         const rt_ground_state *gs, double t, const double *x, const double *v,
+                         const rt_road_patch *patch, const rt_ground_state *gs, double t, const double *x, const double *v,
                          const double *zb, rt_road_hint *hints, double *f, double *zbdot,
                          rt_tread_state *st, rt_contact_totals *tot)
 {
@@ -64,6 +64,8 @@ int tread_contact_forces(const rt_mesh *m, const rt_tyre_params *p, const rt_roa
             cs_.n[0] = R[6], cs_.n[1] = R[7], cs_.n[2] = R[8];
             memset(cs_.v, 0, sizeof cs_.v);
             cs_.mu = 1.0;
+        } else if (patch) {
+            rt_road_patch_apply(patch, tip, &cs_); /* the linear model's road-patch inputs */
         }
         const double pen = -cs_.gap;
         double rel[3];

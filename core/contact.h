@@ -9,6 +9,7 @@
 
 #include "mesh.h"
 #include "road.h"
+#include "road_patch.h"
 #include "tyre_params.h"
 
 /** Largest bristle relaxation rate [1/s] (off contact): 20 us time constant. */
@@ -38,7 +39,7 @@ typedef struct rt_contact_totals {
  * Returns ROTYRE_OK or the road's status (a point outside a road whose border says error).
  */
 int tread_contact_forces(const rt_mesh *m, const rt_tyre_params *p, const rt_road *road,
-                         const rt_ground_state *gs, double t, const double *x, const double *v,
+                         const rt_road_patch *patch, const rt_ground_state *gs, double t, const double *x, const double *v,
                          const double *zb, rt_road_hint *hints, double *f, double *zbdot,
                          rt_tread_state *st, rt_contact_totals *tot);
 

@@ -149,7 +149,7 @@ static int column_rows(ctx *cx, int col, rowset *s)
 void rt_jac_free(rt_jac *J)
 {
     free(J->colptr), free(J->rowidx), free(J->val), free(J->diag), free(J->colour_ptr), free(J->colour_cols);
-    free(J->ext_ptr), free(J->ext_rows), free(J->h), free(J->hc), free(J->y1), free(J->g0), free(J->g1), free(J->rf0), free(J->rf1);
+    free(J->ext_ptr), free(J->ext_rows), free(J->ext_val), free(J->h), free(J->hc), free(J->y1), free(J->g0), free(J->g1), free(J->rf0), free(J->rf1);
     memset(J, 0, sizeof *J);
 }
 
@@ -237,7 +237,8 @@ static int jac_build(rt_jac *J, rt_model *md, int ncols, int combo, rt_err *e)
     J->rowidx = malloc((size_t)nnz * sizeof *J->rowidx);
     J->val = calloc((size_t)nnz, sizeof *J->val);
     J->ext_rows = malloc(((size_t)next_nnz + 1) * sizeof *J->ext_rows);
-    if (!J->rowidx || !J->val || !J->ext_rows) goto oom;
+    J->ext_val = calloc((size_t)next_nnz + 1, sizeof *J->ext_val);
+    if (!J->rowidx || !J->val || !J->ext_rows || !J->ext_val) goto oom;
     /* pass 2: rows, and greedy colouring on the row sets (rim row excluded) */
     int ncol = 0, capc = 0;
     char **used = NULL; /* per colour: flag per extended row */
@@ -394,6 +395,8 @@ static int jac_eval(rt_jac *J, rt_model *md, double t, const double *y, const do
                 const int64_t r = J->rowidx[q];
                 J->val[q] = (J->g1[r] - J->g0[r]) * ih;
             }
+            for (int q = J->ext_ptr[col]; q < J->ext_ptr[col + 1]; ++q)
+                J->ext_val[q] = (J->rf1[J->ext_rows[q]] - J->rf0[J->ext_rows[q]]) * ih;
             if (J->rim_row >= 0 && col < md->off_rim && J->ext_ptr[col + 1] > J->ext_ptr[col]) {
                 /* d(omega')/dy_col = e_y . sum_i r_i x d f_i / I */
                 double dM = 0.0;

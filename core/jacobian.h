@@ -23,6 +23,8 @@ typedef struct rt_jac {
     int ncolours;
     int *colour_ptr, *colour_cols; /* columns grouped by colour */
     int *ext_ptr, *ext_rows;       /* per column: rim-node force rows it perturbs */
+    double *ext_val;               /* d(rim-node force)/dy on those rows (last evaluation): the
+                                    * spindle rows of the linear model's C (linear/linearise.c) */
     int rim_row;                   /* omega row of a free rim, else -1 */
     double *h;                     /* finite-difference step per column */
     double *hc;                    /* step used in the last evaluation */

@@ -159,7 +159,7 @@ int rt_model_rhs(rt_model *md, double t, const double *y, double *ydot)
          * or the poster rig's prescribed motion) */
         rt_ground_state gs;
         rt_ground_state_at(md->ground ? md->ground : rt_road_ground_const(md->road), t, &gs);
-        md->road_status = tread_contact_forces(m, p, md->road, &gs, t, md->x, md->v, &y[md->off_zb], md->hints,
+        md->road_status = tread_contact_forces(m, p, md->road, md->patch, &gs, t, md->x, md->v, &y[md->off_zb], md->hints,
                                                md->fc, ydot ? &ydot[md->off_zb] : NULL, md->tread, &md->contact);
     } else {
         memset(&md->contact, 0, sizeof md->contact);

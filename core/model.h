@@ -47,6 +47,7 @@ typedef struct rt_model {
     rt_mesh mesh;
     const rt_road *road;
     const rt_ground *ground;
+    const rt_road_patch *patch; /* not owned; NULL: none (the linear model's patch inputs, §17.4) */
     rt_carrier_fn carrier;
     void *carrier_user;
     rt_spin_mode spin;

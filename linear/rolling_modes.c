@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "linearise.h"
 #include "rotyre/rotyre.h"
 
 /* travelling sense of harmonic n in the position part u (complex, 3 per free node, world axes):
@@ -72,43 +73,18 @@ int rt_rolling_modes(rt_euler *E, const double *y, double fmin_hz, double fmax_h
                      rt_rolling_mode *modes, int *nmodes, rt_eig_stats *stats, rt_err *e)
 {
     *nmodes = 0;
-    /* a free rim: the linear model's rim angle and spin are states about the fixed Omega0 */
-    const int pin = E->pin_rim;
-    E->pin_rim = 0;
-    double *yl = malloc((size_t)E->n * sizeof *yl);
-    if (!yl) return rt_err_set(e, ROTYRE_E_NOMEM, "rolling modes: out of memory");
-    memcpy(yl, y, (size_t)E->n * sizeof *yl);
-    int st = rt_euler_jacobian(E, yl, e);
-    E->pin_rim = pin;
-    free(yl);
+    /* the linear model's states: the rim angle and spin of a free rim about the fixed Omega0,
+     * not the inner-friction fields (§15.5: their perturbation is not linearisable in a useful
+     * way and, transported, fills the band with clusters) */
+    rt_csc Ac;
+    int *old_of = NULL;
+    int st = rt_lin_state_matrix(E, y, RT_LIN_RIM_FREE, &Ac, &old_of, e);
     if (st) return st;
     const rt_model *md = E->md;
     const int on_road = md->use_contact && md->road && md->contact.in_contact > 0;
     const int nx = 3 * md->mesh.nfree;
-    /* the linear model's states: all but the inner-friction fields (§15.5: their perturbation
-     * is not linearisable in a useful way and, transported, fills the band with clusters) */
-    int *old_of = malloc((size_t)E->n * sizeof *old_of), *new_of = malloc((size_t)E->n * sizeof *new_of);
-    int64_t *Sp = malloc(((size_t)E->n + 1) * sizeof *Sp), *Si = malloc((size_t)E->nnz * sizeof *Si);
-    double *Sx = malloc((size_t)E->nnz * sizeof *Sx);
-    if (!old_of || !new_of || !Sp || !Si || !Sx) {
-        free(old_of), free(new_of), free(Sp), free(Si), free(Sx);
-        return rt_err_set(e, ROTYRE_E_NOMEM, "rolling modes: out of memory");
-    }
-    int n = 0;
-    for (int k = 0; k < E->n; ++k) {
-        const int keep = k < md->off_ef || k >= md->off_zb;
-        new_of[k] = keep ? n : -1;
-        if (keep) old_of[n++] = k;
-    }
-    int64_t nz = 0;
-    for (int c = 0; c < n; ++c) {
-        Sp[c] = nz;
-        const int oc = old_of[c];
-        for (int64_t q = E->Ap[oc]; q < E->Ap[oc + 1]; ++q)
-            if (new_of[E->Ai[q]] >= 0) Si[nz] = new_of[E->Ai[q]], Sx[nz++] = E->Ax[q];
-    }
-    Sp[n] = nz;
-    rt_sparse A = {n, Sp, Si, Sx};
+    const int n = Ac.nrows;
+    rt_sparse A = {n, Ac.p, Ac.i, Ac.x};
     rt_eig_opts o;
     memset(&o, 0, sizeof o);
     o.fmin_hz = fmin_hz, o.fmax_hz = fmax_hz, o.max_modes = max_modes;
@@ -119,7 +95,7 @@ int rt_rolling_modes(rt_euler *E, const double *y, double fmin_hz, double fmax_h
     double complex *vec = malloc((size_t)max_modes * n * sizeof *vec);
     double *ur = malloc((size_t)nx * sizeof *ur), *ui = malloc((size_t)nx * sizeof *ui);
     if (!lam || !vec || !ur || !ui) {
-        free(lam), free(vec), free(ur), free(ui), free(old_of), free(new_of), free(Sp), free(Si), free(Sx);
+        free(lam), free(vec), free(ur), free(ui), free(old_of), rt_csc_free(&Ac);
         return rt_err_set(e, ROTYRE_E_NOMEM, "rolling modes: out of memory for %d modes of %d states", max_modes, n);
     }
     int nf = 0;
@@ -171,6 +147,6 @@ int rt_rolling_modes(rt_euler *E, const double *y, double fmin_hz, double fmax_h
             snprintf(md_k->name, sizeof md_k->name, "%s", md_k->cls.name);
     }
     if (!st) *nmodes = nf;
-    free(lam), free(vec), free(ur), free(ui), free(old_of), free(new_of), free(Sp), free(Si), free(Sx);
+    free(lam), free(vec), free(ur), free(ui), free(old_of), rt_csc_free(&Ac);
     return st;
 }

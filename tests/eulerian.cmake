@@ -24,3 +24,18 @@ if(TARGET rotyre)
   set_tests_properties(test_cli_campbell PROPERTIES ENVIRONMENT "${ROTYRE_TEST_ENV}" TIMEOUT 600
                        PASS_REGULAR_EXPRESSION " 0.0 m/s.*fore-aft [0-9.]+ Hz.*vertical [0-9.]+ Hz.*10.0 m/s.*fore-aft")
 endif()
+# the linear model A, B, Bp, C, D, Dp: step check, flat-road invariants, exact vs modal G (coarse mesh)
+rotyre_add_test(test_linearise SOURCES test_linearise.c LIBS rotyre_linear rotyre_core rotyre_roads rotyre_base
+                ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/205_55R16.tir)
+set_tests_properties(test_linearise PROPERTIES TIMEOUT 900)
+# `rotyre linearise` (with the step check) and `rotyre tf` from its model.mat, coarse test tyre at 20 m/s
+if(TARGET rotyre)
+  add_test(NAME test_cli_linearise COMMAND rotyre linearise --tyre ${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir
+           --load 4000 --speed 20 --patch 5x3 --check --out ${CMAKE_CURRENT_BINARY_DIR}/linearise-out)
+  set_tests_properties(test_cli_linearise PROPERTIES ENVIRONMENT "${ROTYRE_TEST_ENV}" TIMEOUT 600
+                       PASS_REGULAR_EXPRESSION "2162 states, 27 inputs, 6 outputs.*step check.*A [0-9.]+e-0[6-9]")
+  add_test(NAME test_cli_tf COMMAND rotyre tf --model ${CMAKE_CURRENT_BINARY_DIR}/linearise-out/model.mat
+           --method both --fmin 0 --fmax 250 --nf 26 --out ${CMAKE_CURRENT_BINARY_DIR}/tf-out)
+  set_tests_properties(test_cli_tf PROPERTIES ENVIRONMENT "${ROTYRE_TEST_ENV}" TIMEOUT 600 DEPENDS test_cli_linearise
+                       PASS_REGULAR_EXPRESSION "largest modal-exact difference [0-9.]+e-0[3-9] of the peak")
+endif()

@@ -267,6 +267,68 @@ int rotyre_modes_run(rotyre_tyre *tyre, const rotyre_modes_opts *opts, rotyre_mo
 int rotyre_campbell_run(rotyre_tyre *tyre, const rotyre_modes_opts *opts, const double *speeds, int n,
                         rotyre_modes_result *res);
 
+/* ---- the linear model (docs/theory.md §17) ------------------------------------------------ */
+
+/** The linear state-space model of the rolling tyre, dx/dt = A x + B u + B' du/dt,
+ *  y = C x + D u + D' du/dt (deviations from the steady state); its own handle. */
+typedef struct rotyre_linear rotyre_linear;
+
+typedef struct rotyre_linearise_opts {
+    double load;          /**< vertical load [N] (> 0), on a flat road */
+    double speed;         /**< road speed [m/s] (>= 0), free rolling */
+    int rim_driven;       /**< 0: rim angle and spin are states (My = 0); 1: the rim rotation is an input (STI) */
+    int patch_nx, patch_ny;          /**< road-patch height inputs (0, 0: none) */
+    double patch_length, patch_width;/**< their spans [m]; 0: 1.25 x the footprint */
+    int step_check;       /**< 1: linearise again with every step halved and report the change */
+} rotyre_linearise_opts;
+
+typedef struct rotyre_linear_info {
+    int nx, nu, ny;
+    long long nnz_A;
+    double speed, load, omega0, axle_height, rolling_radius, steady_residual;
+    double footprint_length, footprint_width;  /**< [m] */
+    int patch_nx, patch_ny, rim_driven;
+    double patch_dx, patch_dy;                 /**< [m] */
+    int step_checked;
+    double step_change[6];  /**< ||X(h) - X(h/2)|| / ||X(h)|| for A, B, B', C, D, D' */
+    double wall_steady_s, wall_linearise_s;
+} rotyre_linear_info;
+
+rotyre_linear *rotyre_linear_new(void);
+void rotyre_linear_free(rotyre_linear *m);
+/** Steady free rolling of the tyre at opts (rotyre_steady_run), then the linearisation. */
+int rotyre_linearise(rotyre_linear *m, rotyre_tyre *tyre, const rotyre_linearise_opts *opts);
+/** Write the model as a MATLAB file (layout in docs/user-guide.md, `model.mat`); all or nothing. */
+int rotyre_linear_save(rotyre_linear *m, const char *path);
+/** Read a model written by rotyre_linear_save. */
+int rotyre_linear_load(rotyre_linear *m, const char *path);
+int rotyre_linear_get_info(const rotyre_linear *m, rotyre_linear_info *info);
+/** Names of input k / output k (NULL when out of range), and the index of a name (-1: none). */
+const char *rotyre_linear_input_name(const rotyre_linear *m, int k);
+const char *rotyre_linear_output_name(const rotyre_linear *m, int k);
+int rotyre_linear_input_index(const rotyre_linear *m, const char *name);
+int rotyre_linear_output_index(const rotyre_linear *m, const char *name);
+
+enum { ROTYRE_TF_EXACT = 0, ROTYRE_TF_MODAL = 1 };
+
+typedef struct rotyre_tf_opts {
+    int method;            /**< ROTYRE_TF_EXACT (a sparse complex solve per frequency) or ROTYRE_TF_MODAL */
+    double modal_fmax_hz;  /**< modal: modes up to this frequency (0: max(350, 1.4 x the top frequency)) */
+    int max_modes;         /**< modal: capacity (0: 800) */
+} rotyre_tf_opts;
+
+typedef struct rotyre_tf_stats {
+    int modes;
+    double wall_modes_s, wall_build_s, wall_eval_s, wall_s;
+} rotyre_tf_stats;
+
+/**
+ * G(i 2 pi f) at nf frequencies: G_re/G_im hold nf blocks of ny x nu, column-major,
+ * [k ny nu + j ny + i] = G_ij at f_hz[k] (output i, input j). opts NULL: exact. stats optional.
+ */
+int rotyre_linear_tf(rotyre_linear *m, const rotyre_tf_opts *opts, int nf, const double *f_hz, double *G_re,
+                     double *G_im, rotyre_tf_stats *stats);
+
 /** Transient roll (and poster, cleat): static preload first, then the axle held at that height. */
 typedef struct rotyre_roll_opts {
     double speed;         /**< forward speed of the wheel centre [m/s] */

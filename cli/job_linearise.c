@@ -1,0 +1,148 @@
+/* rotyre linearise: the linear state-space model at steady free rolling, written to model.mat. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli_util.h"
+#include "jobs.h"
+#include "rig_output.h"
+#include "rotyre/rotyre.h"
+
+static void help(FILE *f)
+{
+    fprintf(f, "usage: rotyre linearise [--load N] [--speed M_PER_S] [--tyre FILE.tir] [--patch NXxNY]\n"
+               "                        [--patch-size LxW] [--rim free|driven] [--check] [--out DIR]\n\n"
+               "Steady free rolling on a flat road (rotyre steady), then the linear model of the deviations,\n"
+               "dx/dt = A x + B u + B' du/dt, y = C x + D u + D' du/dt, by finite differences (docs/theory.md\n"
+               "§17.1). Inputs: rim x, y, z, rx, ry, rz (carrier axes; ry is the carrier pitch with a free rim,\n"
+               "the rim rotation with --rim driven), ground x, y, z, rx, ry, rz, and NX x NY road-patch heights\n"
+               "(default 9x5 over 1.25 x the footprint; --patch 0x0: none). Outputs: Fx Fy Fz Mx My Mz.\n"
+               "--check linearises again with every step halved and reports the change of each matrix.\n"
+               "Writes DIR/model.mat (A, B, Bp, C, D, Dp sparse, names, x0, y0, operating_point) and\n"
+               "DIR/summary.json (default out/linearise).\n");
+}
+
+static int parse_pair(const char *s, char sep, double *a, double *b)
+{
+    char *end;
+    *a = strtod(s, &end);
+    if (end == s || *end != sep) return -1;
+    const char *q = end + 1;
+    *b = strtod(q, &end);
+    return end == q || *end ? -1 : 0;
+}
+
+int job_linearise(int argc, char **argv)
+{
+    const char *tyre_file = cli_default_tyre(), *out = "out/linearise", *v;
+    rotyre_linearise_opts o = {0, 20.0, 0, 9, 5, 0, 0, 0};
+    for (int i = 1; i < argc; ++i) {
+        int r;
+        double a, b;
+        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+            help(stdout);
+            return 0;
+        } else if (!strcmp(argv[i], "--check")) {
+            o.step_check = 1;
+        } else if ((r = cli_opt(argc, argv, &i, "--tyre", &v))) {
+            if (r < 0) return 2;
+            tyre_file = v;
+        } else if ((r = cli_opt(argc, argv, &i, "--out", &v))) {
+            if (r < 0) return 2;
+            out = v;
+        } else if ((r = cli_opt(argc, argv, &i, "--load", &v))) {
+            if (r < 0 || cli_double("linearise", "--load", v, &o.load)) return 2;
+        } else if ((r = cli_opt(argc, argv, &i, "--speed", &v))) {
+            if (r < 0 || cli_double("linearise", "--speed", v, &o.speed)) return 2;
+        } else if ((r = cli_opt(argc, argv, &i, "--patch", &v))) {
+            if (r < 0 || parse_pair(v, 'x', &a, &b) || a < 0 || b < 0 || a > 100 || b > 100 || (a > 0) != (b > 0) ||
+                a != floor(a) || b != floor(b)) {
+                fprintf(stderr, "rotyre linearise: --patch NXxNY, e.g. 9x5 (0x0: none), not '%s'\n", r < 0 ? "" : v);
+                return 2;
+            }
+            o.patch_nx = (int)a, o.patch_ny = (int)b;
+        } else if ((r = cli_opt(argc, argv, &i, "--patch-size", &v))) {
+            if (r < 0 || parse_pair(v, 'x', &o.patch_length, &o.patch_width) || !(o.patch_length > 0) ||
+                !(o.patch_width > 0)) {
+                fprintf(stderr, "rotyre linearise: --patch-size LxW in metres, e.g. 0.2x0.18\n");
+                return 2;
+            }
+        } else if ((r = cli_opt(argc, argv, &i, "--rim", &v))) {
+            if (r < 0 || (strcmp(v, "free") && strcmp(v, "driven"))) {
+                fprintf(stderr, "rotyre linearise: --rim free|driven\n");
+                return 2;
+            }
+            o.rim_driven = !strcmp(v, "driven");
+        } else {
+            fprintf(stderr, "rotyre linearise: unknown option %s (see --help)\n", argv[i]);
+            return 2;
+        }
+    }
+    rotyre_tyre *t = cli_open_tyre("linearise", tyre_file, out);
+    if (!t) return 1;
+    if (o.load == 0) o.load = cli_nominal_load(t);
+    if (!(o.load > 0) || !(o.speed >= 0)) {
+        fprintf(stderr, "rotyre linearise: --load N (> 0) and --speed M_PER_S (>= 0)\n");
+        rotyre_tyre_free(t);
+        return 2;
+    }
+    rotyre_linear *m = rotyre_linear_new();
+    int st = m ? rotyre_linearise(m, t, &o) : ROTYRE_E_NOMEM;
+    char path[1024];
+    snprintf(path, sizeof path, "%s/model.mat", out);
+    if (!st) st = rotyre_linear_save(m, path);
+    rotyre_linear_info in;
+    memset(&in, 0, sizeof in);
+    if (m) rotyre_linear_get_info(m, &in);
+    FILE *js = cli_open_out(out, "summary.json");
+    if (js) {
+        fprintf(js, "{\n");
+        cli_json_str(js, "job", "linearise", 0);
+        cli_json_str(js, "tyre", tyre_file, 0);
+        cli_json_str(js, "status", rotyre_status_name(st), 0);
+        if (st) cli_json_str(js, "message", m ? rotyre_last_error(m) : "out of memory", 0);
+        cli_json_num(js, "load_N", o.load, 0);
+        cli_json_num(js, "speed_mps", o.speed, 0);
+        cli_json_str(js, "rim", o.rim_driven ? "driven" : "free", 0);
+        cli_json_num(js, "states", in.nx, 0);
+        cli_json_num(js, "inputs", in.nu, 0);
+        cli_json_num(js, "outputs", in.ny, 0);
+        cli_json_num(js, "nnz_A", (double)in.nnz_A, 0);
+        cli_json_num(js, "omega0_rad_s", in.omega0, 0);
+        cli_json_num(js, "axle_height_m", in.axle_height, 0);
+        cli_json_num(js, "steady_residual", in.steady_residual, 0);
+        cli_json_num(js, "footprint_length_m", in.footprint_length, 0);
+        cli_json_num(js, "footprint_width_m", in.footprint_width, 0);
+        cli_json_num(js, "patch_nx", in.patch_nx, 0);
+        cli_json_num(js, "patch_ny", in.patch_ny, 0);
+        cli_json_num(js, "patch_dx_m", in.patch_dx, 0);
+        cli_json_num(js, "patch_dy_m", in.patch_dy, 0);
+        if (in.step_checked) {
+            static const char *k[6] = {"step_change_A", "step_change_B", "step_change_Bp", "step_change_C",
+                                       "step_change_D", "step_change_Dp"};
+            for (int q = 0; q < 6; ++q) cli_json_num(js, k[q], in.step_change[q], 0);
+        }
+        cli_json_num(js, "wall_steady_s", in.wall_steady_s, 0);
+        cli_json_num(js, "wall_linearise_s", in.wall_linearise_s, 1);
+        fprintf(js, "}\n");
+        fclose(js);
+    }
+    if (st) {
+        fprintf(stderr, "rotyre linearise: %s\n", m ? rotyre_last_error(m) : "out of memory");
+        rotyre_linear_free(m);
+        rotyre_tyre_free(t);
+        return 1;
+    }
+    printf("linear model at %g m/s, %g N: %d states, %d inputs, %d outputs, %lld entries in A; steady residual %.2g\n"
+           "  steady state %.1f s, linearisation %.1f s\n",
+           o.speed, o.load, in.nx, in.nu, in.ny, in.nnz_A, in.steady_residual, in.wall_steady_s, in.wall_linearise_s);
+    if (in.step_checked)
+        printf("  step check (steps halved): A %.2g, B %.2g, B' %.2g, C %.2g, D %.2g, D' %.2g of the norm\n",
+               in.step_change[0], in.step_change[1], in.step_change[2], in.step_change[3], in.step_change[4],
+               in.step_change[5]);
+    printf("results in %s/ (model.mat, summary.json)\n", out);
+    rotyre_linear_free(m);
+    rotyre_tyre_free(t);
+    return 0;
+}

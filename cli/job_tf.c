@@ -1,0 +1,244 @@
+/* rotyre tf: transfer functions of the linear model (exact and/or modal): CSV, Bode PNG, summary. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli_util.h"
+#include "jobs.h"
+#include "rig_output.h"
+#include "rotyre/rotyre.h"
+
+#define MAX_SEL 32
+
+static void help(FILE *f)
+{
+    fprintf(f, "usage: rotyre tf [--model DIR/model.mat | --tyre FILE.tir --load N --speed M_PER_S]\n"
+               "                 [--inputs a,b,..] [--outputs a,b,..] [--fmin HZ] [--fmax HZ] [--nf N]\n"
+               "                 [--method exact|modal|both] [--out DIR]\n\n"
+               "G(i w) = C (i w I - A)^-1 (B + i w B') + D + i w D' of the linear model (rotyre linearise), at\n"
+               "NF frequencies from FMIN to FMAX (default 351 from 0 to 350 Hz), for the input and output names\n"
+               "given (default inputs rim_z,ground_z, outputs Fx,Fz). exact: a sparse complex solve per\n"
+               "frequency; modal: the modes of A up to max(350, 1.4 FMAX) Hz with a dynamic residual; both:\n"
+               "the two and their largest difference. Writes DIR (default out/tf): tf.csv (f_Hz, then per\n"
+               "pair magnitude and phase in degrees), summary.json, bode.png (gnuplot).\n");
+}
+
+static int split(char *s, char **out, int cap)
+{
+    int n = 0;
+    for (char *p = strtok(s, ","); p && n < cap; p = strtok(NULL, ",")) out[n++] = p;
+    return n;
+}
+
+int job_tf(int argc, char **argv)
+{
+    const char *tyre_file = cli_default_tyre(), *out = "out/tf", *model = NULL, *v, *method = "exact";
+    char ins_buf[512] = "rim_z,ground_z", outs_buf[256] = "Fx,Fz";
+    double fmin = 0, ftop = 350, load = 0, speed = 20;
+    int nf = 351;
+    for (int i = 1; i < argc; ++i) {
+        int r;
+        double x;
+        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+            help(stdout);
+            return 0;
+        } else if ((r = cli_opt(argc, argv, &i, "--tyre", &v))) {
+            if (r < 0) return 2;
+            tyre_file = v;
+        } else if ((r = cli_opt(argc, argv, &i, "--model", &v))) {
+            if (r < 0) return 2;
+            model = v;
+        } else if ((r = cli_opt(argc, argv, &i, "--out", &v))) {
+            if (r < 0) return 2;
+            out = v;
+        } else if ((r = cli_opt(argc, argv, &i, "--inputs", &v))) {
+            if (r < 0) return 2;
+            snprintf(ins_buf, sizeof ins_buf, "%s", v);
+        } else if ((r = cli_opt(argc, argv, &i, "--outputs", &v))) {
+            if (r < 0) return 2;
+            snprintf(outs_buf, sizeof outs_buf, "%s", v);
+        } else if ((r = cli_opt(argc, argv, &i, "--method", &v))) {
+            if (r < 0 || (strcmp(v, "exact") && strcmp(v, "modal") && strcmp(v, "both"))) {
+                fprintf(stderr, "rotyre tf: --method exact|modal|both\n");
+                return 2;
+            }
+            method = v;
+        } else if ((r = cli_opt(argc, argv, &i, "--fmin", &v))) {
+            if (r < 0 || cli_double("tf", "--fmin", v, &fmin)) return 2;
+        } else if ((r = cli_opt(argc, argv, &i, "--fmax", &v))) {
+            if (r < 0 || cli_double("tf", "--fmax", v, &ftop)) return 2;
+        } else if ((r = cli_opt(argc, argv, &i, "--nf", &v))) {
+            if (r < 0 || cli_double("tf", "--nf", v, &x) || !(x >= 1 && x <= 1e6) || x != floor(x)) {
+                fprintf(stderr, "rotyre tf: --nf N, 1 to 1000000\n");
+                return 2;
+            }
+            nf = (int)x;
+        } else if ((r = cli_opt(argc, argv, &i, "--load", &v))) {
+            if (r < 0 || cli_double("tf", "--load", v, &load)) return 2;
+        } else if ((r = cli_opt(argc, argv, &i, "--speed", &v))) {
+            if (r < 0 || cli_double("tf", "--speed", v, &speed)) return 2;
+        } else {
+            fprintf(stderr, "rotyre tf: unknown option %s (see --help)\n", argv[i]);
+            return 2;
+        }
+    }
+    if (!(fmin >= 0) || !(ftop >= fmin) || (nf > 1 && !(ftop > fmin))) {
+        fprintf(stderr, "rotyre tf: need 0 <= fmin < fmax (fmin %g, fmax %g)\n", fmin, ftop);
+        return 2;
+    }
+    rotyre_linear *m = rotyre_linear_new();
+    if (!m) return 1;
+    int st;
+    if (model) {
+        if (cli_mkdir_p(out)) {
+            rotyre_linear_free(m);
+            return 1;
+        }
+        st = rotyre_linear_load(m, model);
+    } else {
+        rotyre_tyre *t = cli_open_tyre("tf", tyre_file, out);
+        if (!t) {
+            rotyre_linear_free(m);
+            return 1;
+        }
+        rotyre_linearise_opts lo = {load > 0 ? load : cli_nominal_load(t), speed, 0, 9, 5, 0, 0, 0};
+        st = rotyre_linearise(m, t, &lo);
+        rotyre_tyre_free(t);
+    }
+    if (st) {
+        fprintf(stderr, "rotyre tf: %s\n", rotyre_last_error(m));
+        rotyre_linear_free(m);
+        return 1;
+    }
+    rotyre_linear_info in;
+    rotyre_linear_get_info(m, &in);
+    char *in_names[MAX_SEL], *out_names[MAX_SEL];
+    const int ni = split(ins_buf, in_names, MAX_SEL), no = split(outs_buf, out_names, MAX_SEL);
+    int iin[MAX_SEL], iout[MAX_SEL];
+    for (int k = 0; k < ni; ++k)
+        if ((iin[k] = rotyre_linear_input_index(m, in_names[k])) < 0) {
+            fprintf(stderr, "rotyre tf: no input '%s' in the model (inputs: rim_x .. rim_rz, ground_x .. ground_rz, "
+                            "patch_I_J)\n", in_names[k]);
+            rotyre_linear_free(m);
+            return 2;
+        }
+    for (int k = 0; k < no; ++k)
+        if ((iout[k] = rotyre_linear_output_index(m, out_names[k])) < 0) {
+            fprintf(stderr, "rotyre tf: no output '%s' (outputs: Fx Fy Fz Mx My Mz)\n", out_names[k]);
+            rotyre_linear_free(m);
+            return 2;
+        }
+    double *f = malloc((size_t)nf * sizeof *f);
+    const size_t blk = (size_t)in.ny * in.nu;
+    const int both = !strcmp(method, "both"), modal = !strcmp(method, "modal");
+    double *Gr = malloc((size_t)nf * blk * sizeof *Gr), *Gi = malloc((size_t)nf * blk * sizeof *Gi);
+    double *Mr = both ? malloc((size_t)nf * blk * sizeof *Mr) : NULL, *Mi = both ? malloc((size_t)nf * blk * sizeof *Mi) : NULL;
+    if (!f || !Gr || !Gi || (both && (!Mr || !Mi))) {
+        fprintf(stderr, "rotyre tf: out of memory\n");
+        free(f), free(Gr), free(Gi), free(Mr), free(Mi);
+        rotyre_linear_free(m);
+        return 1;
+    }
+    for (int k = 0; k < nf; ++k) f[k] = nf > 1 ? fmin + (ftop - fmin) * k / (nf - 1) : fmin;
+    rotyre_tf_opts to = {modal ? ROTYRE_TF_MODAL : ROTYRE_TF_EXACT, 0, 0};
+    rotyre_tf_stats s1, s2;
+    memset(&s2, 0, sizeof s2);
+    st = rotyre_linear_tf(m, &to, nf, f, Gr, Gi, &s1);
+    if (!st && both) {
+        to.method = ROTYRE_TF_MODAL;
+        st = rotyre_linear_tf(m, &to, nf, f, Mr, Mi, &s2);
+    }
+    double maxdiff = 0;
+    if (!st && both)
+        for (int a = 0; a < ni; ++a)
+            for (int b = 0; b < no; ++b) {
+                double gmax = 0, dmax = 0;
+                for (int k = 0; k < nf; ++k) {
+                    const size_t q = (size_t)k * blk + (size_t)iin[a] * in.ny + iout[b];
+                    gmax = fmax(gmax, hypot(Gr[q], Gi[q]));
+                    dmax = fmax(dmax, hypot(Gr[q] - Mr[q], Gi[q] - Mi[q]));
+                }
+                if (gmax > 0) maxdiff = fmax(maxdiff, dmax / gmax);
+            }
+    FILE *csv = st ? NULL : cli_open_out(out, "tf.csv");
+    if (csv) {
+        fprintf(csv, "f_Hz");
+        for (int a = 0; a < ni; ++a)
+            for (int b = 0; b < no; ++b) {
+                const int rot = iin[a] % 6 >= 3 && iin[a] < 12, mom = iout[b] >= 3;
+                const char *unit = rot ? (mom ? "N m/rad" : "N/rad") : (mom ? "N m/m" : "N/m");
+                fprintf(csv, ",|%s/%s| [%s],phase %s/%s [deg]", out_names[b], in_names[a], unit, out_names[b], in_names[a]);
+                if (both) fprintf(csv, ",modal |%s/%s| [%s],modal phase %s/%s [deg]", out_names[b], in_names[a], unit,
+                                  out_names[b], in_names[a]);
+            }
+        fprintf(csv, "\n");
+        for (int k = 0; k < nf; ++k) {
+            fprintf(csv, "%.6g", f[k]);
+            for (int a = 0; a < ni; ++a)
+                for (int b = 0; b < no; ++b) {
+                    const size_t q = (size_t)k * blk + (size_t)iin[a] * in.ny + iout[b];
+                    fprintf(csv, ",%.9g,%.6g", hypot(Gr[q], Gi[q]), atan2(Gi[q], Gr[q]) * 180 / M_PI);
+                    if (both) fprintf(csv, ",%.9g,%.6g", hypot(Mr[q], Mi[q]), atan2(Mi[q], Mr[q]) * 180 / M_PI);
+                }
+            fprintf(csv, "\n");
+        }
+        fclose(csv);
+        /* Bode plot: magnitudes (log) and phases of the pairs */
+        char script[4096];
+        int w = snprintf(script, sizeof script,
+                         "set terminal pngcairo size 1000,800\nset output 'bode.png'\nset datafile separator ','\n"
+                         "set multiplot layout 2,1\nset logscale y\nset ylabel '|G|'\nset grid\nplot ");
+        int col = 2;
+        for (int a = 0; a < ni && w < (int)sizeof script - 200; ++a)
+            for (int b = 0; b < no && w < (int)sizeof script - 200; ++b) {
+                w += snprintf(script + w, sizeof script - w, "%s'tf.csv' every ::1 using 1:%d with lines title '%s/%s'",
+                              (a || b) ? ", " : "", col, out_names[b], in_names[a]);
+                col += both ? 4 : 2;
+            }
+        w += snprintf(script + w, sizeof script - w, "\nunset logscale y\nset ylabel 'phase [deg]'\nset xlabel 'f [Hz]'\nplot ");
+        col = 3;
+        for (int a = 0; a < ni && w < (int)sizeof script - 200; ++a)
+            for (int b = 0; b < no && w < (int)sizeof script - 200; ++b) {
+                w += snprintf(script + w, sizeof script - w, "%s'tf.csv' every ::1 using 1:%d with lines notitle",
+                              (a || b) ? ", " : "", col);
+                col += both ? 4 : 2;
+            }
+        snprintf(script + w, sizeof script - w, "\nunset multiplot\n");
+        cli_gnuplot(out, "bode.gp", script);
+    }
+    FILE *js = cli_open_out(out, "summary.json");
+    if (js) {
+        fprintf(js, "{\n");
+        cli_json_str(js, "job", "tf", 0);
+        cli_json_str(js, "status", rotyre_status_name(st), 0);
+        if (st) cli_json_str(js, "message", rotyre_last_error(m), 0);
+        cli_json_str(js, "method", method, 0);
+        cli_json_num(js, "speed_mps", in.speed, 0);
+        cli_json_num(js, "load_N", in.load, 0);
+        cli_json_num(js, "states", in.nx, 0);
+        cli_json_num(js, "frequencies", nf, 0);
+        cli_json_num(js, "wall_s", s1.wall_s, 0);
+        if (s1.modes) cli_json_num(js, "modes", s1.modes, 0);
+        if (both) {
+            cli_json_num(js, "modes", s2.modes, 0);
+            cli_json_num(js, "wall_modal_s", s2.wall_s, 0);
+            cli_json_num(js, "wall_modal_eval_s", s2.wall_eval_s, 0);
+        }
+        cli_json_num(js, "max_relative_difference_modal", both ? maxdiff : 0, 1);
+        fprintf(js, "}\n");
+        fclose(js);
+    }
+    if (st) fprintf(stderr, "rotyre tf: %s\n", rotyre_last_error(m));
+    else {
+        printf("transfer functions at %d frequencies, %g-%g Hz (%d states): %s %.2f s", nf, fmin, ftop, in.nx,
+               modal ? "modal" : "exact", s1.wall_s);
+        if (both)
+            printf(", modal %.2f s (%d modes; evaluation %.3f s); largest modal-exact difference %.2e of the peak", s2.wall_s,
+                   s2.modes, s2.wall_eval_s, maxdiff);
+        printf("\nresults in %s/ (tf.csv, summary.json, bode.png)\n", out);
+    }
+    free(f), free(Gr), free(Gi), free(Mr), free(Mi);
+    rotyre_linear_free(m);
+    return st ? 1 : 0;
+}

@@ -1,0 +1,367 @@
+/*
+ * The public handle of the linear model (rotyre_linear, include/rotyre/rotyre.h): built by
+ * linearising the tyre at its steady free rolling (linear/linearise.c), or read back from a
+ * model.mat (linear/mat_file.h); transfer functions exact or modal (linear/transfer.h).
+ */
+#include <complex.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "eig_band.h"
+#include "linearise.h"
+#include "mat_file.h"
+#include "rotyre/rotyre.h"
+#include "rt_object.h"
+#include "steady_rolling.h"
+#include "transfer.h"
+#include "tyre_internal.h"
+
+#define NOP 16
+
+struct rotyre_linear {
+    rt_object obj;
+    int have;
+    rt_lti sys;
+    char **state_names, **input_names, **output_names;
+    double *x0, y0[6];
+    int nop;
+    char op_names[NOP][32];
+    double op_values[NOP];
+    char *tyre_file;
+    rotyre_linear_info info;
+};
+
+static double wall(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+static void free_names(char **s, int n)
+{
+    if (!s) return;
+    for (int k = 0; k < n; ++k) free(s[k]);
+    free(s);
+}
+
+static void clear(rotyre_linear *m)
+{
+    free_names(m->state_names, m->sys.nx), free_names(m->input_names, m->sys.nu);
+    free_names(m->output_names, m->sys.ny);
+    rt_lti_free(&m->sys);
+    free(m->x0), free(m->tyre_file);
+    m->state_names = m->input_names = m->output_names = NULL;
+    m->x0 = NULL, m->tyre_file = NULL;
+    m->have = 0, m->nop = 0;
+    memset(&m->info, 0, sizeof m->info);
+}
+
+rotyre_linear *rotyre_linear_new(void)
+{
+    rotyre_linear *m = calloc(1, sizeof *m);
+    if (m) rt_object_init(&m->obj);
+    return m;
+}
+
+void rotyre_linear_free(rotyre_linear *m)
+{
+    if (!m) return;
+    clear(m);
+    rt_object_fini(&m->obj);
+    free(m);
+}
+
+static void op_add(rotyre_linear *m, const char *name, double v)
+{
+    if (m->nop >= NOP) return;
+    strncpy(m->op_names[m->nop], name, sizeof m->op_names[0] - 1);
+    m->op_values[m->nop++] = v;
+}
+
+/* the linearised model into the handle (takes L's arrays) */
+static void adopt(rotyre_linear *m, rt_linear *L)
+{
+    m->sys = L->sys;
+    m->state_names = L->state_names, m->input_names = L->input_names, m->output_names = L->output_names;
+    m->x0 = L->x0;
+    memcpy(m->y0, L->y0, sizeof m->y0);
+    L->state_names = L->input_names = L->output_names = NULL;
+    L->x0 = NULL;
+    memset(&L->sys, 0, sizeof L->sys);
+    m->have = 1;
+}
+
+int rotyre_linearise(rotyre_linear *m, rotyre_tyre *t, const rotyre_linearise_opts *o)
+{
+    if (!m || !t || !o) return ROTYRE_E_ARG;
+    rt_err *e = &m->obj.err;
+    clear(m);
+    if (!t->loaded) return rt_err_set(e, ROTYRE_E_STATE, "rotyre_linearise: no tyre loaded");
+    if (!(o->load > 0) || !(o->speed >= 0) || !isfinite(o->load) || !isfinite(o->speed))
+        return rt_err_set(e, ROTYRE_E_ARG, "rotyre_linearise: load %g N (> 0) and speed %g m/s (>= 0)", o->load, o->speed);
+    double w0 = wall();
+    rt_rolling R;
+    int st = rt_rolling_init(&R, t, NULL, e);
+    if (st) return rt_err_prefix(e, st, "rotyre_linearise");
+    rt_rolling_opts ro = {o->speed, o->load, 0, 0};
+    st = rt_rolling_solve(&R, &ro, e);
+    if (st) {
+        rt_rolling_free(&R);
+        return rt_err_prefix(e, st, "rotyre_linearise: steady state");
+    }
+    rotyre_linear_info *in = &m->info;
+    in->wall_steady_s = wall() - w0;
+    w0 = wall();
+    rt_lin_opts lo = {o->rim_driven ? RT_LIN_RIM_DRIVEN : RT_LIN_RIM_FREE, o->patch_nx, o->patch_ny, o->patch_length,
+                      o->patch_width, 0};
+    rt_linear L;
+    st = rt_linearise(&R.E, R.y, &lo, &L, e);
+    in->wall_linearise_s = wall() - w0;
+    if (!st && o->step_check) {
+        /* the finite-difference check: all steps halved (§17.1) */
+        rt_lin_opts l2 = lo;
+        l2.step_scale = 0.5;
+        rt_linear L2;
+        st = rt_linearise(&R.E, R.y, &l2, &L2, e);
+        if (!st) {
+            const rt_csc *a[6] = {&L.sys.A, &L.sys.B, &L.sys.Bp, &L.sys.C, &L.sys.D, &L.sys.Dp};
+            const rt_csc *b[6] = {&L2.sys.A, &L2.sys.B, &L2.sys.Bp, &L2.sys.C, &L2.sys.D, &L2.sys.Dp};
+            for (int k = 0; k < 6; ++k) in->step_change[k] = rt_csc_relative_difference(a[k], b[k]);
+            in->step_checked = 1;
+            rt_linear_free(&L2);
+        } else {
+            rt_linear_free(&L);
+        }
+    }
+    if (st) {
+        rt_rolling_free(&R);
+        return rt_err_prefix(e, st, "rotyre_linearise");
+    }
+    in->nx = L.sys.nx, in->nu = L.sys.nu, in->ny = L.sys.ny;
+    in->nnz_A = L.sys.A.p[L.sys.nx];
+    in->speed = R.speed, in->load = o->load, in->omega0 = R.omega0, in->axle_height = R.axle_height;
+    in->rolling_radius = R.effective_radius, in->steady_residual = R.residual;
+    in->footprint_length = L.footprint_length, in->footprint_width = L.footprint_width;
+    in->patch_nx = L.patch.nx, in->patch_ny = L.patch.ny, in->patch_dx = L.patch.dx, in->patch_dy = L.patch.dy;
+    in->rim_driven = L.rim == RT_LIN_RIM_DRIVEN;
+    op_add(m, "speed_mps", R.speed), op_add(m, "load_N", o->load), op_add(m, "Omega0_rad_s", R.omega0);
+    op_add(m, "pressure_Pa", R.rig.md.pressure), op_add(m, "camber_rad", R.rig.line.camber);
+    op_add(m, "toe_rad", R.rig.line.toe), op_add(m, "axle_height_m", R.axle_height);
+    op_add(m, "rolling_radius_m", R.effective_radius), op_add(m, "rim_driven", in->rim_driven);
+    op_add(m, "patch_nx", L.patch.nx), op_add(m, "patch_ny", L.patch.ny);
+    op_add(m, "patch_dx_m", L.patch.dx), op_add(m, "patch_dy_m", L.patch.dy);
+    op_add(m, "patch_x_m", L.patch.c[0]), op_add(m, "patch_y_m", L.patch.c[1]);
+    op_add(m, "steady_residual", R.residual);
+    if (t->p.source[0]) {
+        m->tyre_file = malloc(strlen(t->p.source) + 1);
+        if (m->tyre_file) strcpy(m->tyre_file, t->p.source);
+    }
+    adopt(m, &L);
+    rt_linear_free(&L);
+    rt_rolling_free(&R);
+    return ROTYRE_OK;
+}
+
+static rt_mat_csc_view view(const rt_csc *c) { return (rt_mat_csc_view){c->nrows, c->ncols, c->p, c->i, c->x}; }
+
+int rotyre_linear_save(rotyre_linear *m, const char *path)
+{
+    if (!m || !path) return ROTYRE_E_ARG;
+    rt_err *e = &m->obj.err;
+    if (!m->have) return rt_err_set(e, ROTYRE_E_STATE, "rotyre_linear_save: no model (linearise or load one first)");
+    const char *fields[NOP];
+    for (int k = 0; k < m->nop; ++k) fields[k] = m->op_names[k];
+    const rt_lti *s = &m->sys;
+    rt_mat_linear_model lm = {s->nx, s->nu, s->ny, view(&s->A), view(&s->B), view(&s->Bp), view(&s->C), view(&s->D),
+                              view(&s->Dp), (const char *const *)m->state_names, (const char *const *)m->input_names,
+                              (const char *const *)m->output_names, m->x0, m->y0, m->nop, fields, m->op_values,
+                              m->tyre_file};
+    const int st = rt_mat_write_linear_model(path, &lm, e);
+    return st ? rt_err_prefix(e, st, "rotyre_linear_save") : ROTYRE_OK;
+}
+
+static int csc_take(rt_mat_csc *mc, rt_csc *c)
+{
+    c->nrows = mc->nrows, c->ncols = mc->ncols, c->p = mc->colptr, c->i = mc->rowidx, c->x = mc->val;
+    memset(mc, 0, sizeof *mc);
+    return ROTYRE_OK;
+}
+
+int rotyre_linear_load(rotyre_linear *m, const char *path)
+{
+    if (!m || !path) return ROTYRE_E_ARG;
+    rt_err *e = &m->obj.err;
+    clear(m);
+    rt_mat_reader *r;
+    int st = rt_mat_reader_open(&r, path, e);
+    if (st) return rt_err_prefix(e, st, "rotyre_linear_load");
+    char *fmt = NULL;
+    st = rt_mat_read_string(r, "rotyre_format", &fmt, e);
+    if (!st && strcmp(fmt, RT_MAT_LINEAR_MODEL_FORMAT))
+        st = rt_err_set(e, ROTYRE_E_INPUT, "%s: rotyre_format is '%s', expected '%s'", path, fmt,
+                        RT_MAT_LINEAR_MODEL_FORMAT);
+    free(fmt);
+    static const char *mn[6] = {"A", "B", "Bp", "C", "D", "Dp"};
+    rt_csc *dst[6] = {&m->sys.A, &m->sys.B, &m->sys.Bp, &m->sys.C, &m->sys.D, &m->sys.Dp};
+    for (int k = 0; k < 6 && !st; ++k) {
+        rt_mat_csc mc;
+        st = rt_mat_read_sparse(r, mn[k], &mc, e);
+        if (!st) csc_take(&mc, dst[k]);
+    }
+    int n1 = 0, n2 = 0, n3 = 0, rr, cc;
+    if (!st) st = rt_mat_read_strings(r, "state_names", &n1, &m->state_names, e);
+    if (!st) st = rt_mat_read_strings(r, "input_names", &n2, &m->input_names, e);
+    if (!st) st = rt_mat_read_strings(r, "output_names", &n3, &m->output_names, e);
+    m->sys.nx = m->sys.A.nrows, m->sys.nu = m->sys.B.ncols, m->sys.ny = m->sys.C.nrows;
+    if (!st && (n1 != m->sys.nx || n2 != m->sys.nu || n3 != m->sys.ny))
+        st = rt_err_set(e, ROTYRE_E_INPUT, "%s: %d/%d/%d names for %d states, %d inputs, %d outputs", path, n1, n2, n3,
+                        m->sys.nx, m->sys.nu, m->sys.ny);
+    double *y0 = NULL;
+    if (!st) st = rt_mat_read_dense(r, "x0", &rr, &cc, &m->x0, e);
+    if (!st) st = rt_mat_read_dense(r, "y0", &rr, &cc, &y0, e);
+    if (!st && rr * cc != m->sys.ny) st = rt_err_set(e, ROTYRE_E_INPUT, "%s: y0 has %d entries", path, rr * cc);
+    if (!st) memcpy(m->y0, y0, (size_t)(m->sys.ny < 6 ? m->sys.ny : 6) * sizeof *y0);
+    free(y0);
+    if (!st) {
+        int nf = 0;
+        char **fields = NULL;
+        double *vals = NULL;
+        st = rt_mat_read_struct_scalars(r, "operating_point", &nf, &fields, &vals, e);
+        for (int k = 0; !st && k < nf; ++k) op_add(m, fields[k], vals[k]);
+        if (!st) rt_mat_strings_free(nf, fields);
+        free(vals);
+    }
+    rt_mat_reader_close(r);
+    if (!st) st = rt_lti_check(&m->sys, e);
+    if (st) {
+        /* keep the sizes consistent for clear() */
+        clear(m);
+        return rt_err_prefix(e, st, "rotyre_linear_load %s", path);
+    }
+    m->have = 1;
+    rotyre_linear_info *in = &m->info;
+    in->nx = m->sys.nx, in->nu = m->sys.nu, in->ny = m->sys.ny, in->nnz_A = m->sys.A.p[m->sys.nx];
+    for (int k = 0; k < m->nop; ++k) {
+        const char *f = m->op_names[k];
+        const double v = m->op_values[k];
+        if (!strcmp(f, "speed_mps")) in->speed = v;
+        else if (!strcmp(f, "load_N")) in->load = v;
+        else if (!strcmp(f, "Omega0_rad_s")) in->omega0 = v;
+        else if (!strcmp(f, "axle_height_m")) in->axle_height = v;
+        else if (!strcmp(f, "rolling_radius_m")) in->rolling_radius = v;
+        else if (!strcmp(f, "rim_driven")) in->rim_driven = (int)v;
+        else if (!strcmp(f, "patch_nx")) in->patch_nx = (int)v;
+        else if (!strcmp(f, "patch_ny")) in->patch_ny = (int)v;
+        else if (!strcmp(f, "patch_dx_m")) in->patch_dx = v;
+        else if (!strcmp(f, "patch_dy_m")) in->patch_dy = v;
+        else if (!strcmp(f, "steady_residual")) in->steady_residual = v;
+    }
+    return ROTYRE_OK;
+}
+
+int rotyre_linear_get_info(const rotyre_linear *m, rotyre_linear_info *info)
+{
+    if (!m || !info) return ROTYRE_E_ARG;
+    *info = m->info;
+    return m->have ? ROTYRE_OK : ROTYRE_E_STATE;
+}
+
+const char *rotyre_linear_input_name(const rotyre_linear *m, int k)
+{
+    return m && m->have && k >= 0 && k < m->sys.nu ? m->input_names[k] : NULL;
+}
+
+const char *rotyre_linear_output_name(const rotyre_linear *m, int k)
+{
+    return m && m->have && k >= 0 && k < m->sys.ny ? m->output_names[k] : NULL;
+}
+
+int rotyre_linear_input_index(const rotyre_linear *m, const char *name)
+{
+    if (!m || !m->have || !name) return -1;
+    for (int k = 0; k < m->sys.nu; ++k)
+        if (!strcmp(m->input_names[k], name)) return k;
+    return -1;
+}
+
+int rotyre_linear_output_index(const rotyre_linear *m, const char *name)
+{
+    if (!m || !m->have || !name) return -1;
+    for (int k = 0; k < m->sys.ny; ++k)
+        if (!strcmp(m->output_names[k], name)) return k;
+    return -1;
+}
+
+/* modal: every mode of A up to modal_fmax_hz (default 1.4 x the top frequency, at least 350
+ * Hz), dynamic residual (8 points) up to the top frequency */
+static int tf_modal(rotyre_linear *m, const rotyre_tf_opts *o, int nf, const double *f, double complex *G,
+                    rotyre_tf_stats *ts, rt_err *e)
+{
+    double ftop = 0;
+    for (int k = 0; k < nf; ++k) ftop = fmax(ftop, f[k]);
+    const double band = o->modal_fmax_hz > 0 ? o->modal_fmax_hz : fmax(350.0, 1.4 * ftop);
+    const int n = m->sys.nx, cap = o->max_modes > 0 ? o->max_modes : 800;
+    rt_sparse As = {n, m->sys.A.p, m->sys.A.i, m->sys.A.x};
+    rt_eig_opts eo = {.fmin_hz = 0, .fmax_hz = band, .max_modes = cap, .max_decay = 0.15 * 2 * M_PI * band};
+    double complex *lam = malloc((size_t)cap * sizeof *lam), *V = malloc((size_t)cap * n * sizeof *V);
+    if (!lam || !V) {
+        free(lam), free(V);
+        return rt_err_set(e, ROTYRE_E_NOMEM, "modal transfer function: out of memory for %d modes of %d states", cap, n);
+    }
+    int nm = 0;
+    rt_eig_stats es;
+    double t0 = wall();
+    int st = rt_eig_band(&As, &eo, &nm, lam, V, &es, e);
+    ts->wall_modes_s = wall() - t0;
+    ts->modes = nm;
+    if (!st) {
+        rt_tf_modal md;
+        rt_tf_modal_opts mo = {.residual_points = 8, .residual_fmax_hz = ftop > 0 ? ftop : band};
+        t0 = wall();
+        st = rt_tf_modal_build(&md, &m->sys, nm, lam, V, NULL, &mo, e);
+        ts->wall_build_s = wall() - t0;
+        if (!st) {
+            t0 = wall();
+            st = rt_tf_modal_eval(&md, nf, f, G, e);
+            ts->wall_eval_s = wall() - t0;
+            rt_tf_modal_free(&md);
+        }
+    }
+    free(lam), free(V);
+    return st;
+}
+
+int rotyre_linear_tf(rotyre_linear *m, const rotyre_tf_opts *opts, int nf, const double *f_hz, double *G_re,
+                     double *G_im, rotyre_tf_stats *stats)
+{
+    if (!m || nf < 1 || !f_hz || !G_re || !G_im) return ROTYRE_E_ARG;
+    rt_err *e = &m->obj.err;
+    if (!m->have) return rt_err_set(e, ROTYRE_E_STATE, "rotyre_linear_tf: no model");
+    rotyre_tf_opts o = opts ? *opts : (rotyre_tf_opts){0};
+    rotyre_tf_stats ts;
+    memset(&ts, 0, sizeof ts);
+    for (int k = 0; k < nf; ++k)
+        if (!(f_hz[k] >= 0) || !isfinite(f_hz[k]))
+            return rt_err_set(e, ROTYRE_E_ARG, "rotyre_linear_tf: frequency %d is %g Hz", k, f_hz[k]);
+    const size_t blk = (size_t)m->sys.ny * m->sys.nu;
+    double complex *G = malloc((size_t)nf * blk * sizeof *G);
+    if (!G) return rt_err_set(e, ROTYRE_E_NOMEM, "rotyre_linear_tf: out of memory");
+    int st;
+    const double t0 = wall();
+    if (o.method == ROTYRE_TF_MODAL) {
+        st = tf_modal(m, &o, nf, f_hz, G, &ts, e);
+    } else {
+        rt_tf_stats xs;
+        st = rt_tf_exact_run(&m->sys, nf, f_hz, RT_TF_SIDE_AUTO, G, &xs, e);
+        ts.wall_eval_s = wall() - t0;
+    }
+    ts.wall_s = wall() - t0;
+    if (!st)
+        for (size_t q = 0; q < (size_t)nf * blk; ++q) G_re[q] = creal(G[q]), G_im[q] = cimag(G[q]);
+    free(G);
+    if (stats) *stats = ts;
+    return st ? rt_err_prefix(e, st, "rotyre_linear_tf") : ROTYRE_OK;
+}
