@@ -20,5 +20,6 @@ int job_steady(int argc, char **argv);
 int job_campbell(int argc, char **argv);
 int job_linearise(int argc, char **argv);
 int job_tf(int argc, char **argv);
+int job_linsim(int argc, char **argv);
 
 #endif

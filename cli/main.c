@@ -17,6 +17,7 @@ static const cli_job JOBS[] = {
     {"campbell", "modes of the rolling tyre over a list of speeds (table, CSV, PNG)", job_campbell},
     {"linearise", "the linear state-space model at steady rolling (A, B, B', C, D, D') into model.mat", job_linearise},
     {"tf", "transfer functions of the linear model, exact or modal (CSV, Bode PNG)", job_tf},
+    {"linsim", "time response of the linear model to a poster or road-patch signal", job_linsim},
 };
 static const int NJOBS = (int)(sizeof JOBS / sizeof JOBS[0]);
 

@@ -11,6 +11,7 @@
 
 #include "eig_band.h"
 #include "linearise.h"
+#include "linsim.h"
 #include "mat_file.h"
 #include "rotyre/rotyre.h"
 #include "rt_object.h"
@@ -116,7 +117,7 @@ int rotyre_linearise(rotyre_linear *m, rotyre_tyre *t, const rotyre_linearise_op
     in->wall_steady_s = wall() - w0;
     w0 = wall();
     rt_lin_opts lo = {o->rim_driven ? RT_LIN_RIM_DRIVEN : RT_LIN_RIM_FREE, o->patch_nx, o->patch_ny, o->patch_length,
-                      o->patch_width, 0};
+                      o->patch_width, 0, 0};
     rt_linear L;
     st = rt_linearise(&R.E, R.y, &lo, &L, e);
     in->wall_linearise_s = wall() - w0;
@@ -295,6 +296,26 @@ int rotyre_linear_output_index(const rotyre_linear *m, const char *name)
     return -1;
 }
 
+/* every mode of A in 0-band Hz (lam, V malloc'd) */
+static int modes_of(rotyre_linear *m, double band, int cap, int *nm, double complex **lam, double complex **V,
+                    rt_err *e)
+{
+    const int n = m->sys.nx;
+    *nm = 0;
+    *lam = malloc((size_t)cap * sizeof **lam), *V = malloc((size_t)cap * n * sizeof **V);
+    if (!*lam || !*V) {
+        free(*lam), free(*V);
+        *lam = *V = NULL;
+        return rt_err_set(e, ROTYRE_E_NOMEM, "modes: out of memory for %d modes of %d states", cap, n);
+    }
+    rt_sparse As = {n, m->sys.A.p, m->sys.A.i, m->sys.A.x};
+    rt_eig_opts eo = {.fmin_hz = 0, .fmax_hz = band, .max_modes = cap, .max_decay = 0.15 * 2 * M_PI * band};
+    rt_eig_stats es;
+    const int st = rt_eig_band(&As, &eo, nm, *lam, *V, &es, e);
+    if (st) free(*lam), free(*V), *lam = *V = NULL;
+    return st;
+}
+
 /* modal: every mode of A up to modal_fmax_hz (default 1.4 x the top frequency, at least 350
  * Hz), dynamic residual (8 points) up to the top frequency */
 static int tf_modal(rotyre_linear *m, const rotyre_tf_opts *o, int nf, const double *f, double complex *G,
@@ -303,18 +324,10 @@ static int tf_modal(rotyre_linear *m, const rotyre_tf_opts *o, int nf, const dou
     double ftop = 0;
     for (int k = 0; k < nf; ++k) ftop = fmax(ftop, f[k]);
     const double band = o->modal_fmax_hz > 0 ? o->modal_fmax_hz : fmax(350.0, 1.4 * ftop);
-    const int n = m->sys.nx, cap = o->max_modes > 0 ? o->max_modes : 800;
-    rt_sparse As = {n, m->sys.A.p, m->sys.A.i, m->sys.A.x};
-    rt_eig_opts eo = {.fmin_hz = 0, .fmax_hz = band, .max_modes = cap, .max_decay = 0.15 * 2 * M_PI * band};
-    double complex *lam = malloc((size_t)cap * sizeof *lam), *V = malloc((size_t)cap * n * sizeof *V);
-    if (!lam || !V) {
-        free(lam), free(V);
-        return rt_err_set(e, ROTYRE_E_NOMEM, "modal transfer function: out of memory for %d modes of %d states", cap, n);
-    }
+    double complex *lam, *V;
     int nm = 0;
-    rt_eig_stats es;
     double t0 = wall();
-    int st = rt_eig_band(&As, &eo, &nm, lam, V, &es, e);
+    int st = modes_of(m, band, o->max_modes > 0 ? o->max_modes : 800, &nm, &lam, &V, e);
     ts->wall_modes_s = wall() - t0;
     ts->modes = nm;
     if (!st) {
@@ -329,8 +342,8 @@ static int tf_modal(rotyre_linear *m, const rotyre_tf_opts *o, int nf, const dou
             ts->wall_eval_s = wall() - t0;
             rt_tf_modal_free(&md);
         }
+        free(lam), free(V);
     }
-    free(lam), free(V);
     return st;
 }
 
@@ -364,4 +377,63 @@ int rotyre_linear_tf(rotyre_linear *m, const rotyre_tf_opts *opts, int nf, const
     free(G);
     if (stats) *stats = ts;
     return st ? rt_err_prefix(e, st, "rotyre_linear_tf") : ROTYRE_OK;
+}
+
+int rotyre_linear_sim(rotyre_linear *m, const rotyre_linsim_opts *opts, long nsteps, int nin, const int *inputs,
+                      const double *u, double *y, rotyre_tf_stats *stats)
+{
+    if (!m || !opts || nsteps < 3 || nin < 1 || !inputs || !u || !y) return ROTYRE_E_ARG;
+    rt_err *e = &m->obj.err;
+    if (!m->have) return rt_err_set(e, ROTYRE_E_STATE, "rotyre_linear_sim: no model");
+    if (!(opts->dt > 0) || !isfinite(opts->dt))
+        return rt_err_set(e, ROTYRE_E_ARG, "rotyre_linear_sim: time step %g s (> 0)", opts->dt);
+    const int nu = m->sys.nu, ny = m->sys.ny;
+    for (int k = 0; k < nin; ++k)
+        if (inputs[k] < 0 || inputs[k] >= nu)
+            return rt_err_set(e, ROTYRE_E_ARG, "rotyre_linear_sim: input index %d of %d inputs", inputs[k], nu);
+    rotyre_tf_stats ts;
+    memset(&ts, 0, sizeof ts);
+    /* the full input history (the model's inputs; the others stay 0) */
+    double *uu = calloc((size_t)nsteps * nu, sizeof *uu);
+    if (!uu) return rt_err_set(e, ROTYRE_E_NOMEM, "rotyre_linear_sim: out of memory for %ld steps", nsteps);
+    for (long k = 0; k < nsteps; ++k)
+        for (int q = 0; q < nin; ++q) uu[(size_t)k * nu + inputs[q]] = u[(size_t)k * nin + q];
+    const double t0 = wall();
+    rt_linsim *sim = NULL;
+    int st;
+    if (opts->method == ROTYRE_TF_MODAL) {
+        const double band = opts->modal_fmax_hz > 0 ? opts->modal_fmax_hz : 350.0;
+        double complex *lam = NULL, *V = NULL, *W = NULL;
+        int nm = 0;
+        double t1 = wall();
+        st = modes_of(m, band, opts->max_modes > 0 ? opts->max_modes : 800, &nm, &lam, &V, e);
+        ts.wall_modes_s = wall() - t1, ts.modes = nm;
+        rt_tf_modal md;
+        memset(&md, 0, sizeof md);
+        t1 = wall();
+        /* left eigenvectors once, then the static residual of the modes left out */
+        rt_tf_modal_opts mo = {0};
+        if (!st && !(W = malloc((size_t)nm * m->sys.nx * sizeof *W)))
+            st = rt_err_set(e, ROTYRE_E_NOMEM, "rotyre_linear_sim: out of memory");
+        if (!st) st = rt_tf_left_vectors(&m->sys, nm, lam, V, W, NULL, NULL, e);
+        if (!st) st = rt_tf_modal_build(&md, &m->sys, nm, lam, V, W, &mo, e);
+        rt_linsim_modes mb = {nm, lam, V, W, md.r};
+        if (!st) st = rt_linsim_create_modal(&sim, &m->sys, &mb, opts->dt, NULL, e);
+        ts.wall_build_s = wall() - t1;
+        rt_tf_modal_free(&md);
+        free(lam), free(V), free(W);
+    } else {
+        st = rt_linsim_create(&sim, &m->sys, opts->dt, NULL, e);
+    }
+    double *yy = st ? NULL : malloc((size_t)nsteps * ny * sizeof *yy);
+    if (!st && !yy) st = rt_err_set(e, ROTYRE_E_NOMEM, "rotyre_linear_sim: out of memory");
+    const double t2 = wall();
+    if (!st) st = rt_linsim_run(sim, nsteps, uu, yy, e);
+    ts.wall_eval_s = wall() - t2;
+    if (!st) memcpy(y, yy, (size_t)nsteps * ny * sizeof *y);
+    ts.wall_s = wall() - t0;
+    rt_linsim_free(sim);
+    free(uu), free(yy);
+    if (stats) *stats = ts;
+    return st ? rt_err_prefix(e, st, "rotyre_linear_sim") : ROTYRE_OK;
 }

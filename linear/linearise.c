@@ -81,7 +81,8 @@ static int lin_eval(lin_ctx *c, const double *y, const lin_pert *p, double *F, d
     return st < 0 ? st : ROTYRE_OK;
 }
 
-int rt_lin_state_matrix(rt_euler *E, const double *y, rt_lin_rim rim, rt_csc *A, int **state_of, rt_err *e)
+int rt_lin_state_matrix(rt_euler *E, const double *y, rt_lin_rim rim, int inner_friction, rt_csc *A, int **state_of,
+                        rt_err *e)
 {
     memset(A, 0, sizeof *A);
     *state_of = NULL;
@@ -100,11 +101,11 @@ int rt_lin_state_matrix(rt_euler *E, const double *y, rt_lin_rim rim, rt_csc *A,
         free(old_of), free(new_of);
         return rt_err_set(e, ROTYRE_E_NOMEM, "state matrix: out of memory");
     }
-    /* the linear model's states: all but the inner-friction fields (§15.5), and for a driven
-     * rim not the rim's own */
+    /* the linear model's states: all but the inner-friction fields (§15.5, unless asked for),
+     * and for a driven rim not the rim's own */
     int n = 0;
     for (int k = 0; k < E->n; ++k) {
-        int keep = k < md->off_ef || k >= md->off_zb;
+        int keep = inner_friction || k < md->off_ef || k >= md->off_zb;
         if (E->free_rim && rim == RT_LIN_RIM_DRIVEN && k >= md->off_rim) keep = 0;
         new_of[k] = keep ? n : -1;
         if (keep) old_of[n++] = k;
@@ -174,6 +175,7 @@ static int make_names(rt_linear *L, const rt_model *md, rt_err *e)
         char *nm;
         if (s < md->off_v) nm = name_printf("x_%d_%c", (s - md->off_x) / 3, ax[(s - md->off_x) % 3]);
         else if (s < md->off_ef) nm = name_printf("v_%d_%c", (s - md->off_v) / 3, ax[(s - md->off_v) % 3]);
+        else if (s < md->off_zb) nm = name_printf("friction_%d_%d", (s - md->off_ef) / 3, (s - md->off_ef) % 3);
         else if (s < md->off_rim) nm = name_printf("bristle_%d_%c", (s - md->off_zb) / 2, ax[(s - md->off_zb) % 2]);
         else nm = name_printf("%s", s == md->off_rim ? "rim_angle" : "rim_spin");
         if (!(L->state_names[k] = nm)) goto oom;
@@ -265,7 +267,7 @@ int rt_linearise(rt_euler *E, const double *y, const rt_lin_opts *opts, rt_linea
     L->omega0 = E->omega0, L->speed = E->speed;
     /* the Jacobian's steps scale too (for the step check) */
     for (int k = 0; k < E->J.ncols; ++k) E->J.h[k] *= sc;
-    int st = rt_lin_state_matrix(E, y, L->rim, &L->sys.A, &L->state_of, e);
+    int st = rt_lin_state_matrix(E, y, L->rim, o.inner_friction, &L->sys.A, &L->state_of, e);
     for (int k = 0; k < E->J.ncols; ++k) E->J.h[k] /= sc;
     if (st) return st;
     const int nx = L->sys.A.nrows;

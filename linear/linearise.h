@@ -48,6 +48,9 @@ typedef struct rt_lin_opts {
     int patch_nx, patch_ny;            /* road-patch points (0 or 0: no patch inputs) */
     double patch_length, patch_width;  /* its spans [m]; 0: the footprint's extent times 1.25 */
     double step_scale;                 /* 0: 1 */
+    int inner_friction;                /* 0: the inner-friction fields stay frozen (§15.5); 1: their
+                                        * perturbations are states too (linearised at the steady
+                                        * strain rates: stuck where the material is at rest) */
 } rt_lin_opts;
 
 typedef struct rt_linear {
@@ -66,9 +69,10 @@ typedef struct rt_linear {
 /**
  * The Eulerian state matrix at the steady state y: the Jacobian with the rim angle as a state
  * (E->pin_rim off during the call), restricted to the linear model's states (driven: without
- * the rim angle and spin). state_of (malloc'd, A->nrows entries) maps them to E's states.
+ * the rim angle and spin; inner_friction 0: without the inner-friction fields). state_of (malloc'd, A->nrows entries) maps them to E's states.
  */
-int rt_lin_state_matrix(rt_euler *E, const double *y, rt_lin_rim rim, rt_csc *A, int **state_of, rt_err *e);
+int rt_lin_state_matrix(rt_euler *E, const double *y, rt_lin_rim rim, int inner_friction, rt_csc *A, int **state_of,
+                        rt_err *e);
 
 /** Linearise at the steady state y of E (free-rim layout, as rt_rolling leaves it, or driven). */
 int rt_linearise(rt_euler *E, const double *y, const rt_lin_opts *o, rt_linear *L, rt_err *e);

@@ -78,7 +78,7 @@ int rt_rolling_modes(rt_euler *E, const double *y, double fmin_hz, double fmax_h
      * way and, transported, fills the band with clusters) */
     rt_csc Ac;
     int *old_of = NULL;
-    int st = rt_lin_state_matrix(E, y, RT_LIN_RIM_FREE, &Ac, &old_of, e);
+    int st = rt_lin_state_matrix(E, y, RT_LIN_RIM_FREE, 0, &Ac, &old_of, e);
     if (st) return st;
     const rt_model *md = E->md;
     const int on_road = md->use_contact && md->road && md->contact.in_contact > 0;

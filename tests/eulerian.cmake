@@ -39,3 +39,15 @@ if(TARGET rotyre)
   set_tests_properties(test_cli_tf PROPERTIES ENVIRONMENT "${ROTYRE_TEST_ENV}" TIMEOUT 600 DEPENDS test_cli_linearise
                        PASS_REGULAR_EXPRESSION "largest modal-exact difference [0-9.]+e-0[3-9] of the peak")
 endif()
+# linear vs nonlinear on the poster: 0.1 mm at 20-200 Hz, standing and 20 m/s (coarse mesh);
+# `make validation` (it does not hold yet: theory §17.5)
+rotyre_add_test(test_poster_linear SOURCES test_poster_linear.c LIBS rotyre_linear rotyre_core rotyre_roads rotyre_base
+                ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/205_55R16.tir --mesh coarse)
+set_tests_properties(test_poster_linear PROPERTIES TIMEOUT 1800 LABELS validation)
+# `rotyre linsim` from the model.mat of test_cli_linearise: implicit, 50 ms of pink noise at 10 kHz
+if(TARGET rotyre)
+  add_test(NAME test_cli_linsim COMMAND rotyre linsim --model ${CMAKE_CURRENT_BINARY_DIR}/linearise-out/model.mat
+           --duration 0.05 --out ${CMAKE_CURRENT_BINARY_DIR}/linsim-out)
+  set_tests_properties(test_cli_linsim PROPERTIES ENVIRONMENT "${ROTYRE_TEST_ENV}" TIMEOUT 600 DEPENDS test_cli_linearise
+                       PASS_REGULAR_EXPRESSION "501 samples at 10000 Hz \\(implicit\\): rms Fx [0-9.e+]+ N, Fz [0-9.e+]+ N")
+endif()

@@ -329,6 +329,21 @@ typedef struct rotyre_tf_stats {
 int rotyre_linear_tf(rotyre_linear *m, const rotyre_tf_opts *opts, int nf, const double *f_hz, double *G_re,
                      double *G_im, rotyre_tf_stats *stats);
 
+typedef struct rotyre_linsim_opts {
+    int method;            /**< ROTYRE_TF_EXACT: full implicit (generalized-alpha, one LU); ROTYRE_TF_MODAL */
+    double dt;             /**< sample interval of the inputs and outputs [s] */
+    double modal_fmax_hz;  /**< modal: modes up to this frequency (0: 350 Hz), static residual for the rest */
+    int max_modes;         /**< modal: capacity (0: 800) */
+} rotyre_linsim_opts;
+
+/**
+ * The linear response from the steady state (x = 0) to nin input histories: u holds nsteps
+ * samples of the inputs with indices inputs[0..nin-1], sample-major (u[k nin + q]); every other
+ * input stays 0. y gets nsteps samples of the ny outputs (y[k ny + i]), deviations from y0.
+ */
+int rotyre_linear_sim(rotyre_linear *m, const rotyre_linsim_opts *opts, long nsteps, int nin, const int *inputs,
+                      const double *u, double *y, rotyre_tf_stats *stats);
+
 /** Transient roll (and poster, cleat): static preload first, then the axle held at that height. */
 typedef struct rotyre_roll_opts {
     double speed;         /**< forward speed of the wheel centre [m/s] */

@@ -1,0 +1,172 @@
+/* rotyre linsim: the linear model's time response to a poster or road-patch input signal. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli_util.h"
+#include "jobs.h"
+#include "poster_signal.h"
+#include "rig_output.h"
+#include "rotyre/rotyre.h"
+
+static void help(FILE *f)
+{
+    fprintf(f, "usage: rotyre linsim --model DIR/model.mat [--input NAME] [--signal sine|sweep|pink|pulse]\n"
+               "                     [--peak M] [--freq HZ] [--f0 HZ] [--f1 HZ] [--width S] [--seed N]\n"
+               "                     [--duration S] [--rate HZ] [--method implicit|modal] [--out DIR]\n\n"
+               "Time response of the linear model (rotyre linearise) from its steady state to one input\n"
+               "signal (default ground_z, the poster; any input name of the model, e.g. patch_4_2), the\n"
+               "poster signals of rotyre poster (default pink noise, peak 1 mm, 5-250 Hz, 1 s at 10 kHz).\n"
+               "implicit: generalized-alpha with one sparse LU (docs/theory.md §17.3); modal: the modes of\n"
+               "A to 350 Hz, exact per step, with a static residual. Writes DIR (default out/linsim):\n"
+               "linsim.csv (t, the input, Fx..Mz deviations from the steady state), summary.json,\n"
+               "linsim.png (gnuplot).\n");
+}
+
+int job_linsim(int argc, char **argv)
+{
+    const char *out = "out/linsim", *model = NULL, *input = "ground_z", *v;
+    signal_opts sig = {SIG_PINK, 1e-3, 20, 5, 250, 0.01, 10000, 1.0, 1};
+    int modal = 0;
+    for (int i = 1; i < argc; ++i) {
+        int r;
+        double d;
+        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+            help(stdout);
+            return 0;
+        }
+#define NUMOPT(name, dst)                                                   \
+    else if ((r = cli_opt(argc, argv, &i, name, &v))) {                     \
+        if (r < 0 || cli_double("linsim", name, v, &d)) return 2;           \
+        dst = d;                                                            \
+    }
+        NUMOPT("--peak", sig.peak)
+        NUMOPT("--freq", sig.freq)
+        NUMOPT("--f0", sig.f0)
+        NUMOPT("--f1", sig.f1)
+        NUMOPT("--width", sig.width)
+        NUMOPT("--duration", sig.duration)
+        NUMOPT("--rate", sig.rate)
+        NUMOPT("--seed", sig.seed)
+#undef NUMOPT
+        else if ((r = cli_opt(argc, argv, &i, "--model", &v))) {
+            if (r < 0) return 2;
+            model = v;
+        } else if ((r = cli_opt(argc, argv, &i, "--out", &v))) {
+            if (r < 0) return 2;
+            out = v;
+        } else if ((r = cli_opt(argc, argv, &i, "--input", &v))) {
+            if (r < 0) return 2;
+            input = v;
+        } else if ((r = cli_opt(argc, argv, &i, "--signal", &v))) {
+            if (r < 0) return 2;
+            if (!strcmp(v, "sine")) sig.kind = SIG_SINE;
+            else if (!strcmp(v, "sweep")) sig.kind = SIG_SWEEP;
+            else if (!strcmp(v, "pink")) sig.kind = SIG_PINK;
+            else if (!strcmp(v, "pulse")) sig.kind = SIG_PULSE;
+            else {
+                fprintf(stderr, "rotyre linsim: --signal sine|sweep|pink|pulse\n");
+                return 2;
+            }
+        } else if ((r = cli_opt(argc, argv, &i, "--method", &v))) {
+            if (r < 0 || (strcmp(v, "implicit") && strcmp(v, "modal"))) {
+                fprintf(stderr, "rotyre linsim: --method implicit|modal\n");
+                return 2;
+            }
+            modal = !strcmp(v, "modal");
+        } else {
+            fprintf(stderr, "rotyre linsim: unknown option %s (see --help)\n", argv[i]);
+            return 2;
+        }
+    }
+    if (!model) {
+        fprintf(stderr, "rotyre linsim: give --model DIR/model.mat (from rotyre linearise)\n");
+        return 2;
+    }
+    if (!(sig.rate > 0) || !(sig.duration > 0) || sig.duration * sig.rate > 1e8) {
+        fprintf(stderr, "rotyre linsim: --rate and --duration must be > 0 (at most 1e8 samples)\n");
+        return 2;
+    }
+    if (cli_mkdir_p(out)) return 1;
+    rotyre_linear *m = rotyre_linear_new();
+    if (!m) return 1;
+    int st = rotyre_linear_load(m, model);
+    if (st) {
+        fprintf(stderr, "rotyre linsim: %s\n", rotyre_last_error(m));
+        rotyre_linear_free(m);
+        return 1;
+    }
+    const int k_in = rotyre_linear_input_index(m, input);
+    if (k_in < 0) {
+        fprintf(stderr, "rotyre linsim: no input '%s' in %s\n", input, model);
+        rotyre_linear_free(m);
+        return 2;
+    }
+    int n = 0;
+    double *z = poster_signal(&sig, &n);
+    if (!z || n < 3) {
+        fprintf(stderr, "rotyre linsim: could not make the signal (check its options)\n");
+        free(z);
+        rotyre_linear_free(m);
+        return 2;
+    }
+    rotyre_linear_info in;
+    rotyre_linear_get_info(m, &in);
+    double *y = malloc((size_t)n * in.ny * sizeof *y);
+    rotyre_linsim_opts lo = {modal ? ROTYRE_TF_MODAL : ROTYRE_TF_EXACT, 1.0 / sig.rate, 0, 0};
+    rotyre_tf_stats ts;
+    memset(&ts, 0, sizeof ts);
+    st = y ? rotyre_linear_sim(m, &lo, n, 1, &k_in, z, y, &ts) : ROTYRE_E_NOMEM;
+    FILE *csv = st ? NULL : cli_open_out(out, "linsim.csv");
+    if (csv) {
+        fprintf(csv, "t [s],%s [%s]", input, k_in % 6 >= 3 && k_in < 12 ? "rad" : "m");
+        for (int q = 0; q < in.ny; ++q) fprintf(csv, ",%s [%s]", rotyre_linear_output_name(m, q), q < 3 ? "N" : "N m");
+        fprintf(csv, "\n");
+        for (int k = 0; k < n; ++k) {
+            fprintf(csv, "%.7g,%.7g", k / sig.rate, z[k]);
+            for (int q = 0; q < in.ny; ++q) fprintf(csv, ",%.7g", y[(size_t)k * in.ny + q]);
+            fprintf(csv, "\n");
+        }
+        fclose(csv);
+        cli_gnuplot(out, "linsim.gp",
+                    "set terminal pngcairo size 1000,700\nset output 'linsim.png'\nset datafile separator ','\n"
+                    "set multiplot layout 2,1\nset grid\nset ylabel 'force [N]'\n"
+                    "plot 'linsim.csv' every ::1 using 1:5 with lines title 'Fz', '' every ::1 using 1:3 with lines "
+                    "title 'Fx'\nset ylabel 'input'\nset xlabel 't [s]'\n"
+                    "plot 'linsim.csv' every ::1 using 1:2 with lines notitle\nunset multiplot\n");
+    }
+    double rms[6] = {0};
+    if (!st)
+        for (int q = 0; q < in.ny && q < 6; ++q) {
+            for (int k = 0; k < n; ++k) rms[q] += y[(size_t)k * in.ny + q] * y[(size_t)k * in.ny + q];
+            rms[q] = sqrt(rms[q] / n);
+        }
+    FILE *js = cli_open_out(out, "summary.json");
+    if (js) {
+        fprintf(js, "{\n");
+        cli_json_str(js, "job", "linsim", 0);
+        cli_json_str(js, "status", rotyre_status_name(st), 0);
+        if (st) cli_json_str(js, "message", rotyre_last_error(m), 0);
+        cli_json_str(js, "model", model, 0);
+        cli_json_str(js, "input", input, 0);
+        cli_json_str(js, "method", modal ? "modal" : "implicit", 0);
+        cli_json_num(js, "samples", n, 0);
+        cli_json_num(js, "rate_Hz", sig.rate, 0);
+        cli_json_num(js, "rms_Fx_N", rms[0], 0);
+        cli_json_num(js, "rms_Fz_N", rms[2], 0);
+        if (modal) cli_json_num(js, "modes", ts.modes, 0);
+        cli_json_num(js, "wall_s", ts.wall_s, 0);
+        cli_json_num(js, "wall_steps_s", ts.wall_eval_s, 1);
+        fprintf(js, "}\n");
+        fclose(js);
+    }
+    if (st) fprintf(stderr, "rotyre linsim: %s\n", rotyre_last_error(m));
+    else
+        printf("linear response to %s, %d samples at %g Hz (%s): rms Fx %.3g N, Fz %.3g N; %.2f s (steps %.2f s)\n"
+               "results in %s/ (linsim.csv, summary.json, linsim.png)\n",
+               input, n, sig.rate, modal ? "modal" : "implicit", rms[0], rms[2], ts.wall_s, ts.wall_eval_s, out);
+    free(z), free(y);
+    rotyre_linear_free(m);
+    return st ? 1 : 0;
+}
