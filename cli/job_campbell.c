@@ -89,7 +89,7 @@ int job_campbell(int argc, char **argv)
     fprintf(js, "  \"campbell\": [");
     int failed = 0;
     const double w0 = cli_wall();
-    rotyre_modes_opts o = {0, fmin, fmax, 0, load, 0};
+    rotyre_modes_opts o = {0, fmin, fmax, 0, load, 0, 0, NULL};
     rotyre_modes_result res[MAX_SPEEDS];
     st = rotyre_campbell_run(t, &o, speeds, ns, res);
     if (st) {

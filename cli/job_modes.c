@@ -12,7 +12,7 @@
 static void help(FILE *f)
 {
     fprintf(f, "usage: rotyre modes (--load N [--speed M_PER_S] | --unloaded [--spin RAD_PER_S]) [--tyre FILE.tir]\n"
-               "                    [--fmin HZ] [--fmax HZ] [--out DIR]\n\n"
+               "                    [--fmin HZ] [--fmax HZ] [--shapes N] [--out DIR]\n\n"
                "The modes of the tyre's linear model (the Eulerian description at a steady state) in the band\n"
                "(default 1-350 Hz): frequency, damping ratio and a name from the shape (R<n>, L<n>, rotation,\n"
                "lateral, yaw/camber, breathing; on the road fore-aft and vertical; 'forward' / 'backward' for\n"
@@ -21,14 +21,53 @@ static void help(FILE *f)
                "  --unloaded [--spin W]   the inflated tyre on its rim, no road, spinning at W rad/s\n"
                "Writes to DIR (default out/modes):\n"
                "  summary.json  modes: [{freq_hz, damping_ratio, name}], the operating point, steady_residual\n"
-               "  modes.csv     the same table\n");
+               "  modes.csv     the same table\n"
+               "  --shapes N:   shapes.mat (every mode: X, node_ij, shapes, freq_hz, damping_ratio, names),\n"
+               "                shape_<k>.csv and shape_<k>.png (crown centre line and cross-section) for the first N\n");
+}
+
+/* shape_<k>.csv (centre line, then cross-section) and shape_<k>.png: the steady shape and the
+ * mode drawn at 25 mm */
+static void write_shape(const char *out, int k, const rotyre_mode *m)
+{
+    if (!m->shape) return;
+    char name[64], script[2048];
+    snprintf(name, sizeof name, "shape_%d.csv", k);
+    FILE *f = cli_open_out(out, name);
+    if (!f) return;
+    const int nc = m->shape_nc, nl = m->shape_nl;
+    const double *c = m->shape, *sct = m->shape + 4 * nc;
+    fprintf(f, "# %s, %.4g Hz, zeta %.4g: crown centre line (carrier x, z) then cross-section (y, r)\n", m->name,
+            m->freq_hz, m->damping_ratio);
+    fprintf(f, "line,a [m],b [m],da [-],db [-]\n");
+    for (int i = 0; i <= nc; ++i) /* closed */
+        fprintf(f, "centre,%.6g,%.6g,%.6g,%.6g\n", c[i % nc], c[nc + i % nc], c[2 * nc + i % nc], c[3 * nc + i % nc]);
+    for (int j = 0; j < nl; ++j)
+        fprintf(f, "section,%.6g,%.6g,%.6g,%.6g\n", sct[j], sct[nl + j], sct[2 * nl + j], sct[3 * nl + j]);
+    fclose(f);
+    snprintf(script, sizeof script,
+             "set terminal pngcairo size 1100,500\nset output 'shape_%d.png'\nset datafile separator ','\n"
+             "set multiplot layout 1,2 title '%s  %.2f Hz  zeta %.3f (mode drawn at 40 mm)'\nset size ratio -1\n"
+             "set grid\ns = 0.04\n"
+             "set title 'crown centre line (wheel plane)'\nset xlabel 'x [m]'\nset ylabel 'z [m]'\n"
+             "plot '%s' every ::1::%d using 2:3 with lines lc rgb 'grey' title 'steady', "
+             "'' every ::1::%d using ($2+s*$4):($3+s*$5) with linespoints pt 7 ps 0.4 lc rgb 'red' title 'mode'\n"
+             "set title 'cross-section'\nset xlabel 'y [m]'\nset ylabel 'r [m]'\n"
+             "plot '%s' every ::%d using 2:3 with lines lc rgb 'grey' title 'steady', "
+             "'' every ::%d using ($2+s*$4):($3+s*$5) with linespoints pt 7 ps 0.4 lc rgb 'red' title 'mode'\n"
+             "unset multiplot\n",
+             k, m->name, m->freq_hz, m->damping_ratio, name, nc + 1, nc + 1, name, nc + 2, nc + 2);
+    char gp[64];
+    snprintf(gp, sizeof gp, "shape_%d.gp", k);
+    cli_gnuplot(out, gp, script);
 }
 
 int job_modes(int argc, char **argv)
 {
     const char *tyre_file = cli_default_tyre(), *out = "out/modes", *v;
-    rotyre_modes_opts o = {0, 1.0, 350.0, 0, 0, 0};
-    int unloaded = 0;
+    rotyre_modes_opts o = {0, 1.0, 350.0, 0, 0, 0, 0, NULL};
+    int unloaded = 0, nshapes = 0;
+    double d;
     for (int i = 1; i < argc; ++i) {
         int r;
         if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
@@ -52,6 +91,12 @@ int job_modes(int argc, char **argv)
             if (r < 0 || cli_double("modes", "--fmin", v, &o.fmin_hz)) return 2;
         } else if ((r = cli_opt(argc, argv, &i, "--fmax", &v))) {
             if (r < 0 || cli_double("modes", "--fmax", v, &o.fmax_hz)) return 2;
+        } else if ((r = cli_opt(argc, argv, &i, "--shapes", &v))) {
+            if (r < 0 || cli_double("modes", "--shapes", v, &d) || !(d >= 1 && d <= 100) || d != floor(d)) {
+                fprintf(stderr, "rotyre modes: --shapes N, 1 to 100 modes to draw\n");
+                return 2;
+            }
+            nshapes = (int)d;
         } else {
             fprintf(stderr, "rotyre modes: unknown option %s (see --help)\n", argv[i]);
             return 2;
@@ -77,6 +122,11 @@ int job_modes(int argc, char **argv)
     if (!t) return 1;
     int st;
     rotyre_modes_result r;
+    char mat[1024];
+    if (nshapes) {
+        snprintf(mat, sizeof mat, "%s/shapes.mat", out);
+        o.shapes = 1, o.shapes_mat = mat;
+    }
     const double w0 = cli_wall();
     st = rotyre_modes_run(t, &o, &r);
     const double wall = cli_wall() - w0;
@@ -124,6 +174,7 @@ int job_modes(int argc, char **argv)
         rotyre_tyre_free(t);
         return 1;
     }
+    for (int k = 0; k < r.n && k < nshapes; ++k) write_shape(out, k, &r.modes[k]);
     if (unloaded)
         printf("%d modes in %g-%g Hz at %g rad/s (steady residual %.2g; %.1f s)\n", r.n, o.fmin_hz, o.fmax_hz, o.spin,
                r.steady_residual, wall);
@@ -132,6 +183,9 @@ int job_modes(int argc, char **argv)
                o.fmin_hz, o.fmax_hz, o.speed, o.load, r.steady.omega0, r.steady_residual, wall);
     for (int k = 0; k < r.n; ++k)
         printf("  %8.2f Hz  zeta %.4f  %s\n", r.modes[k].freq_hz, r.modes[k].damping_ratio, r.modes[k].name);
+    if (nshapes)
+        printf("mode shapes: %s/shapes.mat (all), shape_<k>.csv and shape_<k>.png (the first %d)\n", out,
+               nshapes < r.n ? nshapes : r.n);
     printf("results in %s/\n", out);
     rotyre_tyre_free(t);
     return 0;

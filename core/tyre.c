@@ -18,6 +18,7 @@ void rotyre_tyre_free(rotyre_tyre *t)
     rt_cross_section_free(&t->cs);
     free(t->store.curve_d), free(t->store.curve_F), free(t->store.foot_x), free(t->store.foot_y), free(t->store.foot_p);
     free(t->modes_store);
+    free(t->shapes_store);
     rt_object_fini(&t->obj);
     free(t);
 }

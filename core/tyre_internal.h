@@ -36,6 +36,8 @@ struct rotyre_tyre {
     rt_tyre_derived d;
     rt_static_store store;
     rotyre_mode *modes_store;     /* behind the last rotyre_modes_result (linear/) */
+    double *shapes_store;         /* their shape lines (rotyre_mode.shape) */
+    int shapes_nc, shapes_nl;
 };
 
 /** Compute cross section, laminates and masses from p into a fresh derived set. */

@@ -9,6 +9,7 @@
 #include <time.h>
 
 #include "eulerian.h"
+#include "mode_export.h"
 #include "rig.h"
 #include "rolling_modes.h"
 #include "rotyre/rotyre.h"
@@ -69,7 +70,7 @@ int rotyre_steady_run(rotyre_tyre *t, const rotyre_steady_opts *o, rotyre_steady
 
 /* The tyre's modes of the list into out (not transported internal fields, not grid-scale
  * waves); returns how many. */
-static int public_modes(const rt_rolling_mode *modes, int nm, rotyre_mode *out)
+static int public_modes(const rt_rolling_mode *modes, int nm, const double *shapes, int nc, int nl, rotyre_mode *out)
 {
     int k = 0;
     for (int q = 0; q < nm; ++q) {
@@ -82,20 +83,49 @@ static int public_modes(const rt_rolling_mode *modes, int nm, rotyre_mode *out)
         m->direction = modes[q].direction;
         memcpy(m->name, modes[q].name, sizeof m->name);
         m->name[sizeof m->name - 1] = 0;
+        if (shapes) m->shape = &shapes[(size_t)q * (4 * nc + 4 * nl)], m->shape_nc = nc, m->shape_nl = nl;
     }
     return k;
 }
 
 /* The list kept in the tyre (valid until its next run). */
-static int publish(rotyre_tyre *t, const rt_rolling_mode *modes, int nm, rotyre_modes_result *res, rt_err *e)
+static int publish(rotyre_tyre *t, const rt_rolling_mode *modes, int nm, int with_shapes, rotyre_modes_result *res,
+                   rt_err *e)
 {
     rotyre_mode *out = malloc((size_t)(nm > 0 ? nm : 1) * sizeof *out);
     if (!out) return rt_err_set(e, ROTYRE_E_NOMEM, "rotyre_modes_run: out of memory");
     free(t->modes_store);
     t->modes_store = out;
-    res->n = public_modes(modes, nm, out);
+    res->n = public_modes(modes, nm, with_shapes ? t->shapes_store : NULL, t->shapes_nc, t->shapes_nl, out);
     res->modes = out;
     return ROTYRE_OK;
+}
+
+/* With opts->shapes: the drawing lines of every mode (into the tyre's store, by the index of
+ * modes[]) and, when asked, the MAT file of the tyre's modes. */
+static int shapes_out(rotyre_tyre *t, const rt_model *md, const double *y, const rt_rolling_mode *modes, int nm,
+                      const double complex *shapes, const rotyre_modes_opts *o, rt_err *e)
+{
+    if (!o->shapes || !shapes) return ROTYRE_OK;
+    const int per = rt_mode_lines_size(&md->mesh), nx = 3 * md->mesh.nfree;
+    double *store = malloc(((size_t)per * nm + 1) * sizeof *store);
+    int *which = malloc(((size_t)nm + 1) * sizeof *which);
+    if (!store || !which) {
+        free(store), free(which);
+        return rt_err_set(e, ROTYRE_E_NOMEM, "mode shapes: out of memory for %d modes", nm);
+    }
+    int np = 0;
+    for (int k = 0; k < nm; ++k) {
+        rt_mode_lines(md, y, &shapes[(size_t)nx * k], &store[(size_t)per * k]);
+        if (modes[k].structural >= 0.5 && modes[k].resolved) which[np++] = k;
+    }
+    free(t->shapes_store);
+    t->shapes_store = store;
+    t->shapes_nc = md->mesh.nc, t->shapes_nl = md->mesh.nl;
+    int st = ROTYRE_OK;
+    if (o->shapes_mat) st = rt_mode_shapes_write(o->shapes_mat, md, y, np, modes, which, shapes, e);
+    free(which);
+    return st;
 }
 
 static int modes_unloaded(rotyre_tyre *t, const rotyre_modes_opts *o, rt_rolling_mode *modes, int *nm,
@@ -127,8 +157,13 @@ static int modes_unloaded(rotyre_tyre *t, const rotyre_modes_opts *o, rt_rolling
         res->crown_radius_growth = crown_radius(&rig.md, rig.y) - r0;
         w0 = wall();
         rt_eig_stats es;
-        st = rt_rolling_modes(&E, rig.y, o->fmin_hz, o->fmax_hz, o->max_modes, modes, nm, &es, e);
+        double complex *shapes = NULL;
+        if (o->shapes && !(shapes = malloc((size_t)o->max_modes * 3 * rig.md.mesh.nfree * sizeof *shapes)))
+            st = rt_err_set(e, ROTYRE_E_NOMEM, "mode shapes: out of memory for %d modes", o->max_modes);
+        if (!st) st = rt_rolling_modes(&E, rig.y, o->fmin_hz, o->fmax_hz, o->max_modes, modes, nm, &es, shapes, e);
         if (st) rt_err_prefix(e, st, "modes");
+        else st = shapes_out(t, &rig.md, rig.y, modes, *nm, shapes, o, e);
+        free(shapes);
         res->wall_modes_s = wall() - w0;
         res->states = E.n - (rig.md.off_zb - rig.md.off_ef);
     }
@@ -153,8 +188,13 @@ static int modes_rolling(rotyre_tyre *t, const rotyre_modes_opts *o, rt_rolling_
     if (!st) {
         w0 = wall();
         rt_eig_stats es;
-        st = rt_rolling_modes(&R.E, R.y, o->fmin_hz, o->fmax_hz, o->max_modes, modes, nm, &es, e);
+        double complex *shapes = NULL;
+        if (o->shapes && !(shapes = malloc((size_t)o->max_modes * 3 * R.rig.md.mesh.nfree * sizeof *shapes)))
+            st = rt_err_set(e, ROTYRE_E_NOMEM, "mode shapes: out of memory for %d modes", o->max_modes);
+        if (!st) st = rt_rolling_modes(&R.E, R.y, o->fmin_hz, o->fmax_hz, o->max_modes, modes, nm, &es, shapes, e);
         if (st) rt_err_prefix(e, st, "modes");
+        else st = shapes_out(t, &R.rig.md, R.y, modes, *nm, shapes, o, e);
+        free(shapes);
         res->wall_modes_s = wall() - w0;
         res->states = R.E.n - (R.rig.md.off_zb - R.rig.md.off_ef);
     }
@@ -182,7 +222,7 @@ int rotyre_modes_run(rotyre_tyre *t, const rotyre_modes_opts *opts, rotyre_modes
     int nm = 0;
     int st = o.load > 0 ? modes_rolling(t, &o, modes, &nm, res, e) : modes_unloaded(t, &o, modes, &nm, res, e);
     if (st) rt_err_prefix(e, st, "rotyre_modes_run");
-    if (!st) st = publish(t, modes, nm, res, e);
+    if (!st) st = publish(t, modes, nm, o.shapes, res, e);
     free(modes);
     return st;
 }
@@ -225,7 +265,7 @@ int rotyre_campbell_run(rotyre_tyre *t, const rotyre_modes_opts *opts, const dou
         w0 = wall();
         rt_eig_stats es;
         int nm = 0;
-        st = rt_rolling_modes(&R.E, R.y, o.fmin_hz, o.fmax_hz, o.max_modes, modes, &nm, &es, e);
+        st = rt_rolling_modes(&R.E, R.y, o.fmin_hz, o.fmax_hz, o.max_modes, modes, &nm, &es, NULL, e);
         if (st) {
             rt_err_prefix(e, st, "rotyre_campbell_run: modes at %g m/s", speeds[s]);
             break;
@@ -233,7 +273,7 @@ int rotyre_campbell_run(rotyre_tyre *t, const rotyre_modes_opts *opts, const dou
         res[s].wall_modes_s = wall() - w0;
         res[s].states = R.E.n - (R.rig.md.off_zb - R.rig.md.off_ef);
         rotyre_mode *out = &all[(size_t)s * o.max_modes];
-        res[s].n = public_modes(modes, nm, out);
+        res[s].n = public_modes(modes, nm, NULL, 0, 0, out);
         res[s].modes = out;
     }
     if (inited) rt_rolling_free(&R);

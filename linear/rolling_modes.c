@@ -70,7 +70,7 @@ static const char *loaded_inplane_name(const rt_model *md, const double complex 
 }
 
 int rt_rolling_modes(rt_euler *E, const double *y, double fmin_hz, double fmax_hz, int max_modes,
-                     rt_rolling_mode *modes, int *nmodes, rt_eig_stats *stats, rt_err *e)
+                     rt_rolling_mode *modes, int *nmodes, rt_eig_stats *stats, double complex *shapes, rt_err *e)
 {
     *nmodes = 0;
     /* the linear model's states: the rim angle and spin of a free rim about the fixed Omega0,
@@ -128,6 +128,7 @@ int rt_rolling_modes(rt_euler *E, const double *y, double fmin_hz, double fmax_h
         const double pv = sx + sv;
         md_k->structural = pv / (pv + other + 1e-300);
         for (int q = 0; q < nx; ++q) ur[q] = creal(v[md->off_x + q]), ui[q] = cimag(v[md->off_x + q]);
+        if (shapes) memcpy(&shapes[(size_t)nx * k], &v[md->off_x], (size_t)nx * sizeof *shapes);
         for (int q = 0; q < nx; ++q) nr += ur[q] * ur[q], ni += ui[q] * ui[q];
         rt_mode_classify(&md->mesh, md->rim.R, 0.0, nr >= ni ? ur : ui, &md_k->cls);
         double purity = 0;

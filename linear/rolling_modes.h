@@ -34,10 +34,11 @@ typedef struct rt_rolling_mode {
  * Modes in [fmin, fmax] Hz of the Eulerian model at the steady state y (the Jacobian is
  * evaluated there). Modes whose eigenvector lies mostly in internal states (share of
  * positions and velocities below 0.5: transported friction and bristle fields) are named
- * "internal"; modes of harmonic n > nc/4 (grid-scale waves, the transport's phase error
+ * "internal"; shapes (optional, max_modes x 3 nfree): the position part of each eigenvector
+ * (world axes, as ARPACK normalised it). Modes of harmonic n > nc/4 (grid-scale waves, the transport's phase error
  * above 15 %) "unresolved ...". stats optional. Returns ROTYRE_OK or the solver's status with why.
  */
 int rt_rolling_modes(rt_euler *E, const double *y, double fmin_hz, double fmax_hz, int max_modes,
-                     rt_rolling_mode *modes, int *nmodes, rt_eig_stats *stats, rt_err *e);
+                     rt_rolling_mode *modes, int *nmodes, rt_eig_stats *stats, double complex *shapes, rt_err *e);
 
 #endif

@@ -9,9 +9,9 @@ set_tests_properties(test_spinning_shipped PROPERTIES LABELS validation TIMEOUT 
 # `rotyre modes` on the coarse test tyre: the R2 branches in the table
 if(TARGET rotyre)
   add_test(NAME test_cli_modes COMMAND rotyre modes --tyre ${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir --unloaded
-           --spin 100 --fmax 250 --out ${CMAKE_CURRENT_BINARY_DIR}/modes-out)
+           --spin 100 --fmax 250 --shapes 4 --out ${CMAKE_CURRENT_BINARY_DIR}/modes-out)
   set_tests_properties(test_cli_modes PROPERTIES ENVIRONMENT "${ROTYRE_TEST_ENV}"
-                       PASS_REGULAR_EXPRESSION "steady residual [0-9.e-]+;.*R2 backward.*R2 forward")
+                       PASS_REGULAR_EXPRESSION "steady residual [0-9.e-]+;.*R2 backward.*R2 forward.*mode shapes: .*shapes.mat")
 endif()
 # steady free rolling (continuation from the static preload) and the loaded modes, coarse mesh
 rotyre_add_test(test_steady_rolling SOURCES test_steady_rolling.c LIBS rotyre_linear rotyre_core rotyre_roads rotyre_base

@@ -82,7 +82,7 @@ int main(int argc, char **argv)
     rt_eig_stats es;
     double *ys = malloc((size_t)E.n * sizeof *ys);
     memcpy(ys, rig.y, (size_t)E.n * sizeof *ys);
-    CHECK_MSG(rt_rolling_modes(&E, ys, FMIN, FMAX, MAXM, m1, &n1, &es, &e) == ROTYRE_OK, "%s", e.msg);
+    CHECK_MSG(rt_rolling_modes(&E, ys, FMIN, FMAX, MAXM, m1, &n1, &es, NULL, &e) == ROTYRE_OK, "%s", e.msg);
     fprintf(stderr, "spinning: %d modes in %g-%g Hz (%d shifts, %d factorisations)\n", n1, FMIN, FMAX, es.shifts,
             es.factorisations);
     rt_euler_free(&E);
@@ -93,7 +93,7 @@ int main(int argc, char **argv)
     rt_euler E0;
     CHECK_MSG(rt_euler_init(&E0, &rig.md, &rig.line, &e) == ROTYRE_OK, "%s", e.msg);
     rt_euler_set_operating(&E0, 0.0, 0.0);
-    CHECK_MSG(rt_rolling_modes(&E0, rig.y, FMIN, FMAX, MAXM, m0, &n0, &es, &e) == ROTYRE_OK, "%s", e.msg);
+    CHECK_MSG(rt_rolling_modes(&E0, rig.y, FMIN, FMAX, MAXM, m0, &n0, &es, NULL, &e) == ROTYRE_OK, "%s", e.msg);
     fprintf(stderr, "standing: %d modes\n", n0);
     for (int k = 0; k < n1; ++k)
         if (m1[k].structural >= 0.5)

@@ -92,7 +92,7 @@ int main(int argc, char **argv)
     int nm = 0;
     rt_eig_stats es;
     rt_err e = {{0}};
-    CHECK_MSG(rt_rolling_modes(&slow.E, slow.y, 5.0, 130.0, MAXM, m, &nm, &es, &e) == ROTYRE_OK, "%s", e.msg);
+    CHECK_MSG(rt_rolling_modes(&slow.E, slow.y, 5.0, 130.0, MAXM, m, &nm, &es, NULL, &e) == ROTYRE_OK, "%s", e.msg);
     double f_fa = 0, f_v = 0;
     for (int k = 0; k < nm; ++k) {
         fprintf(stderr, "  %8.2f Hz  zeta %.4f  %s\n", m[k].freq_hz, m[k].damping_ratio, m[k].name);

@@ -229,6 +229,8 @@ typedef struct rotyre_modes_opts {
     int max_modes;        /**< 0: 400 */
     double load;          /**< > 0: on the road at this vertical load [N] ... */
     double speed;         /**< ... and this road speed [m/s] (free rolling, free rim) */
+    int shapes;           /**< 1: mode shapes too (rotyre_mode.shape), and ... */
+    const char *shapes_mat; /**< ... non-NULL: all of them written to this MAT file (complex, per node) */
 } rotyre_modes_opts;
 
 typedef struct rotyre_mode {
@@ -237,6 +239,12 @@ typedef struct rotyre_mode {
     int harmonic;         /**< circumferential order n */
     int direction;        /**< +1 forward (with the rotation), -1 backward, 0 standing */
     char name[64];        /**< "R3 forward", "L2 backward", "rotation", "lateral", ... */
+    /** With opts.shapes: 4 shape_nc values for the crown centre line (x, z of the steady state in
+     *  carrier axes about the wheel centre [m], then the mode's dx, dz), then 4 shape_nl for the
+     *  cross-section through the slot of largest amplitude (y, r, dy, dr); the displacement is
+     *  the real part at the phase of largest extent, scaled to a largest |u| of 1. NULL without. */
+    const double *shape;
+    int shape_nc, shape_nl;
 } rotyre_mode;
 
 typedef struct rotyre_modes_result {
