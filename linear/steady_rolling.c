@@ -53,6 +53,40 @@ static int solve_at_height(rt_rolling *R, double h, int *newton, rt_err *e)
     return st;
 }
 
+int rt_rolling_solve_load(rt_rolling *R, double load, double tol, double *h, double *slope, rt_err *e)
+{
+    rt_model *md = &R->rig.md;
+    int st = solve_at_height(R, *h, &R->newton, e);
+    /* the load: secant on the axle height */
+    double hp = *h, Fp = md->spindle.F[2];
+    for (int it = 0; !st && it < 12 && fabs(md->spindle.F[2] - load) > tol * load; ++it) {
+        const double Fz = md->spindle.F[2];
+        const double hn = *h + (load - Fz) / *slope;
+        st = solve_at_height(R, hn, &R->newton, e);
+        if (st) break;
+        ++R->outer;
+        const double Fn = md->spindle.F[2];
+        if (hn != hp && Fn != Fp) *slope = (Fn - Fp) / (hn - hp);
+        hp = hn, Fp = Fn, *h = hn;
+    }
+    if (!st && fabs(md->spindle.F[2] - load) > tol * load)
+        st = rt_err_set(e, ROTYRE_E_SOLVER, "Fz %.6g N, not %g N after 12 secant steps", md->spindle.F[2], load);
+    return st;
+}
+
+void rt_rolling_results(rt_rolling *R, double speed, double h)
+{
+    rt_model *md = &R->rig.md;
+    rt_euler_rhs(&R->E, R->y, R->E.g);
+    const rt_spindle *sp = &md->spindle;
+    R->omega0 = R->E.omega0;
+    R->speed = speed;
+    R->axle_height = h;
+    R->Fx = sp->F[0], R->Fy = sp->F[1], R->Fz = sp->F[2], R->My = sp->M[1];
+    R->effective_radius = R->omega0 > 0 ? speed / R->omega0 : NAN;
+    R->rolling_resistance = R->Fz != 0 ? -R->Fx / R->Fz : NAN;
+}
+
 int rt_rolling_solve(rt_rolling *R, const rt_rolling_opts *o, rt_err *e)
 {
     if (!(o->load > 0) || !(o->speed >= 0) || !isfinite(o->speed))
@@ -110,22 +144,8 @@ int rt_rolling_solve(rt_rolling *R, const rt_rolling_opts *o, rt_err *e)
         rt_euler_set_operating(&R->E, w, V);
         rt_euler_stream_velocities(&R->E, R->y);
         ++R->continuation;
-        st = solve_at_height(R, h, &R->newton, e);
-        /* the load: secant on the axle height */
-        double hp = h, Fp = md->spindle.F[2];
-        for (int it = 0; !st && it < 12 && fabs(md->spindle.F[2] - o->load) > tol * o->load; ++it) {
-            const double Fz = md->spindle.F[2];
-            const double hn = h + (o->load - Fz) / slope;
-            st = solve_at_height(R, hn, &R->newton, e);
-            if (st) break;
-            ++R->outer;
-            const double Fn = md->spindle.F[2];
-            if (hn != hp && Fn != Fp) slope = (Fn - Fp) / (hn - hp);
-            hp = hn, Fp = Fn, h = hn;
-        }
-        if (!st && fabs(md->spindle.F[2] - o->load) > tol * o->load)
-            st = rt_err_set(e, ROTYRE_E_SOLVER, "steady rolling at %g m/s: Fz %.6g N, not %g N after 12 secant steps", V,
-                            md->spindle.F[2], o->load);
+        st = rt_rolling_solve_load(R, o->load, tol, &h, &slope, e);
+        if (st == ROTYRE_E_SOLVER) rt_err_prefix(e, st, "steady rolling at %g m/s", V);
         if (st == ROTYRE_E_SOLVER && halvings < 6) {
             /* back to the last converged state, half the increment */
             memcpy(R->y, ygood, (size_t)md->n * sizeof *R->y);
@@ -149,12 +169,8 @@ int rt_rolling_solve(rt_rolling *R, const rt_rolling_opts *o, rt_err *e)
     free(ygood);
     if (st) return st;
     /* the spindle loads of the final state (a zero-speed request evaluates the static one) */
-    rt_euler_rhs(&R->E, R->y, R->E.g);
-    const rt_spindle *sp = &md->spindle;
-    R->speed = o->speed;
-    R->axle_height = h;
-    R->Fx = sp->F[0], R->Fy = sp->F[1], R->Fz = sp->F[2], R->My = sp->M[1];
-    R->effective_radius = R->omega0 > 0 ? o->speed / R->omega0 : NAN;
-    R->rolling_resistance = R->Fz != 0 ? -R->Fx / R->Fz : NAN;
+    const double w_last = R->omega0;
+    rt_rolling_results(R, o->speed, h);
+    R->omega0 = w_last;
     return ROTYRE_OK;
 }

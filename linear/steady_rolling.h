@@ -42,4 +42,23 @@ void rt_rolling_free(rt_rolling *R);
  */
 int rt_rolling_solve(rt_rolling *R, const rt_rolling_opts *o, rt_err *e);
 
+/**
+ * Newton on the Eulerian residual from R->y at the current operating point, with the secant
+ * on the axle height *h until |Fz - load| <= tol load (slope: dFz/dh, refined). For the paths
+ * to a steady state (this file, steady_transient.c).
+ */
+int rt_rolling_solve_load(rt_rolling *R, double load, double tol, double *h, double *slope, rt_err *e);
+
+/** Fill the result fields from the state R->y at road speed `speed` and axle height h. */
+void rt_rolling_results(rt_rolling *R, double speed, double h);
+
+/**
+ * The other path (§15.6): static preload, a transient free roll at the preload's axle height
+ * for `settle` seconds (stopped when the rim has turned a whole number of grid steps), the
+ * Lagrangian state mapped into the Eulerian slots, then Newton with the secant on the axle
+ * height. R fresh from rt_rolling_init. map_residual (optional): the relative Eulerian
+ * residual of the mapped state before Newton.
+ */
+int rt_rolling_solve_transient(rt_rolling *R, const rt_rolling_opts *o, double settle, double *map_residual, rt_err *e);
+
 #endif

@@ -51,3 +51,7 @@ if(TARGET rotyre)
   set_tests_properties(test_cli_linsim PROPERTIES ENVIRONMENT "${ROTYRE_TEST_ENV}" TIMEOUT 600 DEPENDS test_cli_linearise
                        PASS_REGULAR_EXPRESSION "501 samples at 10000 Hz \\(implicit\\): rms Fx [0-9.e+]+ N, Fz [0-9.e+]+ N")
 endif()
+# the two paths to steady rolling (direct continuation; transient roll mapped to the slots) agree
+rotyre_add_test(test_steady_paths SOURCES test_steady_paths.c LIBS rotyre_linear rotyre_core rotyre_roads rotyre_base
+                ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/205_55R16.tir)
+set_tests_properties(test_steady_paths PROPERTIES TIMEOUT 900)
