@@ -20,6 +20,31 @@ int cli_opt(int argc, char **argv, int *i, const char *name, const char **val)
     return 1;
 }
 
+int cli_parse(const char *job, int argc, char **argv, const cli_optdef *defs, int n, void (*help)(FILE *))
+{
+    for (int i = 1; i < argc; ++i) {
+        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+            help(stdout);
+            return 1;
+        }
+        int k = 0;
+        while (k < n && strcmp(argv[i], defs[k].name)) ++k;
+        if (k == n) {
+            fprintf(stderr, "rotyre %s: unknown option %s (see --help)\n", job, argv[i]);
+            return 2;
+        }
+        if (defs[k].kind == CLI_FLAG) {
+            *(int *)defs[k].dst = 1;
+            continue;
+        }
+        const char *v;
+        if (cli_opt(argc, argv, &i, defs[k].name, &v) < 0) return 2;
+        if (defs[k].kind == CLI_STR) *(const char **)defs[k].dst = v;
+        else if (cli_double(job, defs[k].name, v, (double *)defs[k].dst)) return 2;
+    }
+    return 0;
+}
+
 int cli_double(const char *job, const char *opt, const char *s, double *out)
 {
     char *end;

@@ -13,6 +13,20 @@ int cli_double(const char *job, const char *opt, const char *s, double *out);
 /** Parse "a,b" into two doubles. */
 int cli_pair(const char *job, const char *opt, const char *s, double *a, double *b);
 
+/** One option of a job's table for cli_parse. */
+typedef enum { CLI_STR, CLI_NUM, CLI_FLAG } cli_kind;
+typedef struct cli_optdef {
+    const char *name; /* "--out" */
+    cli_kind kind;
+    void *dst;        /* const char ** (CLI_STR), double * (CLI_NUM), int * set to 1 (CLI_FLAG) */
+} cli_optdef;
+
+/**
+ * Parse argv[1..] against the table (n entries); --help / -h prints help to stdout.
+ * Returns 0 (parsed), 1 (help printed: exit 0) or 2 (bad option or value, message printed).
+ */
+int cli_parse(const char *job, int argc, char **argv, const cli_optdef *defs, int n, void (*help)(FILE *));
+
 /** Create a folder (and parents) if missing. */
 int cli_mkdir_p(const char *path);
 

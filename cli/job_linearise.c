@@ -35,50 +35,32 @@ static int parse_pair(const char *s, char sep, double *a, double *b)
 
 int job_linearise(int argc, char **argv)
 {
-    const char *tyre_file = cli_default_tyre(), *out = "out/linearise", *v;
+    const char *tyre_file = cli_default_tyre(), *out = "out/linearise", *patch = "9x5", *size = NULL, *rim = "free";
     rotyre_linearise_opts o = {0, 20.0, 0, 9, 5, 0, 0, 0};
-    for (int i = 1; i < argc; ++i) {
-        int r;
-        double a, b;
-        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
-            help(stdout);
-            return 0;
-        } else if (!strcmp(argv[i], "--check")) {
-            o.step_check = 1;
-        } else if ((r = cli_opt(argc, argv, &i, "--tyre", &v))) {
-            if (r < 0) return 2;
-            tyre_file = v;
-        } else if ((r = cli_opt(argc, argv, &i, "--out", &v))) {
-            if (r < 0) return 2;
-            out = v;
-        } else if ((r = cli_opt(argc, argv, &i, "--load", &v))) {
-            if (r < 0 || cli_double("linearise", "--load", v, &o.load)) return 2;
-        } else if ((r = cli_opt(argc, argv, &i, "--speed", &v))) {
-            if (r < 0 || cli_double("linearise", "--speed", v, &o.speed)) return 2;
-        } else if ((r = cli_opt(argc, argv, &i, "--patch", &v))) {
-            if (r < 0 || parse_pair(v, 'x', &a, &b) || a < 0 || b < 0 || a > 100 || b > 100 || (a > 0) != (b > 0) ||
-                a != floor(a) || b != floor(b)) {
-                fprintf(stderr, "rotyre linearise: --patch NXxNY, e.g. 9x5 (0x0: none), not '%s'\n", r < 0 ? "" : v);
-                return 2;
-            }
-            o.patch_nx = (int)a, o.patch_ny = (int)b;
-        } else if ((r = cli_opt(argc, argv, &i, "--patch-size", &v))) {
-            if (r < 0 || parse_pair(v, 'x', &o.patch_length, &o.patch_width) || !(o.patch_length > 0) ||
-                !(o.patch_width > 0)) {
-                fprintf(stderr, "rotyre linearise: --patch-size LxW in metres, e.g. 0.2x0.18\n");
-                return 2;
-            }
-        } else if ((r = cli_opt(argc, argv, &i, "--rim", &v))) {
-            if (r < 0 || (strcmp(v, "free") && strcmp(v, "driven"))) {
-                fprintf(stderr, "rotyre linearise: --rim free|driven\n");
-                return 2;
-            }
-            o.rim_driven = !strcmp(v, "driven");
-        } else {
-            fprintf(stderr, "rotyre linearise: unknown option %s (see --help)\n", argv[i]);
-            return 2;
-        }
+    const cli_optdef defs[] = {
+        {"--tyre", CLI_STR, &tyre_file}, {"--out", CLI_STR, &out},      {"--load", CLI_NUM, &o.load},
+        {"--speed", CLI_NUM, &o.speed},  {"--patch", CLI_STR, &patch},  {"--patch-size", CLI_STR, &size},
+        {"--rim", CLI_STR, &rim},        {"--check", CLI_FLAG, &o.step_check},
+    };
+    const int pr = cli_parse("linearise", argc, argv, defs, (int)(sizeof defs / sizeof defs[0]), help);
+    if (pr) return pr == 1 ? 0 : 2;
+    double a, b;
+    if (parse_pair(patch, 'x', &a, &b) || a < 0 || b < 0 || a > 100 || b > 100 || (a > 0) != (b > 0) || a != floor(a) ||
+        b != floor(b)) {
+        fprintf(stderr, "rotyre linearise: --patch NXxNY, e.g. 9x5 (0x0: none), not '%s'\n", patch);
+        return 2;
     }
+    o.patch_nx = (int)a, o.patch_ny = (int)b;
+    if (size && (parse_pair(size, 'x', &o.patch_length, &o.patch_width) || !(o.patch_length > 0) ||
+                 !(o.patch_width > 0))) {
+        fprintf(stderr, "rotyre linearise: --patch-size LxW in metres, e.g. 0.2x0.18\n");
+        return 2;
+    }
+    if (strcmp(rim, "free") && strcmp(rim, "driven")) {
+        fprintf(stderr, "rotyre linearise: --rim free|driven\n");
+        return 2;
+    }
+    o.rim_driven = !strcmp(rim, "driven");
     rotyre_tyre *t = cli_open_tyre("linearise", tyre_file, out);
     if (!t) return 1;
     if (o.load == 0) o.load = cli_nominal_load(t);
@@ -95,13 +77,9 @@ int job_linearise(int argc, char **argv)
     rotyre_linear_info in;
     memset(&in, 0, sizeof in);
     if (m) rotyre_linear_get_info(m, &in);
-    FILE *js = cli_open_out(out, "summary.json");
+    FILE *js = cli_summary_open(out, "linearise", st, m ? rotyre_last_error(m) : "out of memory");
     if (js) {
-        fprintf(js, "{\n");
-        cli_json_str(js, "job", "linearise", 0);
         cli_json_str(js, "tyre", tyre_file, 0);
-        cli_json_str(js, "status", rotyre_status_name(st), 0);
-        if (st) cli_json_str(js, "message", m ? rotyre_last_error(m) : "out of memory", 0);
         cli_json_num(js, "load_N", o.load, 0);
         cli_json_num(js, "speed_mps", o.speed, 0);
         cli_json_str(js, "rim", o.rim_driven ? "driven" : "free", 0);

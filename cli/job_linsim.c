@@ -26,60 +26,28 @@ static void help(FILE *f)
 
 int job_linsim(int argc, char **argv)
 {
-    const char *out = "out/linsim", *model = NULL, *input = "ground_z", *v;
+    const char *out = "out/linsim", *model = NULL, *input = "ground_z", *kind = "pink", *method = "implicit";
     signal_opts sig = {SIG_PINK, 1e-3, 20, 5, 250, 0.01, 10000, 1.0, 1};
-    int modal = 0;
-    for (int i = 1; i < argc; ++i) {
-        int r;
-        double d;
-        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
-            help(stdout);
-            return 0;
-        }
-#define NUMOPT(name, dst)                                                   \
-    else if ((r = cli_opt(argc, argv, &i, name, &v))) {                     \
-        if (r < 0 || cli_double("linsim", name, v, &d)) return 2;           \
-        dst = d;                                                            \
+    double seed = 1;
+    const cli_optdef defs[] = {
+        {"--model", CLI_STR, &model},    {"--out", CLI_STR, &out},        {"--input", CLI_STR, &input},
+        {"--signal", CLI_STR, &kind},    {"--method", CLI_STR, &method},  {"--peak", CLI_NUM, &sig.peak},
+        {"--freq", CLI_NUM, &sig.freq},  {"--f0", CLI_NUM, &sig.f0},      {"--f1", CLI_NUM, &sig.f1},
+        {"--width", CLI_NUM, &sig.width}, {"--duration", CLI_NUM, &sig.duration}, {"--rate", CLI_NUM, &sig.rate},
+        {"--seed", CLI_NUM, &seed},
+    };
+    const int pr = cli_parse("linsim", argc, argv, defs, (int)(sizeof defs / sizeof defs[0]), help);
+    if (pr) return pr == 1 ? 0 : 2;
+    static const char *kinds[4] = {"sine", "sweep", "pink", "pulse"};
+    int kk = 0;
+    while (kk < 4 && strcmp(kind, kinds[kk])) ++kk;
+    if (kk == 4 || (strcmp(method, "implicit") && strcmp(method, "modal")) || !(seed >= 0 && seed < 4e9)) {
+        fprintf(stderr, "rotyre linsim: --signal sine|sweep|pink|pulse, --method implicit|modal, --seed N >= 0\n");
+        return 2;
     }
-        NUMOPT("--peak", sig.peak)
-        NUMOPT("--freq", sig.freq)
-        NUMOPT("--f0", sig.f0)
-        NUMOPT("--f1", sig.f1)
-        NUMOPT("--width", sig.width)
-        NUMOPT("--duration", sig.duration)
-        NUMOPT("--rate", sig.rate)
-        NUMOPT("--seed", sig.seed)
-#undef NUMOPT
-        else if ((r = cli_opt(argc, argv, &i, "--model", &v))) {
-            if (r < 0) return 2;
-            model = v;
-        } else if ((r = cli_opt(argc, argv, &i, "--out", &v))) {
-            if (r < 0) return 2;
-            out = v;
-        } else if ((r = cli_opt(argc, argv, &i, "--input", &v))) {
-            if (r < 0) return 2;
-            input = v;
-        } else if ((r = cli_opt(argc, argv, &i, "--signal", &v))) {
-            if (r < 0) return 2;
-            if (!strcmp(v, "sine")) sig.kind = SIG_SINE;
-            else if (!strcmp(v, "sweep")) sig.kind = SIG_SWEEP;
-            else if (!strcmp(v, "pink")) sig.kind = SIG_PINK;
-            else if (!strcmp(v, "pulse")) sig.kind = SIG_PULSE;
-            else {
-                fprintf(stderr, "rotyre linsim: --signal sine|sweep|pink|pulse\n");
-                return 2;
-            }
-        } else if ((r = cli_opt(argc, argv, &i, "--method", &v))) {
-            if (r < 0 || (strcmp(v, "implicit") && strcmp(v, "modal"))) {
-                fprintf(stderr, "rotyre linsim: --method implicit|modal\n");
-                return 2;
-            }
-            modal = !strcmp(v, "modal");
-        } else {
-            fprintf(stderr, "rotyre linsim: unknown option %s (see --help)\n", argv[i]);
-            return 2;
-        }
-    }
+    sig.kind = kk == 0 ? SIG_SINE : kk == 1 ? SIG_SWEEP : kk == 2 ? SIG_PINK : SIG_PULSE;
+    sig.seed = (unsigned)seed;
+    const int modal = !strcmp(method, "modal");
     if (!model) {
         fprintf(stderr, "rotyre linsim: give --model DIR/model.mat (from rotyre linearise)\n");
         return 2;
@@ -142,12 +110,8 @@ int job_linsim(int argc, char **argv)
             for (int k = 0; k < n; ++k) rms[q] += y[(size_t)k * in.ny + q] * y[(size_t)k * in.ny + q];
             rms[q] = sqrt(rms[q] / n);
         }
-    FILE *js = cli_open_out(out, "summary.json");
+    FILE *js = cli_summary_open(out, "linsim", st, rotyre_last_error(m));
     if (js) {
-        fprintf(js, "{\n");
-        cli_json_str(js, "job", "linsim", 0);
-        cli_json_str(js, "status", rotyre_status_name(st), 0);
-        if (st) cli_json_str(js, "message", rotyre_last_error(m), 0);
         cli_json_str(js, "model", model, 0);
         cli_json_str(js, "input", input, 0);
         cli_json_str(js, "method", modal ? "modal" : "implicit", 0);

@@ -33,56 +33,29 @@ static int split(char *s, char **out, int cap)
 
 int job_tf(int argc, char **argv)
 {
-    const char *tyre_file = cli_default_tyre(), *out = "out/tf", *model = NULL, *v, *method = "exact";
-    char ins_buf[512] = "rim_z,ground_z", outs_buf[256] = "Fx,Fz";
-    double fmin = 0, ftop = 350, load = 0, speed = 20;
-    int nf = 351;
-    for (int i = 1; i < argc; ++i) {
-        int r;
-        double x;
-        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
-            help(stdout);
-            return 0;
-        } else if ((r = cli_opt(argc, argv, &i, "--tyre", &v))) {
-            if (r < 0) return 2;
-            tyre_file = v;
-        } else if ((r = cli_opt(argc, argv, &i, "--model", &v))) {
-            if (r < 0) return 2;
-            model = v;
-        } else if ((r = cli_opt(argc, argv, &i, "--out", &v))) {
-            if (r < 0) return 2;
-            out = v;
-        } else if ((r = cli_opt(argc, argv, &i, "--inputs", &v))) {
-            if (r < 0) return 2;
-            snprintf(ins_buf, sizeof ins_buf, "%s", v);
-        } else if ((r = cli_opt(argc, argv, &i, "--outputs", &v))) {
-            if (r < 0) return 2;
-            snprintf(outs_buf, sizeof outs_buf, "%s", v);
-        } else if ((r = cli_opt(argc, argv, &i, "--method", &v))) {
-            if (r < 0 || (strcmp(v, "exact") && strcmp(v, "modal") && strcmp(v, "both"))) {
-                fprintf(stderr, "rotyre tf: --method exact|modal|both\n");
-                return 2;
-            }
-            method = v;
-        } else if ((r = cli_opt(argc, argv, &i, "--fmin", &v))) {
-            if (r < 0 || cli_double("tf", "--fmin", v, &fmin)) return 2;
-        } else if ((r = cli_opt(argc, argv, &i, "--fmax", &v))) {
-            if (r < 0 || cli_double("tf", "--fmax", v, &ftop)) return 2;
-        } else if ((r = cli_opt(argc, argv, &i, "--nf", &v))) {
-            if (r < 0 || cli_double("tf", "--nf", v, &x) || !(x >= 1 && x <= 1e6) || x != floor(x)) {
-                fprintf(stderr, "rotyre tf: --nf N, 1 to 1000000\n");
-                return 2;
-            }
-            nf = (int)x;
-        } else if ((r = cli_opt(argc, argv, &i, "--load", &v))) {
-            if (r < 0 || cli_double("tf", "--load", v, &load)) return 2;
-        } else if ((r = cli_opt(argc, argv, &i, "--speed", &v))) {
-            if (r < 0 || cli_double("tf", "--speed", v, &speed)) return 2;
-        } else {
-            fprintf(stderr, "rotyre tf: unknown option %s (see --help)\n", argv[i]);
-            return 2;
-        }
+    const char *tyre_file = cli_default_tyre(), *out = "out/tf", *model = NULL, *method = "exact";
+    const char *ins = "rim_z,ground_z", *outs = "Fx,Fz";
+    double fmin = 0, ftop = 350, load = 0, speed = 20, nfd = 351;
+    const cli_optdef defs[] = {
+        {"--tyre", CLI_STR, &tyre_file}, {"--model", CLI_STR, &model},   {"--out", CLI_STR, &out},
+        {"--inputs", CLI_STR, &ins},     {"--outputs", CLI_STR, &outs},  {"--method", CLI_STR, &method},
+        {"--fmin", CLI_NUM, &fmin},      {"--fmax", CLI_NUM, &ftop},     {"--nf", CLI_NUM, &nfd},
+        {"--load", CLI_NUM, &load},      {"--speed", CLI_NUM, &speed},
+    };
+    const int pr = cli_parse("tf", argc, argv, defs, (int)(sizeof defs / sizeof defs[0]), help);
+    if (pr) return pr == 1 ? 0 : 2;
+    if (strcmp(method, "exact") && strcmp(method, "modal") && strcmp(method, "both")) {
+        fprintf(stderr, "rotyre tf: --method exact|modal|both\n");
+        return 2;
     }
+    if (!(nfd >= 1 && nfd <= 1e6) || nfd != floor(nfd)) {
+        fprintf(stderr, "rotyre tf: --nf N, 1 to 1000000\n");
+        return 2;
+    }
+    const int nf = (int)nfd;
+    char ins_buf[512], outs_buf[256];
+    snprintf(ins_buf, sizeof ins_buf, "%s", ins);
+    snprintf(outs_buf, sizeof outs_buf, "%s", outs);
     if (!(fmin >= 0) || !(ftop >= fmin) || (nf > 1 && !(ftop > fmin))) {
         fprintf(stderr, "rotyre tf: need 0 <= fmin < fmax (fmin %g, fmax %g)\n", fmin, ftop);
         return 2;
@@ -207,12 +180,8 @@ int job_tf(int argc, char **argv)
         snprintf(script + w, sizeof script - w, "\nunset multiplot\n");
         cli_gnuplot(out, "bode.gp", script);
     }
-    FILE *js = cli_open_out(out, "summary.json");
+    FILE *js = cli_summary_open(out, "tf", st, rotyre_last_error(m));
     if (js) {
-        fprintf(js, "{\n");
-        cli_json_str(js, "job", "tf", 0);
-        cli_json_str(js, "status", rotyre_status_name(st), 0);
-        if (st) cli_json_str(js, "message", rotyre_last_error(m), 0);
         cli_json_str(js, "method", method, 0);
         cli_json_num(js, "speed_mps", in.speed, 0);
         cli_json_num(js, "load_N", in.load, 0);

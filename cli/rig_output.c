@@ -173,3 +173,14 @@ void cli_json_stats(FILE *f, const rotyre_run_stats *st, int last)
             st->error_test_fails, st->simulated_s, st->wall_s, st->simulated_s > 0 ? st->wall_s / st->simulated_s : 0.0,
             last ? "" : ",");
 }
+
+FILE *cli_summary_open(const char *dir, const char *job, int status, const char *message)
+{
+    FILE *js = cli_open_out(dir, "summary.json");
+    if (!js) return NULL;
+    fprintf(js, "{\n");
+    cli_json_str(js, "job", job, 0);
+    cli_json_str(js, "status", rotyre_status_name(status), 0);
+    if (status) cli_json_str(js, "message", message, 0);
+    return js;
+}

@@ -53,6 +53,8 @@ int cli_gnuplot(const char *dir, const char *script_name, const char *script);
 /** Append `"key": value` pairs; finite numbers or null. */
 void cli_json_num(FILE *f, const char *key, double v, int last);
 void cli_json_str(FILE *f, const char *key, const char *v, int last);
+/** Open DIR/summary.json and write its head: "{", job, status and (on failure) message. NULL: not opened. */
+FILE *cli_summary_open(const char *dir, const char *job, int status, const char *message);
 void cli_json_stats(FILE *f, const rotyre_run_stats *st, int last);
 
 double cli_wall(void);

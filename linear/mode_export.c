@@ -25,6 +25,18 @@ static void node_position(const rt_model *md, const double *y, int id, double *p
     to_carrier(md->rim.R, w, p);
 }
 
+/* node id's steady position p and its displacement d in the mode (real part of u rot, times sc) */
+static void node_mode(const rt_model *md, const double *y, const double complex *u, double complex rot, double sc,
+                      int id, double p[3], double d[3])
+{
+    const int f = md->mesh.free_of_node[id];
+    double w[3] = {0, 0, 0};
+    node_position(md, y, id, p);
+    if (f >= 0)
+        for (int a = 0; a < 3; ++a) w[a] = sc * creal(u[3 * f + a] * rot);
+    to_carrier(md->rim.R, w, d);
+}
+
 void rt_mode_lines(const rt_model *md, const double *y, const double complex *u, double *out)
 {
     const rt_mesh *m = &md->mesh;
@@ -40,24 +52,16 @@ void rt_mode_lines(const rt_model *md, const double *y, const double complex *u,
     int istar = 0;
     double amax = -1;
     for (int i = 0; i < nc; ++i) {
-        const int id = rt_node_id(m, i, jc), f = m->free_of_node[id];
-        double p[3], w[3] = {0, 0, 0}, d[3];
-        node_position(md, y, id, p);
-        if (f >= 0)
-            for (int a = 0; a < 3; ++a) w[a] = sc * creal(u[3 * f + a] * rot);
-        to_carrier(md->rim.R, w, d);
+        double p[3], d[3];
+        node_mode(md, y, u, rot, sc, rt_node_id(m, i, jc), p, d);
         cx[i] = p[0], cz[i] = p[2], cdx[i] = d[0], cdz[i] = d[2];
         const double amp = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
         if (amp > amax) amax = amp, istar = i;
     }
     double *sy = out + 4 * nc, *sr = sy + nl, *sdy = sr + nl, *sdr = sdy + nl;
     for (int j = 0; j < nl; ++j) {
-        const int id = rt_node_id(m, istar, j), f = m->free_of_node[id];
-        double p[3], w[3] = {0, 0, 0}, d[3];
-        node_position(md, y, id, p);
-        if (f >= 0)
-            for (int a = 0; a < 3; ++a) w[a] = sc * creal(u[3 * f + a] * rot);
-        to_carrier(md->rim.R, w, d);
+        double p[3], d[3];
+        node_mode(md, y, u, rot, sc, rt_node_id(m, istar, j), p, d);
         const double r = hypot(p[0], p[2]);
         sy[j] = p[1], sr[j] = r;
         sdy[j] = d[1], sdr[j] = r > 0 ? (p[0] * d[0] + p[2] * d[2]) / r : 0.0;
