@@ -12,12 +12,15 @@
 static void help(FILE *f)
 {
     fprintf(f, "usage: rotyre linearise [--load N] [--speed M_PER_S] [--tyre FILE.tir] [--patch NXxNY]\n"
-               "                        [--patch-size LxW] [--rim free|driven] [--check] [--out DIR]\n\n"
+               "                        [--patch-size LxW] [--rim free|driven] [--inner-friction frozen|states]\n"
+               "                        [--check] [--out DIR]\n\n"
                "Steady free rolling on a flat road (rotyre steady), then the linear model of the deviations,\n"
                "dx/dt = A x + B u + B' du/dt, y = C x + D u + D' du/dt, by finite differences (docs/theory.md\n"
                "§17.1). Inputs: rim x, y, z, rx, ry, rz (carrier axes; ry is the carrier pitch with a free rim,\n"
                "the rim rotation with --rim driven), ground x, y, z, rx, ry, rz, and NX x NY road-patch heights\n"
                "(default 9x5 over 1.25 x the footprint; --patch 0x0: none). Outputs: Fx Fy Fz Mx My Mz.\n"
+               "--inner-friction states keeps the inner-friction perturbations as states (linearised at the\n"
+               "steady strain rates; default frozen, see docs/theory.md §17.5).\n"
                "--check linearises again with every step halved and reports the change of each matrix.\n"
                "Writes DIR/model.mat (A, B, Bp, C, D, Dp sparse, names, x0, y0, operating_point) and\n"
                "DIR/summary.json (default out/linearise).\n");
@@ -35,22 +38,24 @@ static int parse_pair(const char *s, char sep, double *a, double *b)
 
 int job_linearise(int argc, char **argv)
 {
-    const char *tyre_file = cli_default_tyre(), *out = "out/linearise", *patch = "9x5", *size = NULL, *rim = "free";
-    rotyre_linearise_opts o = {0, 20.0, 0, 9, 5, 0, 0, 0};
+    const char *tyre_file = cli_default_tyre(), *out = "out/linearise", *patch = "9x5", *size = NULL, *rim = "free",
+               *fric = "frozen";
+    rotyre_linearise_opts o = {0, 20.0, 0, 9, 5, 0, 0, 0, 0};
     const cli_optdef defs[] = {
         {"--tyre", CLI_STR, &tyre_file}, {"--out", CLI_STR, &out},      {"--load", CLI_NUM, &o.load},
         {"--speed", CLI_NUM, &o.speed},  {"--patch", CLI_STR, &patch},  {"--patch-size", CLI_STR, &size},
-        {"--rim", CLI_STR, &rim},        {"--check", CLI_FLAG, &o.step_check},
+        {"--rim", CLI_STR, &rim},        {"--check", CLI_FLAG, &o.step_check}, {"--inner-friction", CLI_STR, &fric},
     };
     const int pr = cli_parse("linearise", argc, argv, defs, (int)(sizeof defs / sizeof defs[0]), help);
     if (pr) return pr == 1 ? 0 : 2;
-    double a, b;
-    if (parse_pair(patch, 'x', &a, &b) || a < 0 || b < 0 || a > 100 || b > 100 || (a > 0) != (b > 0) || a != floor(a) ||
-        b != floor(b)) {
+    int a, b;
+    char tail;
+    /* integers, not strtod ("0x0" would read as hexadecimal) */
+    if (sscanf(patch, "%dx%d%c", &a, &b, &tail) != 2 || a < 0 || b < 0 || a > 100 || b > 100 || (a > 0) != (b > 0)) {
         fprintf(stderr, "rotyre linearise: --patch NXxNY, e.g. 9x5 (0x0: none), not '%s'\n", patch);
         return 2;
     }
-    o.patch_nx = (int)a, o.patch_ny = (int)b;
+    o.patch_nx = a, o.patch_ny = b;
     if (size && (parse_pair(size, 'x', &o.patch_length, &o.patch_width) || !(o.patch_length > 0) ||
                  !(o.patch_width > 0))) {
         fprintf(stderr, "rotyre linearise: --patch-size LxW in metres, e.g. 0.2x0.18\n");
@@ -61,6 +66,11 @@ int job_linearise(int argc, char **argv)
         return 2;
     }
     o.rim_driven = !strcmp(rim, "driven");
+    if (strcmp(fric, "frozen") && strcmp(fric, "states")) {
+        fprintf(stderr, "rotyre linearise: --inner-friction frozen|states\n");
+        return 2;
+    }
+    o.inner_friction = !strcmp(fric, "states");
     rotyre_tyre *t = cli_open_tyre("linearise", tyre_file, out);
     if (!t) return 1;
     if (o.load == 0) o.load = cli_nominal_load(t);
@@ -83,6 +93,7 @@ int job_linearise(int argc, char **argv)
         cli_json_num(js, "load_N", o.load, 0);
         cli_json_num(js, "speed_mps", o.speed, 0);
         cli_json_str(js, "rim", o.rim_driven ? "driven" : "free", 0);
+        cli_json_str(js, "inner_friction", o.inner_friction ? "states" : "frozen", 0);
         cli_json_num(js, "states", in.nx, 0);
         cli_json_num(js, "inputs", in.nu, 0);
         cli_json_num(js, "outputs", in.ny, 0);

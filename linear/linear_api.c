@@ -117,7 +117,7 @@ int rotyre_linearise(rotyre_linear *m, rotyre_tyre *t, const rotyre_linearise_op
     in->wall_steady_s = wall() - w0;
     w0 = wall();
     rt_lin_opts lo = {o->rim_driven ? RT_LIN_RIM_DRIVEN : RT_LIN_RIM_FREE, o->patch_nx, o->patch_ny, o->patch_length,
-                      o->patch_width, 0, 0};
+                      o->patch_width, 0, o->inner_friction ? 1 : 0};
     rt_linear L;
     st = rt_linearise(&R.E, R.y, &lo, &L, e);
     in->wall_linearise_s = wall() - w0;
@@ -155,7 +155,7 @@ int rotyre_linearise(rotyre_linear *m, rotyre_tyre *t, const rotyre_linearise_op
     op_add(m, "patch_nx", L.patch.nx), op_add(m, "patch_ny", L.patch.ny);
     op_add(m, "patch_dx_m", L.patch.dx), op_add(m, "patch_dy_m", L.patch.dy);
     op_add(m, "patch_x_m", L.patch.c[0]), op_add(m, "patch_y_m", L.patch.c[1]);
-    op_add(m, "steady_residual", R.residual);
+    op_add(m, "steady_residual", R.residual), op_add(m, "inner_friction_states", lo.inner_friction);
     if (t->p.source[0]) {
         m->tyre_file = malloc(strlen(t->p.source) + 1);
         if (m->tyre_file) strcpy(m->tyre_file, t->p.source);

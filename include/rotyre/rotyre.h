@@ -288,6 +288,8 @@ typedef struct rotyre_linearise_opts {
     int patch_nx, patch_ny;          /**< road-patch height inputs (0, 0: none) */
     double patch_length, patch_width;/**< their spans [m]; 0: 1.25 x the footprint */
     int step_check;       /**< 1: linearise again with every step halved and report the change */
+    int inner_friction;   /**< 0: the inner-friction fields stay frozen at their steady values; 1: their
+                               perturbations are states too (linearised at the steady strain rates) */
 } rotyre_linearise_opts;
 
 typedef struct rotyre_linear_info {
