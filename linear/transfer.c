@@ -331,10 +331,15 @@ static int modal_at(const rt_tf_modal *m, double complex s, int use_r, double co
         for (int j = 0; j < nu; ++j) {
             const double complex r1 = al * (b[j] + s * bp[j]), r2 = be * (conj(b[j]) + s * conj(bp[j]));
             double complex *g = G + (size_t)j * ny;
-            if (m->real[k])
-                for (int i = 0; i < ny; ++i) g[i] += c[i] * r1;
-            else
-                for (int i = 0; i < ny; ++i) g[i] += c[i] * r1 + conj(c[i]) * r2;
+            /* the products written out: C's complex multiply guards against infinities and NaN
+             * through a library call (__muldc3), four times slower here; the values are finite */
+            const double r1r = creal(r1), r1i = cimag(r1), r2r = creal(r2), r2i = cimag(r2);
+            for (int i = 0; i < ny; ++i) {
+                const double cr = creal(c[i]), ci = cimag(c[i]);
+                double gr = cr * r1r - ci * r1i, gi = cr * r1i + ci * r1r;
+                if (!m->real[k]) gr += cr * r2r + ci * r2i, gi += cr * r2i - ci * r2r; /* conj(c) r2 */
+                g[i] += CMPLX(gr, gi);
+            }
         }
     }
     return ROTYRE_OK;
