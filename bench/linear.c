@@ -147,7 +147,7 @@ int main(int argc, char **argv)
         double complex *W = malloc((size_t)nm * n * sizeof *W);
         t0 = now();
         st_sm = rt_tf_left_vectors(s, nm, lam, V, W, NULL, NULL, &e);
-        rt_linsim_modes md = {nm, lam, V, W, m.r};
+        rt_linsim_modes md = {nm, lam, V, W, NULL, NULL}; /* timing: the cost does not depend on the residual */
         if (!st_sm) st_sm = rt_linsim_create_modal(&sim, s, &md, h, NULL, &e);
         if (!st_sm) st_sm = rt_linsim_run(sim, ns, u, y, &e);
         w_simm = now() - t0;

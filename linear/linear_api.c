@@ -297,8 +297,8 @@ int rotyre_linear_output_index(const rotyre_linear *m, const char *name)
 }
 
 /* every mode of A in 0-band Hz (lam, V malloc'd) */
-static int modes_of(rotyre_linear *m, double band, int cap, int *nm, double complex **lam, double complex **V,
-                    rt_err *e)
+static int modes_of(rotyre_linear *m, double band, double decay, int cap, int *nm, double complex **lam,
+                    double complex **V, rt_err *e)
 {
     const int n = m->sys.nx;
     *nm = 0;
@@ -309,7 +309,7 @@ static int modes_of(rotyre_linear *m, double band, int cap, int *nm, double comp
         return rt_err_set(e, ROTYRE_E_NOMEM, "modes: out of memory for %d modes of %d states", cap, n);
     }
     rt_sparse As = {n, m->sys.A.p, m->sys.A.i, m->sys.A.x};
-    rt_eig_opts eo = {.fmin_hz = 0, .fmax_hz = band, .max_modes = cap, .max_decay = 0.15 * 2 * M_PI * band};
+    rt_eig_opts eo = {.fmin_hz = 0, .fmax_hz = band, .max_modes = cap, .max_decay = decay};
     rt_eig_stats es;
     const int st = rt_eig_band(&As, &eo, nm, *lam, *V, &es, e);
     if (st) free(*lam), free(*V), *lam = *V = NULL;
@@ -327,7 +327,7 @@ static int tf_modal(rotyre_linear *m, const rotyre_tf_opts *o, int nf, const dou
     double complex *lam, *V;
     int nm = 0;
     double t0 = wall();
-    int st = modes_of(m, band, o->max_modes > 0 ? o->max_modes : 800, &nm, &lam, &V, e);
+    int st = modes_of(m, band, 0.15 * 2 * M_PI * band, o->max_modes > 0 ? o->max_modes : 800, &nm, &lam, &V, e);
     ts->wall_modes_s = wall() - t0;
     ts->modes = nm;
     if (!st) {
@@ -406,18 +406,22 @@ int rotyre_linear_sim(rotyre_linear *m, const rotyre_linsim_opts *opts, long nst
         double complex *lam = NULL, *V = NULL, *W = NULL;
         int nm = 0;
         double t1 = wall();
-        st = modes_of(m, band, opts->max_modes > 0 ? opts->max_modes : 800, &nm, &lam, &V, e);
+        /* a wide strip (damping ratios to 0.5 at the top of the band): the heavily damped
+         * modes near the band (tread and bristles) are not quasi-static there, and a first-order
+         * residual cannot stand in for them (theory §17.3; 0.15 gave 28 % too much Fx rms) */
+        st = modes_of(m, band, 0.5 * 2 * M_PI * band, opts->max_modes > 0 ? opts->max_modes : 800, &nm, &lam, &V, e);
         ts.wall_modes_s = wall() - t1, ts.modes = nm;
         rt_tf_modal md;
         memset(&md, 0, sizeof md);
         t1 = wall();
-        /* left eigenvectors once, then the static residual of the modes left out */
-        rt_tf_modal_opts mo = {0};
+        /* left eigenvectors once, then the residual of the modes left out to first order,
+         * R0 + s R1 matched at 0.7 of the band (a D and a D' correction: time-domain ready) */
+        rt_tf_modal_opts mo = {.residual_points = 1, .residual_fmax_hz = 0.7 * band};
         if (!st && !(W = malloc((size_t)nm * m->sys.nx * sizeof *W)))
             st = rt_err_set(e, ROTYRE_E_NOMEM, "rotyre_linear_sim: out of memory");
         if (!st) st = rt_tf_left_vectors(&m->sys, nm, lam, V, W, NULL, NULL, e);
         if (!st) st = rt_tf_modal_build(&md, &m->sys, nm, lam, V, W, &mo, e);
-        rt_linsim_modes mb = {nm, lam, V, W, md.r};
+        rt_linsim_modes mb = {nm, lam, V, W, md.nres ? md.pres : md.r, md.nres ? md.qres : NULL};
         if (!st) st = rt_linsim_create_modal(&sim, &m->sys, &mb, opts->dt, NULL, e);
         ts.wall_build_s = wall() - t1;
         rt_tf_modal_free(&md);

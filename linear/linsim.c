@@ -459,6 +459,14 @@ int rt_linsim_create_modal(rt_linsim **out, const rt_lti *s, const rt_linsim_mod
             }
             sim->Dt[q] += md->R[q];
         }
+    if (!st && md->R1)
+        for (size_t q = 0; q < (size_t)ny * (size_t)nu; ++q) {
+            if (!isfinite(md->R1[q])) {
+                st = rt_err_set(e, ROTYRE_E_ARG, "linear simulation (modal): R1 has a non-finite entry");
+                break;
+            }
+            sim->Dp[q] += md->R1[q];
+        }
     if (st) {
         rt_linsim_free(sim);
         return st;

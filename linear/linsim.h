@@ -68,6 +68,9 @@ typedef struct rt_linsim_modes {
     const double complex *V;      /* nx x nmodes right eigenvectors, column-major */
     const double complex *W;      /* nx x nmodes left eigenvectors, W^H V = I */
     const double *R;              /* ny x nu static residual correction, column-major; NULL: 0 */
+    const double *R1;             /* ny x nu first-order residual, added to Dp (the left-out modes'
+                                   * damping and gyroscopic part: rt_tf_modal with residual_points 1
+                                   * gives R = pres, R1 = qres); NULL: 0 */
 } rt_linsim_modes;
 
 typedef struct rt_linsim rt_linsim;

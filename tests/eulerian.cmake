@@ -55,3 +55,7 @@ endif()
 rotyre_add_test(test_steady_paths SOURCES test_steady_paths.c LIBS rotyre_linear rotyre_core rotyre_roads rotyre_base
                 ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/205_55R16.tir)
 set_tests_properties(test_steady_paths PROPERTIES TIMEOUT 900)
+# the public linear-model handle: model.mat round trip, implicit vs modal linear simulation, errors
+rotyre_add_test(test_linear_api SOURCES test_linear_api.c LIBS rotyre_linear rotyre_core rotyre_roads rotyre_base
+                ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(test_linear_api PROPERTIES TIMEOUT 900)
