@@ -11,10 +11,13 @@
 
 static void help(FILE *f)
 {
-    fprintf(f, "usage: rotyre steady --load N --speed M_PER_S [--tyre FILE.tir] [--out DIR]\n\n"
+    fprintf(f, "usage: rotyre steady --load N --speed M_PER_S [--path direct|transient] [--settle S] [--tyre FILE.tir]\n"
+               "                     [--out DIR]\n\n"
                "Static preload on a flat road, then continuation in speed to the steady free-rolling state of\n"
                "the Eulerian description (a true fixed point: Newton on its residual, the spin closed by\n"
-               "My = 0, the axle height by Fz = load). Writes DIR/summary.json (default out/steady):\n"
+               "My = 0, the axle height by Fz = load). --path transient gets there instead from a free\n"
+               "transient roll of S seconds (default 0.3) mapped into the Eulerian slots (docs/theory.md\n"
+               "§15.6). Writes DIR/summary.json (default out/steady):\n"
                "  residual, omega0_rad_s, effective_rolling_radius_m, rolling_resistance, axle_height_m,\n"
                "  Fx_N, Fz_N, My_Nm, newton_iterations, continuation_steps, wall_s\n");
 }
@@ -22,7 +25,8 @@ static void help(FILE *f)
 int job_steady(int argc, char **argv)
 {
     const char *tyre_file = cli_default_tyre(), *out = "out/steady", *v;
-    rotyre_steady_opts o = {0, -1};
+    rotyre_steady_opts o = {0, -1, 0, 0};
+    const char *path = "direct";
     for (int i = 1; i < argc; ++i) {
         int r;
         if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
@@ -38,6 +42,15 @@ int job_steady(int argc, char **argv)
             if (r < 0 || cli_double("steady", "--load", v, &o.load)) return 2;
         } else if ((r = cli_opt(argc, argv, &i, "--speed", &v))) {
             if (r < 0 || cli_double("steady", "--speed", v, &o.speed)) return 2;
+        } else if ((r = cli_opt(argc, argv, &i, "--settle", &v))) {
+            if (r < 0 || cli_double("steady", "--settle", v, &o.settle)) return 2;
+        } else if ((r = cli_opt(argc, argv, &i, "--path", &v))) {
+            if (r < 0 || (strcmp(v, "direct") && strcmp(v, "transient"))) {
+                fprintf(stderr, "rotyre steady: --path direct|transient\n");
+                return 2;
+            }
+            path = v;
+            o.transient_path = !strcmp(v, "transient");
         } else {
             fprintf(stderr, "rotyre steady: unknown option %s (see --help)\n", argv[i]);
             return 2;
@@ -61,6 +74,7 @@ int job_steady(int argc, char **argv)
         if (st) cli_json_str(js, "message", rotyre_last_error(t), 0);
         cli_json_num(js, "load_N", o.load, 0);
         cli_json_num(js, "speed_mps", o.speed, 0);
+        cli_json_str(js, "path", path, 0);
         cli_json_num(js, "residual", r.residual, 0);
         cli_json_num(js, "omega0_rad_s", r.omega0, 0);
         cli_json_num(js, "effective_rolling_radius_m", r.effective_radius, 0);

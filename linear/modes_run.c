@@ -60,7 +60,12 @@ int rotyre_steady_run(rotyre_tyre *t, const rotyre_steady_opts *o, rotyre_steady
     int st = rt_rolling_init(&R, t, NULL, e);
     if (st) return rt_err_prefix(e, st, "rotyre_steady_run");
     rt_rolling_opts ro = {o->speed, o->load, 0, 0};
-    st = rt_rolling_solve(&R, &ro, e);
+    if (o->transient_path && !(o->speed > 0))
+        st = rt_err_set(e, ROTYRE_E_ARG, "the transient path needs a speed > 0 (%g m/s)", o->speed);
+    else if (o->transient_path)
+        st = rt_rolling_solve_transient(&R, &ro, o->settle > 0 ? o->settle : 0.3, NULL, e);
+    else
+        st = rt_rolling_solve(&R, &ro, e);
     if (st) rt_err_prefix(e, st, "rotyre_steady_run");
     else steady_result(&R, res);
     res->wall_s = wall() - w0;

@@ -59,3 +59,10 @@ set_tests_properties(test_steady_paths PROPERTIES TIMEOUT 900)
 rotyre_add_test(test_linear_api SOURCES test_linear_api.c LIBS rotyre_linear rotyre_core rotyre_roads rotyre_base
                 ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(test_linear_api PROPERTIES TIMEOUT 900)
+# `rotyre steady --path transient` (free roll mapped into the slots, then Newton), coarse test tyre
+if(TARGET rotyre)
+  add_test(NAME test_cli_steady_transient COMMAND rotyre steady --tyre ${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir
+           --load 4000 --speed 20 --path transient --out ${CMAKE_CURRENT_BINARY_DIR}/steady-transient-out)
+  set_tests_properties(test_cli_steady_transient PROPERTIES ENVIRONMENT "${ROTYRE_TEST_ENV}" TIMEOUT 600
+                       PASS_REGULAR_EXPRESSION "residual [0-9.]+e-(09|1[0-9]), spin 64.4[0-9]* rad/s")
+endif()

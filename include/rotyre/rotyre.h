@@ -199,6 +199,9 @@ int rotyre_static_run(rotyre_tyre *tyre, rotyre_road *road, const rotyre_static_
 typedef struct rotyre_steady_opts {
     double load;          /**< vertical load [N] */
     double speed;         /**< road speed [m/s] (0: the static preload) */
+    int transient_path;   /**< 0: continuation in speed from the static preload; 1: a free transient
+                               roll for `settle` seconds, mapped into the Eulerian slots, then Newton */
+    double settle;        /**< transient path: roll time [s] (0: 0.3) */
 } rotyre_steady_opts;
 
 typedef struct rotyre_steady_result {
