@@ -18,7 +18,8 @@ static void help(FILE *f)
                "dx/dt = A x + B u + B' du/dt, y = C x + D u + D' du/dt, by finite differences (docs/theory.md\n"
                "§17.1). Inputs: rim x, y, z, rx, ry, rz (carrier axes; ry is the carrier pitch with a free rim,\n"
                "the rim rotation with --rim driven), ground x, y, z, rx, ry, rz, and NX x NY road-patch heights\n"
-               "(default 9x5 over 1.25 x the footprint; --patch 0x0: none). Outputs: Fx Fy Fz Mx My Mz.\n"
+               "(default the property file's [LINEARISATION] patch; --patch NXxNY over 1.25 x the footprint\n"
+               "or --patch-size; --patch 0x0: none). Outputs: Fx Fy Fz Mx My Mz.\n"
                "--inner-friction states keeps the inner-friction perturbations as states (linearised at the\n"
                "steady strain rates; default frozen, see docs/theory.md §17.5).\n"
                "--check linearises again with every step halved and reports the change of each matrix.\n"
@@ -38,7 +39,7 @@ static int parse_pair(const char *s, char sep, double *a, double *b)
 
 int job_linearise(int argc, char **argv)
 {
-    const char *tyre_file = cli_default_tyre(), *out = "out/linearise", *patch = "9x5", *size = NULL, *rim = "free",
+    const char *tyre_file = cli_default_tyre(), *out = "out/linearise", *patch = NULL, *size = NULL, *rim = "free",
                *fric = "frozen";
     rotyre_linearise_opts o = {0, 20.0, 0, 9, 5, 0, 0, 0, 0};
     const cli_optdef defs[] = {
@@ -48,10 +49,11 @@ int job_linearise(int argc, char **argv)
     };
     const int pr = cli_parse("linearise", argc, argv, defs, (int)(sizeof defs / sizeof defs[0]), help);
     if (pr) return pr == 1 ? 0 : 2;
-    int a, b;
+    int a = -1, b = -1; /* default: the property file's patch */
     char tail;
     /* integers, not strtod ("0x0" would read as hexadecimal) */
-    if (sscanf(patch, "%dx%d%c", &a, &b, &tail) != 2 || a < 0 || b < 0 || a > 100 || b > 100 || (a > 0) != (b > 0)) {
+    if (patch && (sscanf(patch, "%dx%d%c", &a, &b, &tail) != 2 || a < 0 || b < 0 || a > 100 || b > 100 ||
+                  (a > 0) != (b > 0))) {
         fprintf(stderr, "rotyre linearise: --patch NXxNY, e.g. 9x5 (0x0: none), not '%s'\n", patch);
         return 2;
     }

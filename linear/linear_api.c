@@ -116,8 +116,14 @@ int rotyre_linearise(rotyre_linear *m, rotyre_tyre *t, const rotyre_linearise_op
     rotyre_linear_info *in = &m->info;
     in->wall_steady_s = wall() - w0;
     w0 = wall();
-    rt_lin_opts lo = {o->rim_driven ? RT_LIN_RIM_DRIVEN : RT_LIN_RIM_FREE, o->patch_nx, o->patch_ny, o->patch_length,
-                      o->patch_width, 0, o->inner_friction ? 1 : 0};
+    /* the patch: from the property file's [LINEARISATION] when patch_nx < 0 */
+    const int from_file = o->patch_nx < 0;
+    rt_lin_opts lo = {o->rim_driven ? RT_LIN_RIM_DRIVEN : RT_LIN_RIM_FREE,
+                      from_file ? t->p.patch_nx : o->patch_nx,
+                      from_file ? t->p.patch_ny : o->patch_ny,
+                      o->patch_length > 0 ? o->patch_length : from_file ? t->p.patch_length : 0,
+                      o->patch_width > 0 ? o->patch_width : from_file ? t->p.patch_width : 0,
+                      0, o->inner_friction ? 1 : 0, t->p.fd_rel_step};
     rt_linear L;
     st = rt_linearise(&R.E, R.y, &lo, &L, e);
     in->wall_linearise_s = wall() - w0;

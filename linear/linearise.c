@@ -348,7 +348,7 @@ int rt_linearise(rt_euler *E, const double *y, const rt_lin_opts *opts, rt_linea
     /* B, Bp, D, Dp by central differences per input */
     for (int k = 0; k < nu; ++k)
         for (int rate = 0; rate < 2; ++rate) {
-            const double h = sc * 1e-6; /* m, rad, m/s, rad/s alike (§17.1) */
+            const double h = sc * (o.input_step > 0 ? o.input_step : 1e-6); /* m, rad, m/s, rad/s alike (§17.1) */
             lin_pert p;
             double sp[6], sm[6];
             input_pert(L, k, rate, h, &p);

@@ -27,7 +27,7 @@
  * steps 1e-7 of each state's typical size, core/jacobian.c), C's rows from the same
  * evaluations (the perturbed forces at the rim-attached nodes); B, Bp, D, Dp by central
  * differences of the residual and the spindle loads, steps 1e-6 m, 1e-6 rad, 1e-6 m/s,
- * 1e-6 rad/s. rt_lin_opts.step_scale scales all of them (the step check).
+ * 1e-6 rad/s (rt_lin_opts.input_step). rt_lin_opts.step_scale scales all of them (the step check).
  */
 #ifndef RT_LINEARISE_H
 #define RT_LINEARISE_H
@@ -48,6 +48,8 @@ typedef struct rt_lin_opts {
     int patch_nx, patch_ny;            /* road-patch points (0 or 0: no patch inputs) */
     double patch_length, patch_width;  /* its spans [m]; 0: the footprint's extent times 1.25 */
     double step_scale;                 /* 0: 1 */
+    double input_step;                 /* central-difference step of the inputs in their SI unit (0:
+                                        * 1e-6; the property file's [LINEARISATION] FD_REL_STEP) */
     int inner_friction;                /* 0: the inner-friction fields stay frozen (§15.5); 1: their
                                         * perturbations are states too (linearised at the steady
                                         * strain rates: stuck where the material is at rest) */

@@ -288,7 +288,8 @@ typedef struct rotyre_linearise_opts {
     double load;          /**< vertical load [N] (> 0), on a flat road */
     double speed;         /**< road speed [m/s] (>= 0), free rolling */
     int rim_driven;       /**< 0: rim angle and spin are states (My = 0); 1: the rim rotation is an input (STI) */
-    int patch_nx, patch_ny;          /**< road-patch height inputs (0, 0: none) */
+    int patch_nx, patch_ny;          /**< road-patch height inputs (0, 0: none; patch_nx < 0: the property
+                                          file's [LINEARISATION] PATCH_NX, PATCH_NY, PATCH_LENGTH, PATCH_WIDTH) */
     double patch_length, patch_width;/**< their spans [m]; 0: 1.25 x the footprint */
     int step_check;       /**< 1: linearise again with every step halved and report the change */
     int inner_friction;   /**< 0: the inner-friction fields stay frozen at their steady values; 1: their
