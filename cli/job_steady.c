@@ -19,7 +19,7 @@ static void help(FILE *f)
                "transient roll of S seconds (default 0.3) mapped into the Eulerian slots (docs/theory.md\n"
                "§15.6). Writes DIR/summary.json (default out/steady):\n"
                "  residual, omega0_rad_s, effective_rolling_radius_m, rolling_resistance, axle_height_m,\n"
-               "  Fx_N, Fz_N, My_Nm, newton_iterations, continuation_steps, wall_s\n");
+               "  Fx_N, Fz_N, My_Nm, footprint_length_m, footprint_width_m, newton_iterations, continuation_steps, wall_s\n");
 }
 
 int job_steady(int argc, char **argv)
@@ -83,6 +83,8 @@ int job_steady(int argc, char **argv)
         cli_json_num(js, "Fx_N", r.Fx, 0);
         cli_json_num(js, "Fz_N", r.Fz, 0);
         cli_json_num(js, "My_Nm", r.My, 0);
+        cli_json_num(js, "footprint_length_m", r.footprint_length, 0);
+        cli_json_num(js, "footprint_width_m", r.footprint_width, 0);
         cli_json_num(js, "newton_iterations", r.newton, 0);
         cli_json_num(js, "continuation_steps", r.continuation_steps, 0);
         cli_json_num(js, "wall_s", r.wall_s, 1);
@@ -95,9 +97,9 @@ int job_steady(int argc, char **argv)
         return 1;
     }
     printf("steady free rolling at %g m/s, %g N: residual %.2g, spin %.5g rad/s, effective radius %.5f m, rolling "
-           "resistance %.5f, axle %.5f m, Fx %.2f N, My %.2g N m (%.1f s)\n",
+           "resistance %.5f, axle %.5f m, Fx %.2f N, My %.2g N m, footprint %.0f x %.0f mm (%.1f s)\n",
            o.speed, o.load, r.residual, r.omega0, r.effective_radius, r.rolling_resistance, r.axle_height, r.Fx, r.My,
-           r.wall_s);
+           1e3 * r.footprint_length, 1e3 * r.footprint_width, r.wall_s);
     printf("results in %s/\n", out);
     rotyre_tyre_free(t);
     return 0;

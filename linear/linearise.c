@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "rot3.h"
+#include "steady_rolling.h"
 
 /* One input direction: a displacement-like part (B, D) or its rate (Bp, Dp). */
 typedef struct lin_pert {
@@ -129,24 +130,6 @@ int rt_lin_state_matrix(rt_euler *E, const double *y, rt_lin_rim rim, int inner_
     free(new_of);
     *state_of = old_of;
     return ROTYRE_OK;
-}
-
-/* footprint extent along the heading and across, and the contact centre (world x, y) */
-static void footprint(const rt_model *md, double heading, double *len, double *wid, double ctr[2])
-{
-    const double ch = cos(heading), sh = sin(heading);
-    double amin = 1e30, amax = -1e30, bmin = 1e30, bmax = -1e30;
-    const rt_contact_totals *t = &md->contact;
-    ctr[0] = t->fn_sum > 0 ? t->fn_point[0] / t->fn_sum : md->rim.c[0];
-    ctr[1] = t->fn_sum > 0 ? t->fn_point[1] / t->fn_sum : md->rim.c[1];
-    for (int k = 0; k < md->mesh.ntread; ++k) {
-        if (!(md->tread[k].pen > 0)) continue;
-        const double X = md->tread[k].p[0] - ctr[0], Y = md->tread[k].p[1] - ctr[1];
-        const double a = ch * X + sh * Y, b = -sh * X + ch * Y;
-        amin = fmin(amin, a), amax = fmax(amax, a), bmin = fmin(bmin, b), bmax = fmax(bmax, b);
-    }
-    *len = amax > amin ? amax - amin : 0.0;
-    *wid = bmax > bmin ? bmax - bmin : 0.0;
 }
 
 static char *name_printf(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
@@ -300,7 +283,7 @@ int rt_linearise(rt_euler *E, const double *y, const rt_lin_opts *opts, rt_linea
     }
     /* patch inputs: a grid centred on the contact, along the heading */
     double ctr[2];
-    footprint(md, E->line->toe, &L->footprint_length, &L->footprint_width, ctr);
+    rt_footprint_extent(md, E->line->toe, &L->footprint_length, &L->footprint_width, ctr);
     if (o.patch_nx > 0) {
         if (o.patch_length <= 0) o.patch_length = 1.25 * L->footprint_length;
         if (o.patch_width <= 0) o.patch_width = 1.25 * L->footprint_width;

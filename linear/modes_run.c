@@ -45,6 +45,7 @@ static void steady_result(const rt_rolling *R, rotyre_steady_result *r)
     r->axle_height = R->axle_height;
     r->Fx = R->Fx, r->Fz = R->Fz, r->My = R->My;
     r->residual = R->residual;
+    r->footprint_length = R->footprint_length, r->footprint_width = R->footprint_width;
     r->newton = R->newton;
     r->continuation_steps = R->continuation;
 }

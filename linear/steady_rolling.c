@@ -85,6 +85,8 @@ void rt_rolling_results(rt_rolling *R, double speed, double h)
     R->Fx = sp->F[0], R->Fy = sp->F[1], R->Fz = sp->F[2], R->My = sp->M[1];
     R->effective_radius = R->omega0 > 0 ? speed / R->omega0 : NAN;
     R->rolling_resistance = R->Fz != 0 ? -R->Fx / R->Fz : NAN;
+    double ctr[2];
+    rt_footprint_extent(md, R->rig.line.toe, &R->footprint_length, &R->footprint_width, ctr);
 }
 
 int rt_rolling_solve(rt_rolling *R, const rt_rolling_opts *o, rt_err *e)
@@ -173,4 +175,22 @@ int rt_rolling_solve(rt_rolling *R, const rt_rolling_opts *o, rt_err *e)
     rt_rolling_results(R, o->speed, h);
     R->omega0 = w_last;
     return ROTYRE_OK;
+}
+
+/* footprint extent along the heading and across, and the contact centre (world x, y) */
+void rt_footprint_extent(const rt_model *md, double heading, double *len, double *wid, double ctr[2])
+{
+    const double ch = cos(heading), sh = sin(heading);
+    double amin = 1e30, amax = -1e30, bmin = 1e30, bmax = -1e30;
+    const rt_contact_totals *t = &md->contact;
+    ctr[0] = t->fn_sum > 0 ? t->fn_point[0] / t->fn_sum : md->rim.c[0];
+    ctr[1] = t->fn_sum > 0 ? t->fn_point[1] / t->fn_sum : md->rim.c[1];
+    for (int k = 0; k < md->mesh.ntread; ++k) {
+        if (!(md->tread[k].pen > 0)) continue;
+        const double X = md->tread[k].p[0] - ctr[0], Y = md->tread[k].p[1] - ctr[1];
+        const double a = ch * X + sh * Y, b = -sh * X + ch * Y;
+        amin = fmin(amin, a), amax = fmax(amax, a), bmin = fmin(bmin, b), bmax = fmax(bmax, b);
+    }
+    *len = amax > amin ? amax - amin : 0.0;
+    *wid = bmax > bmin ? bmax - bmin : 0.0;
 }

@@ -29,6 +29,7 @@ typedef struct rt_rolling {
     double Fx, Fy, Fz, My;        /* spindle, carrier axes [N, N m] */
     double effective_radius;      /* speed / Omega0 [m] */
     double rolling_resistance;    /* -Fx / Fz with My = 0 */
+    double footprint_length, footprint_width; /* extent of the tread elements in contact [m] */
     int newton, outer, continuation;
 } rt_rolling;
 
@@ -48,6 +49,10 @@ int rt_rolling_solve(rt_rolling *R, const rt_rolling_opts *o, rt_err *e);
  * to a steady state (this file, steady_transient.c).
  */
 int rt_rolling_solve_load(rt_rolling *R, double load, double tol, double *h, double *slope, rt_err *e);
+
+/** Extent of the tread elements in contact along the heading and across [m], and the normal-force
+ *  centroid (world x, y), from the model's last evaluation. */
+void rt_footprint_extent(const rt_model *md, double heading, double *len, double *wid, double ctr[2]);
 
 /** Fill the result fields from the state R->y at road speed `speed` and axle height h. */
 void rt_rolling_results(rt_rolling *R, double speed, double h);

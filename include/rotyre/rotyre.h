@@ -212,6 +212,7 @@ typedef struct rotyre_steady_result {
     double axle_height;         /**< loaded radius [m] */
     double Fx, Fz, My;          /**< spindle, carrier axes [N, N m] */
     double residual;            /**< relative residual of the Eulerian steady state */
+    double footprint_length, footprint_width; /**< extent of the tread in contact [m] */
     int newton, continuation_steps;
     double wall_s;
 } rotyre_steady_result;
