@@ -44,6 +44,11 @@ endif()
 rotyre_add_test(test_poster_linear SOURCES test_poster_linear.c LIBS rotyre_linear rotyre_core rotyre_roads rotyre_base
                 ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/205_55R16.tir --mesh coarse)
 set_tests_properties(test_poster_linear PROPERTIES TIMEOUT 1800 LABELS validation)
+# the same on the shipped mesh, rolling at 20 m/s (the coarse mesh's 24-node polygon does not roll
+# like the Eulerian fixed point; about an hour)
+add_test(NAME test_poster_linear_shipped COMMAND test_poster_linear ${ROTYRE_SOURCE_DIR}/data/tyres/205_55R16.tir
+         --mesh shipped --speeds 20 --freqs 20,60,100,200)
+set_tests_properties(test_poster_linear_shipped PROPERTIES LABELS validation TIMEOUT 10800 ENVIRONMENT "${ROTYRE_TEST_ENV}")
 # `rotyre linsim` from the model.mat of test_cli_linearise: implicit, 50 ms of pink noise at 10 kHz
 if(TARGET rotyre)
   add_test(NAME test_cli_linsim COMMAND rotyre linsim --model ${CMAKE_CURRENT_BINARY_DIR}/linearise-out/model.mat
