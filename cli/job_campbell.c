@@ -18,7 +18,8 @@ static void help(FILE *f)
                "Modes of the tyre rolling freely on a flat road (rotyre modes --load N --speed V) at each speed\n"
                "(default 0,10,20,30,40 m/s at the nominal load, band 5-130 Hz). Writes to DIR (default\n"
                "out/campbell): summary.json (campbell: [{speed_mps, spin_rad_s, modes: [...]}]),\n"
-               "campbell.csv (speed_mps, freq_Hz, damping_ratio, name) and campbell.png (gnuplot).\n");
+               "campbell.csv (speed_mps, freq_Hz, damping_ratio, name), campbell_tracked.csv (the lowest\n"
+               "fore-aft and vertical mode per speed) and campbell.png (gnuplot).\n");
 }
 
 static int parse_speeds(const char *s, double *v, int *n)
@@ -82,6 +83,8 @@ int job_campbell(int argc, char **argv)
         return 1;
     }
     fprintf(csv, "speed_mps,freq_Hz,damping_ratio,name\n");
+    FILE *tr = cli_open_out(out, "campbell_tracked.csv"); /* the plot's lines (NaN: not found) */
+    if (tr) fprintf(tr, "speed_mps,fore_aft_Hz,vertical_Hz\n");
     fprintf(js, "{\n");
     cli_json_str(js, "job", "campbell", 0);
     cli_json_str(js, "tyre", tyre_file, 0);
@@ -107,14 +110,23 @@ int job_campbell(int argc, char **argv)
         fprintf(js, ", \"spin_rad_s\": %.6g, \"rolling_resistance\": %.6g, \"steady_residual\": %.3g, \"modes\": [",
                 r->steady.omega0, r->steady.rolling_resistance, r->steady_residual);
         printf("%5.1f m/s (spin %.4g rad/s, RRC %.4f):", speeds[s], r->steady.omega0, r->steady.rolling_resistance);
+        /* the tracked modes: the lowest named fore-aft and the lowest named vertical (a higher
+         * in-plane mode of harmonic 0 or 1 can carry the same name) */
+        int seen_fa = 0, seen_v = 0;
+        double f_fa = NAN, f_v = NAN;
         for (int k = 0; k < r->n; ++k) {
             const rotyre_mode *m = &r->modes[k];
             fprintf(js, "%s{\"freq_hz\": %.6g, \"damping_ratio\": %.6g, \"name\": \"%s\"}", k ? ", " : "", m->freq_hz,
                     m->damping_ratio, m->name);
             fprintf(csv, "%g,%.6g,%.6g,%s\n", speeds[s], m->freq_hz, m->damping_ratio, m->name);
-            if (!strcmp(m->name, "fore-aft") || !strcmp(m->name, "vertical"))
+            int *seen = !strcmp(m->name, "fore-aft") ? &seen_fa : !strcmp(m->name, "vertical") ? &seen_v : NULL;
+            if (seen && !*seen) {
+                *seen = 1;
+                *(seen == &seen_fa ? &f_fa : &f_v) = m->freq_hz;
                 printf("  %s %.2f Hz (zeta %.3f)", m->name, m->freq_hz, m->damping_ratio);
+            }
         }
+        if (tr) fprintf(tr, "%g,%.6g,%.6g\n", speeds[s], f_fa, f_v);
         printf("  [%d modes]\n", r->n);
         fprintf(js, "]}");
     }
@@ -123,13 +135,14 @@ int job_campbell(int argc, char **argv)
     fprintf(js, "}\n");
     fclose(js);
     fclose(csv);
+    if (tr) fclose(tr);
     cli_gnuplot(out, "campbell.gp",
                 "set terminal pngcairo size 900,650\nset output 'campbell.png'\nset datafile separator ','\n"
                 "set grid\nset xlabel 'speed [m/s]'\nset ylabel 'frequency [Hz]'\nset key outside right\n"
                 "set title 'Campbell diagram (free rolling, linear model)'\n"
-                "plot 'campbell.csv' every ::1 using 1:(strcol(4) eq 'fore-aft' ? $2 : 1/0) w lp pt 7 lw 2 t 'fore-aft', \\\n"
-                "     '' every ::1 using 1:(strcol(4) eq 'vertical' ? $2 : 1/0) w lp pt 5 lw 2 t 'vertical', \\\n"
-                "     '' every ::1 using 1:2 w p pt 1 lc 'gray' t 'all modes'\n");
+                "plot 'campbell_tracked.csv' every ::1 using 1:2 w lp pt 7 lw 2 t 'fore-aft', \\\n"
+                "     '' every ::1 using 1:3 w lp pt 5 lw 2 t 'vertical', \\\n"
+                "     'campbell.csv' every ::1 using 1:2 w p pt 1 lc 'gray' t 'all modes'\n");
     printf("results in %s/\n", out);
     rotyre_tyre_free(t);
     return failed;
