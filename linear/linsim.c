@@ -378,6 +378,15 @@ static void phi12(double complex z, double h, double complex *p1, double complex
     }
 }
 
+/* dst += src, refusing non-finite entries (a residual correction given by the caller) */
+static int add_finite(double *dst, const double *src, size_t n, const char *what, rt_err *e)
+{
+    for (size_t q = 0; q < n; ++q)
+        if (!isfinite(src[q])) return rt_err_set(e, ROTYRE_E_ARG, "linear simulation (modal): %s has a non-finite entry", what);
+    for (size_t q = 0; q < n; ++q) dst[q] += src[q];
+    return ROTYRE_OK;
+}
+
 int rt_linsim_create_modal(rt_linsim **out, const rt_lti *s, const rt_linsim_modes *md, double h,
                            const rt_linsim_opts *o, rt_err *e)
 {
@@ -451,22 +460,8 @@ int rt_linsim_create_modal(rt_linsim **out, const rt_lti *s, const rt_linsim_mod
         }
     }
     free(re), free(im), free(cr), free(ci);
-    if (!st && md->R)
-        for (size_t q = 0; q < (size_t)ny * (size_t)nu; ++q) {
-            if (!isfinite(md->R[q])) {
-                st = rt_err_set(e, ROTYRE_E_ARG, "linear simulation (modal): R has a non-finite entry");
-                break;
-            }
-            sim->Dt[q] += md->R[q];
-        }
-    if (!st && md->R1)
-        for (size_t q = 0; q < (size_t)ny * (size_t)nu; ++q) {
-            if (!isfinite(md->R1[q])) {
-                st = rt_err_set(e, ROTYRE_E_ARG, "linear simulation (modal): R1 has a non-finite entry");
-                break;
-            }
-            sim->Dp[q] += md->R1[q];
-        }
+    if (!st && md->R) st = add_finite(sim->Dt, md->R, (size_t)ny * (size_t)nu, "R", e);
+    if (!st && md->R1) st = add_finite(sim->Dp, md->R1, (size_t)ny * (size_t)nu, "R1", e);
     if (st) {
         rt_linsim_free(sim);
         return st;
