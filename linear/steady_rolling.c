@@ -171,9 +171,7 @@ int rt_rolling_solve(rt_rolling *R, const rt_rolling_opts *o, rt_err *e)
     free(ygood);
     if (st) return st;
     /* the spindle loads of the final state (a zero-speed request evaluates the static one) */
-    const double w_last = R->omega0;
-    rt_rolling_results(R, o->speed, h);
-    R->omega0 = w_last;
+    rt_rolling_results(R, o->speed, h); /* Omega0: the transport spin, which follows the rim */
     return ROTYRE_OK;
 }
 
