@@ -175,3 +175,29 @@ int rt_welch_csd(const double *x, const double *y, size_t n, const rt_welch_opts
     rt_welch_free(w);
     return st;
 }
+
+int rt_welch_tfestimate(const double *x, const double *y, size_t n, const rt_welch_opts *o, double *f,
+                        double complex *h1, double *coh, rt_err *e)
+{
+    rt_welch *w;
+    int st = rt_welch_new(o, &w, e);
+    if (st) return st;
+    const size_t nf = rt_welch_nfreq(w);
+    double *pxx = malloc(2 * nf * sizeof *pxx);
+    if (!pxx) {
+        rt_welch_free(w);
+        return rt_err_set(e, ROTYRE_E_NOMEM, "welch: no memory for %zu frequencies", nf);
+    }
+    double *pyy = pxx + nf;
+    if (f) rt_welch_freqs(w, f);
+    st = rt_welch_run(w, x, y, n, pxx, pyy, h1, e);
+    for (size_t k = 0; !st && k < nf; ++k) {
+        const double complex pxy = h1[k];
+        const int defined = pxx[k] > 0.0 && pyy[k] > 0.0;
+        h1[k] = defined ? pxy / pxx[k] : 0.0;
+        if (coh) coh[k] = defined ? creal(pxy * conj(pxy)) / (pxx[k] * pyy[k]) : 0.0;
+    }
+    free(pxx);
+    rt_welch_free(w);
+    return st;
+}

@@ -67,4 +67,13 @@ int rt_welch_psd(const double *x, size_t n, const rt_welch_opts *o, double *f, d
 int rt_welch_csd(const double *x, const double *y, size_t n, const rt_welch_opts *o, double *f,
                  double *pxx, double *pyy, double complex *pxy, rt_err *e);
 
+/**
+ * The H1 transfer estimate from input x to output y and the magnitude-squared coherence
+ * (MATLAB's tfestimate and mscohere with the same options): H1 = Pxy / Pxx,
+ * coh = |Pxy|^2 / (Pxx Pyy). f, coh may be NULL. A bin where Pxx or Pyy is 0 gets H1 = 0,
+ * coh = 0. Errors as rt_welch_run.
+ */
+int rt_welch_tfestimate(const double *x, const double *y, size_t n, const rt_welch_opts *o, double *f,
+                        double complex *h1, double *coh, rt_err *e);
+
 #endif

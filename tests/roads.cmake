@@ -4,6 +4,7 @@
 set(ROADS_TMP ${CMAKE_CURRENT_BINARY_DIR}/roads-tmp)
 file(MAKE_DIRECTORY ${ROADS_TMP})
 rotyre_add_test(test_welch SOURCES test_welch.c LIBS rotyre_base)
+rotyre_add_test(test_h1 SOURCES test_h1.c LIBS rotyre_base)
 rotyre_add_test(test_road_shapes SOURCES test_road_shapes.c LIBS rotyre_roads rotyre_base)
 rotyre_add_test(test_road_iso8608 SOURCES test_road_iso8608.c LIBS rotyre_roads rotyre_base)
 rotyre_add_test(test_road_ground SOURCES test_road_ground.c LIBS rotyre_roads rotyre_base)
