@@ -1,0 +1,507 @@
+/*
+ * rotyre compare poster: the nonlinear tyre on a pink-noise poster against its linear model
+ * (docs/theory.md §18): per speed, the linear model at the steady state (rotyre_linearise), the
+ * nonlinear transient at the same axle height with the ground moving, the H1 estimate and
+ * coherence of ground_z -> Fz, Fx (Welch, Hamming), the linear G at the same frequencies, the
+ * linear model's own H1 from a linear simulation on the same signal (what the estimator alone
+ * does to G), and the resonances of each matched.
+ */
+#include <complex.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli_util.h"
+#include "jobs.h"
+#include "poster_signal.h"
+#include "resonance_peaks.h"
+#include "rig_output.h"
+#include "rotyre/rotyre.h"
+#include "welch.h"
+
+#define MAX_SPEEDS 16
+#define MAX_PEAKS 16
+#define NOUT 2 /* Fz, Fx */
+
+static const char *const OUT_NAME[NOUT] = {"Fz", "Fx"};
+
+typedef struct poster_args {
+    const char *tyre, *out, *speeds;
+    double load, duration, rate, peak, f0, f1, seed, settle, block, overlap, fmax, prominence;
+} poster_args;
+
+static void help_poster(FILE *f)
+{
+    fprintf(f,
+            "usage: rotyre compare poster [--tyre FILE.tir] [--load N] [--speeds V1,V2,..] [--duration S]\n"
+            "                             [--rate HZ] [--peak M] [--f0 HZ] [--f1 HZ] [--seed N] [--settle S]\n"
+            "                             [--block N] [--overlap N] [--fmax HZ] [--prominence DB] [--out DIR]\n\n"
+            "The nonlinear tyre on a poster rig (fixed axle, free rim, the ground moving by pink noise of\n"
+            "peak --peak, default 0.001 m, band --f0..--f1, default 2-500 Hz) against the linear model at\n"
+            "the same operating point, for each speed (default 0,20 m/s): H1 = Pxy/Pxx and coherence of\n"
+            "ground_z -> Fz, Fx (Welch, Hamming window of --block samples, --overlap, defaults 4096, 2048\n"
+            "at --rate 10000 Hz), the linear G (modal, dynamic residual) at the same frequencies, and the\n"
+            "linear model's own H1 (the implicit linear simulation on the same signal). Every resonance of G\n"
+            "below --fmax (250 Hz) with at least --prominence dB (1) is matched with the nearest peak of\n"
+            "the nonlinear H1 (one to one, within 10 %%). Writes DIR (default out/compare-poster):\n"
+            "  summary.json   peaks: [{output, speed_mps, f_linear_hz, f_nonlinear_hz, level_diff_db,\n"
+            "                 coherence, f_linear_h1_hz, level_diff_h1_db}], per speed the run figures\n"
+            "  v<speed>/      timeseries.csv (nonlinear), h1.csv (f, then per output |H1|, phase, coherence,\n"
+            "                 |G|, phase, |H1 linear|, phase), poster.png (overlay, like the paper's Figs 5-8)\n"
+            "An output whose |G| stays below 1e-3 of Fz's is listed under skipped (standing, Fx is zero\n"
+            "by symmetry). Simulated time per speed: --settle (0.3 s)\n"
+            "+ --duration (2 s); the nonlinear run dominates the cost.\n");
+}
+
+/* nonlinear samples: the CSV sink, and the ground motion and forces kept for the spectra */
+typedef struct poster_record {
+    cli_series ser;
+    double *z, *fz, *fx;
+    long n, cap;
+} poster_record;
+
+static int record_sample(void *user, const rotyre_sample *s)
+{
+    poster_record *r = user;
+    if (r->n >= r->cap) {
+        const long cap = r->cap ? 2 * r->cap : 4096;
+        double *z = realloc(r->z, cap * sizeof *z), *fz = z ? realloc(r->fz, cap * sizeof *fz) : NULL;
+        double *fx = fz ? realloc(r->fx, cap * sizeof *fx) : NULL;
+        if (z) r->z = z;
+        if (fz) r->fz = fz;
+        if (!fx) return 1; /* out of memory: stop the run, keep what there is */
+        r->fx = fx, r->cap = cap;
+    }
+    r->z[r->n] = s->ground_z, r->fz[r->n] = s->F[2], r->fx[r->n] = s->F[0];
+    ++r->n;
+    return cli_series_sample(&r->ser, s);
+}
+
+/* |G| and arg G on a frequency list for one output of ground_z */
+typedef struct curve {
+    double *mag, *ph;
+} curve;
+
+static double deg(double complex z) { return carg(z) * 180.0 / M_PI; }
+
+static double interp(const double *f, const double *y, size_t n, double x)
+{
+    if (x <= f[0]) return y[0];
+    for (size_t k = 1; k < n; ++k)
+        if (f[k] >= x) return y[k - 1] + (y[k] - y[k - 1]) * (x - f[k - 1]) / (f[k] - f[k - 1]);
+    return y[n - 1];
+}
+
+/*
+ * Match the resonances of G (lin, nl_ peaks) one to one with the peaks of an H1 estimate:
+ * pairs within 10 % (at least 1.5 bins of df) in order of increasing distance, each peak used
+ * once; match[i] = index into est, or -1.
+ */
+static void match_peaks(const rt_peak *lin, int nl, const rt_peak *est, int ne, double df, int *match)
+{
+    int used[MAX_PEAKS] = {0};
+    for (int i = 0; i < nl; ++i) match[i] = -1;
+    for (;;) {
+        int bi = -1, bj = -1;
+        double bd = INFINITY;
+        for (int i = 0; i < nl; ++i) {
+            if (match[i] >= 0) continue;
+            for (int j = 0; j < ne; ++j) {
+                const double d = fabs(est[j].f - lin[i].f);
+                if (!used[j] && d <= fmax(0.10 * lin[i].f, 1.5 * df) && d < bd) bd = d, bi = i, bj = j;
+            }
+        }
+        if (bi < 0) return;
+        match[bi] = bj, used[bj] = 1;
+    }
+}
+
+typedef struct speed_result {
+    double speed, axle_height, omega0, wall_linear_s, wall_nonlinear_s, wall_h1_s, wall_linsim_s;
+    int status, segments;
+    char message[4600];
+} speed_result;
+
+static void json_peak(FILE *js, int *first, const char *out, double v, double flin, double glin, const rt_peak *nl,
+                      double coh, const rt_peak *lh1)
+{
+    fprintf(js, "%s\n    {\"output\": \"%s\", ", *first ? "" : ",", out);
+    *first = 0;
+    cli_json_num(js, "speed_mps", v, 0);
+    cli_json_num(js, "f_linear_hz", flin, 0);
+    cli_json_num(js, "G_linear_peak", glin, 0);
+    cli_json_num(js, "f_nonlinear_hz", nl ? nl->f : NAN, 0);
+    cli_json_num(js, "level_diff_db", nl ? 20.0 * log10(nl->mag / glin) : NAN, 0);
+    cli_json_num(js, "coherence", nl ? coh : NAN, 0);
+    cli_json_num(js, "f_linear_h1_hz", lh1 ? lh1->f : NAN, 0);
+    cli_json_num(js, "level_diff_h1_db", nl && lh1 ? 20.0 * log10(nl->mag / lh1->mag) : NAN, 0);
+    const int checked = nl && coh > 0.9;
+    fprintf(js, "\"checked\": %s, ", checked ? "true" : "false");
+    fprintf(js, "\"within_2pct_1p5db\": %s}",
+            checked ? (fabs(nl->f / flin - 1.0) <= 0.02 && fabs(20.0 * log10(nl->mag / glin)) <= 1.5 ? "true" : "false")
+                    : "null");
+}
+
+/* one speed: linear model, nonlinear run, spectra, peaks; appends peaks to js */
+static int compare_speed(rotyre_tyre *t, const poster_args *a, double v, const char *dir, FILE *js, int *first,
+                         FILE *skipped, int *nskip, speed_result *res)
+{
+    int st = 0;
+    memset(res, 0, sizeof *res);
+    res->speed = v;
+    rotyre_linear *lin = rotyre_linear_new();
+    rotyre_road *road = rotyre_road_new();
+    poster_record rec;
+    memset(&rec, 0, sizeof rec);
+    double *z = NULL, *f = NULL, *coh = NULL, *mag = NULL, *fg = NULL, *Gre = NULL, *Gim = NULL, *ylin = NULL;
+    double complex *h1 = NULL, *h1l = NULL;
+    rt_welch_opts wo = {.nwin = (size_t)a->block, .noverlap = (size_t)a->overlap, .fs = a->rate,
+                        .window = RT_WINDOW_HAMMING, .detrend_mean = 1};
+    if (!lin || !road) {
+        snprintf(res->message, sizeof res->message, "out of memory");
+        st = ROTYRE_E_NOMEM;
+        goto done;
+    }
+    /* 1. the linear model at the steady state (flat road, free rim, no patch) */
+    double t0 = cli_wall();
+    rotyre_linearise_opts lo = {a->load, v, 0, 0, 0, 0, 0, 0, 0};
+    st = rotyre_linearise(lin, t, &lo);
+    if (st < 0) {
+        snprintf(res->message, sizeof res->message, "linearise: %s", rotyre_last_error(lin));
+        goto done;
+    }
+    rotyre_linear_info info;
+    rotyre_linear_get_info(lin, &info);
+    res->axle_height = info.axle_height, res->omega0 = info.omega0;
+    res->wall_linear_s = cli_wall() - t0;
+    const int iz = rotyre_linear_input_index(lin, "ground_z");
+    const int io[NOUT] = {rotyre_linear_output_index(lin, "Fz"), rotyre_linear_output_index(lin, "Fx")};
+    if (iz < 0 || io[0] < 0 || io[1] < 0) {
+        snprintf(res->message, sizeof res->message, "the linear model has no ground_z input or Fz, Fx outputs");
+        st = ROTYRE_E_STATE;
+        goto done;
+    }
+    /* 2. the nonlinear poster at the steady state's axle height */
+    signal_opts so = {SIG_PINK, a->peak, 0, a->f0, a->f1, 0, a->rate, a->duration, (unsigned)a->seed};
+    int nz = 0;
+    z = poster_signal(&so, &nz);
+    if (!z) {
+        snprintf(res->message, sizeof res->message, "cannot build the pink-noise signal");
+        st = ROTYRE_E_ARG;
+        goto done;
+    }
+    if ((st = rotyre_road_ground_signal(road, 0.0, 1.0 / a->rate, z, nz)) < 0) {
+        snprintf(res->message, sizeof res->message, "%s", rotyre_last_error(road));
+        goto done;
+    }
+    if (cli_mkdir_p(dir) || cli_series_open(&rec.ser, dir, a->duration)) {
+        snprintf(res->message, sizeof res->message, "cannot write into %s", dir);
+        st = ROTYRE_E_IO;
+        goto done;
+    }
+    rotyre_roll_opts ro;
+    memset(&ro, 0, sizeof ro);
+    ro.speed = v, ro.load = a->load, ro.axle_height = info.axle_height, ro.duration = a->duration;
+    ro.rate = a->rate, ro.free_rim = 1, ro.settle = a->settle;
+    rotyre_run_stats rs;
+    t0 = cli_wall();
+    st = rotyre_roll_run(t, road, &ro, record_sample, &rec, &rs);
+    cli_series_close(&rec.ser);
+    res->wall_nonlinear_s = cli_wall() - t0;
+    if (st < 0) {
+        snprintf(res->message, sizeof res->message, "nonlinear poster: %s", rotyre_last_error(t));
+        goto done;
+    }
+    /* the record's samples are the signal's, k / rate from t = 0 */
+    const long n = rec.n < nz ? rec.n : nz;
+    /* 3. H1 and coherence, nonlinear and linear (the linear model's response to the same z) */
+    t0 = cli_wall();
+    rt_err e = {{0}};
+    const size_t nf = wo.nwin / 2 + 1;
+    f = malloc(nf * sizeof *f), coh = malloc(NOUT * nf * sizeof *coh), mag = malloc(nf * sizeof *mag);
+    h1 = malloc(NOUT * nf * sizeof *h1), h1l = malloc(NOUT * nf * sizeof *h1l);
+    ylin = malloc((size_t)n * info.ny * sizeof *ylin);
+    if (!f || !coh || !mag || !h1 || !h1l || !ylin) {
+        snprintf(res->message, sizeof res->message, "out of memory");
+        st = ROTYRE_E_NOMEM;
+        goto done;
+    }
+    for (int q = 0; q < NOUT; ++q) {
+        const double *y = q == 0 ? rec.fz : rec.fx;
+        if ((st = rt_welch_tfestimate(rec.z, y, (size_t)n, &wo, f, h1 + q * nf, coh + q * nf, &e))) {
+            snprintf(res->message, sizeof res->message, "%s", e.msg);
+            goto done;
+        }
+    }
+    res->segments = (int)((n - (long)wo.noverlap) / (long)(wo.nwin - wo.noverlap));
+    res->wall_h1_s = cli_wall() - t0;
+    t0 = cli_wall();
+    rotyre_linsim_opts lso = {ROTYRE_TF_EXACT, 1.0 / a->rate, 0, 0}; /* implicit: one LU */
+    if ((st = rotyre_linear_sim(lin, &lso, n, 1, &iz, z, ylin, NULL)) < 0) {
+        snprintf(res->message, sizeof res->message, "linsim: %s", rotyre_last_error(lin));
+        goto done;
+    }
+    res->wall_linsim_s = cli_wall() - t0;
+    for (int q = 0; q < NOUT; ++q) {
+        double *y = malloc((size_t)n * sizeof *y);
+        if (!y) {
+            st = ROTYRE_E_NOMEM;
+            snprintf(res->message, sizeof res->message, "out of memory");
+            goto done;
+        }
+        for (long k = 0; k < n; ++k) y[k] = ylin[(size_t)k * info.ny + io[q]];
+        st = rt_welch_tfestimate(z, y, (size_t)n, &wo, NULL, h1l + q * nf, NULL, &e);
+        free(y);
+        if (st) {
+            snprintf(res->message, sizeof res->message, "%s", e.msg);
+            goto done;
+        }
+    }
+    /* 4. G on the Welch bins (from bin 1: with a free rim s = 0 is a pole) and on a fine grid
+          for the linear resonances; modal, one build */
+    const double dfg = 0.05;
+    const int nfine = (int)floor(a->fmax * 1.05 / dfg);
+    int nbins = 1;
+    while (nbins < (int)nf && f[nbins] <= a->f1) ++nbins;
+    const int ng = nbins - 1 + nfine; /* G index: bin k at k - 1, fine point k at nbins - 1 + k */
+    const size_t blk = (size_t)info.nu * info.ny;
+    fg = malloc((size_t)ng * sizeof *fg);
+    Gre = malloc((size_t)ng * blk * sizeof *Gre), Gim = malloc((size_t)ng * blk * sizeof *Gim);
+    if (!fg || !Gre || !Gim) {
+        st = ROTYRE_E_NOMEM;
+        snprintf(res->message, sizeof res->message, "out of memory");
+        goto done;
+    }
+    for (int k = 1; k < nbins; ++k) fg[k - 1] = f[k];
+    for (int k = 0; k < nfine; ++k) fg[nbins - 1 + k] = (k + 1) * dfg;
+    rotyre_tf_opts to = {ROTYRE_TF_MODAL, 0, 0};
+    if ((st = rotyre_linear_tf(lin, &to, ng, fg, Gre, Gim, NULL)) < 0) {
+        snprintf(res->message, sizeof res->message, "tf: %s", rotyre_last_error(lin));
+        goto done;
+    }
+    const int nu = info.nu, ny = info.ny;
+#define G_AT(k, q) (Gre[(size_t)(k) * ny * nu + (size_t)iz * ny + io[q]] + I * Gim[(size_t)(k) * ny * nu + (size_t)iz * ny + io[q]])
+    /* 5. h1.csv */
+    FILE *cf = cli_open_out(dir, "h1.csv");
+    if (cf) {
+        fprintf(cf, "f_Hz");
+        for (int q = 0; q < NOUT; ++q)
+            fprintf(cf,
+                    ",H1_%s_N_per_m,H1_%s_phase_deg,coherence_%s,G_%s_N_per_m,G_%s_phase_deg,H1lin_%s_N_per_m,"
+                    "H1lin_%s_phase_deg",
+                    OUT_NAME[q], OUT_NAME[q], OUT_NAME[q], OUT_NAME[q], OUT_NAME[q], OUT_NAME[q], OUT_NAME[q]);
+        fprintf(cf, "\n");
+        for (int k = 1; k < nbins; ++k) {
+            fprintf(cf, "%.6g", f[k]);
+            for (int q = 0; q < NOUT; ++q)
+                fprintf(cf, ",%.6g,%.5g,%.5g,%.6g,%.5g,%.6g,%.5g", cabs(h1[q * nf + k]), deg(h1[q * nf + k]),
+                        coh[q * nf + k], cabs(G_AT(k - 1, q)), deg(G_AT(k - 1, q)), cabs(h1l[q * nf + k]), deg(h1l[q * nf + k]));
+            fprintf(cf, "\n");
+        }
+        fclose(cf);
+    }
+    /* 6. resonances of G (fine grid) matched with those of H1, nonlinear and linear */
+    double gmax[NOUT] = {0, 0};
+    double *gm = malloc((size_t)nfine * sizeof *gm), *ff = fg + nbins - 1;
+    if (!gm) {
+        st = ROTYRE_E_NOMEM;
+        goto done;
+    }
+    for (int q = 0; q < NOUT; ++q)
+        for (int k = 0; k < nfine; ++k) gmax[q] = fmax(gmax[q], cabs(G_AT(nbins - 1 + k, q)));
+    for (int q = 0; q < NOUT; ++q) {
+        /* standing, Fx of a vertical ground motion is zero by symmetry; the linear model's is
+           below 1e-4 of its Fz (7e-5 coarse: finite-difference asymmetry, docs/theory.md §18.3) */
+        if (gmax[q] < 1e-3 * gmax[0]) {
+            fprintf(skipped, "%s\n    {\"output\": \"%s\", \"speed_mps\": %g, \"G_max_over_Fz\": %.3g}", *nskip ? "," : "",
+                    OUT_NAME[q], v, gmax[q] / gmax[0]);
+            ++*nskip;
+            continue;
+        }
+        for (int k = 0; k < nfine; ++k) gm[k] = cabs(G_AT(nbins - 1 + k, q));
+        rt_peak pl[MAX_PEAKS], pn[MAX_PEAKS], ph[MAX_PEAKS];
+        int npl = rt_resonance_peaks(ff, gm, (size_t)nfine, 1.0, a->fmax, a->prominence, pl, MAX_PEAKS);
+        for (size_t k = 0; k < nf; ++k) mag[k] = cabs(h1[q * nf + k]);
+        int npn = rt_resonance_peaks(f, mag, nf, 0.5, a->fmax * 1.2, 0.5 * a->prominence, pn, MAX_PEAKS);
+        for (size_t k = 0; k < nf; ++k) mag[k] = cabs(h1l[q * nf + k]);
+        int nph = rt_resonance_peaks(f, mag, nf, 0.5, a->fmax * 1.2, 0.5 * a->prominence, ph, MAX_PEAKS);
+        npl = npl < MAX_PEAKS ? npl : MAX_PEAKS, npn = npn < MAX_PEAKS ? npn : MAX_PEAKS;
+        nph = nph < MAX_PEAKS ? nph : MAX_PEAKS;
+        int mn[MAX_PEAKS], mh[MAX_PEAKS];
+        match_peaks(pl, npl, pn, npn, f[1], mn);
+        match_peaks(pl, npl, ph, nph, f[1], mh);
+        for (int i = 0; i < npl; ++i) {
+            const double c = mn[i] >= 0 ? interp(f, coh + q * nf, nf, pn[mn[i]].f) : NAN;
+            json_peak(js, first, OUT_NAME[q], v, pl[i].f, pl[i].mag, mn[i] >= 0 ? &pn[mn[i]] : NULL, c,
+                      mh[i] >= 0 ? &ph[mh[i]] : NULL);
+        }
+    }
+    free(gm);
+#undef G_AT
+    /* 7. the overlay plot */
+    {
+        char script[3000];
+        snprintf(script, sizeof script,
+                 "set terminal pngcairo size 1000,900\nset output 'poster.png'\nset datafile separator ','\n"
+                 "set multiplot layout 3,1 title 'poster, %.4g m/s: nonlinear H1 vs linear G'\nset grid\n"
+                 "set xrange [0:%g]\nset logscale y\nset ylabel '|Fz / z| [N/m]'\n"
+                 "plot 'h1.csv' every ::1 using 1:2 with lines lw 2 title 'H1 nonlinear', "
+                 "'' every ::1 using 1:5 with lines lw 2 title 'G linear', "
+                 "'' every ::1 using 1:7 with lines dt 2 title 'H1 of the linear model'\n"
+                 "set ylabel '|Fx / z| [N/m]'\n"
+                 "plot 'h1.csv' every ::1 using 1:9 with lines lw 2 title 'H1 nonlinear', "
+                 "'' every ::1 using 1:12 with lines lw 2 title 'G linear', "
+                 "'' every ::1 using 1:14 with lines dt 2 title 'H1 of the linear model'\n"
+                 "unset logscale y\nset yrange [0:1.05]\nset ylabel 'coherence'\nset xlabel 'f [Hz]'\n"
+                 "plot 'h1.csv' every ::1 using 1:4 with lines lw 2 title 'Fz', '' every ::1 using 1:11 "
+                 "with lines lw 2 title 'Fx'\nunset multiplot\n",
+                 v, a->fmax * 1.2);
+        cli_gnuplot(dir, "poster.gp", script);
+    }
+    st = 0;
+done:
+    res->status = st;
+    free(rec.z), free(rec.fz), free(rec.fx), free(z), free(f), free(coh), free(mag), free(h1), free(h1l), free(ylin);
+    free(fg), free(Gre), free(Gim);
+    rotyre_road_free(road);
+    rotyre_linear_free(lin);
+    return st;
+}
+
+static int compare_poster(int argc, char **argv)
+{
+    poster_args a = {cli_default_tyre(), "out/compare-poster", "0,20", 0, 2.0, 10000, 1e-3, 2, 500, 1, 0.3, 4096,
+                     2048, 250, 1.0};
+    const cli_optdef defs[] = {
+        {"--tyre", CLI_STR, &a.tyre},      {"--out", CLI_STR, &a.out},           {"--speeds", CLI_STR, &a.speeds},
+        {"--load", CLI_NUM, &a.load},      {"--duration", CLI_NUM, &a.duration}, {"--rate", CLI_NUM, &a.rate},
+        {"--peak", CLI_NUM, &a.peak},      {"--f0", CLI_NUM, &a.f0},             {"--f1", CLI_NUM, &a.f1},
+        {"--seed", CLI_NUM, &a.seed},      {"--settle", CLI_NUM, &a.settle},     {"--block", CLI_NUM, &a.block},
+        {"--overlap", CLI_NUM, &a.overlap}, {"--fmax", CLI_NUM, &a.fmax},        {"--prominence", CLI_NUM, &a.prominence},
+    };
+    const int pr = cli_parse("compare poster", argc, argv, defs, (int)(sizeof defs / sizeof defs[0]), help_poster);
+    if (pr) return pr == 1 ? 0 : 2;
+    double speeds[MAX_SPEEDS];
+    int ns = 0;
+    {
+        char buf[512], *save = NULL;
+        snprintf(buf, sizeof buf, "%s", a.speeds);
+        for (char *p = strtok_r(buf, ",", &save); p; p = strtok_r(NULL, ",", &save)) {
+            if (ns == MAX_SPEEDS || cli_double("compare poster", "--speeds", p, &speeds[ns]) || speeds[ns] < 0) {
+                fprintf(stderr, "rotyre compare poster: --speeds: up to %d speeds >= 0, comma separated\n", MAX_SPEEDS);
+                return 2;
+            }
+            ++ns;
+        }
+    }
+    if (ns == 0 || !(a.block >= 64) || a.block != floor(a.block) || !(a.overlap >= 0) || !(a.overlap < a.block) ||
+        a.overlap != floor(a.overlap) || !(a.rate > 0) || !(a.duration > 0) || !(a.peak > 0) || !(a.f1 > a.f0) ||
+        !(a.f0 > 0) || !(a.f1 <= 0.5 * a.rate) || !(a.fmax > 0) || !(a.settle >= 0) || !(a.prominence > 0)) {
+        fprintf(stderr, "rotyre compare poster: need speeds, --block >= 64, 0 <= --overlap < --block (whole numbers),\n"
+                        "--rate, --duration, --peak, --prominence, --fmax > 0, 0 < --f0 < --f1 <= rate / 2\n");
+        return 2;
+    }
+    if (a.duration * a.rate < a.block) {
+        fprintf(stderr, "rotyre compare poster: --duration %g s at %g Hz is shorter than one block of %g samples\n",
+                a.duration, a.rate, a.block);
+        return 2;
+    }
+    rotyre_tyre *t = cli_open_tyre("compare poster", a.tyre, a.out);
+    if (!t) return 1;
+    if (!(a.load > 0)) a.load = cli_nominal_load(t);
+    /* the peaks go straight into the summary; the per-speed figures after them */
+    char path[4200];
+    snprintf(path, sizeof path, "%s/summary.json.part", a.out);
+    FILE *js = fopen(path, "w");
+    if (!js) {
+        fprintf(stderr, "rotyre compare poster: cannot write %s\n", path);
+        rotyre_tyre_free(t);
+        return 1;
+    }
+    char skpath[4200];
+    snprintf(skpath, sizeof skpath, "%s/summary.skipped.part", a.out);
+    FILE *skf = fopen(skpath, "w+");
+    if (!skf) {
+        fprintf(stderr, "rotyre compare poster: cannot write %s\n", skpath);
+        fclose(js);
+        rotyre_tyre_free(t);
+        return 1;
+    }
+    speed_result res[MAX_SPEEDS];
+    int first = 1, failed = 0, nskip = 0;
+    const double wall0 = cli_wall();
+    for (int s = 0; s < ns; ++s) {
+        char dir[4300];
+        snprintf(dir, sizeof dir, "%s/v%g", a.out, speeds[s]);
+        if (cli_is_tty()) fprintf(stderr, "compare poster: %g m/s\n", speeds[s]);
+        if (compare_speed(t, &a, speeds[s], dir, js, &first, skf, &nskip, &res[s]) < 0) {
+            fprintf(stderr, "rotyre compare poster: %g m/s: %s\n", speeds[s], res[s].message);
+            failed = 1;
+        }
+    }
+    fclose(js);
+    /* the summary: head, the peaks written above, the runs */
+    FILE *sf = cli_summary_open(a.out, "compare poster", failed ? ROTYRE_E_SOLVER : 0,
+                                failed ? "a speed failed (see runs)" : NULL);
+    FILE *pf = fopen(path, "r");
+    if (sf && pf) {
+        cli_json_str(sf, "tyre", a.tyre, 0);
+        cli_json_num(sf, "load_N", a.load, 0);
+        cli_json_num(sf, "peak_m", a.peak, 0);
+        cli_json_num(sf, "duration_s", a.duration, 0);
+        cli_json_num(sf, "rate_hz", a.rate, 0);
+        cli_json_num(sf, "block", a.block, 0);
+        cli_json_num(sf, "overlap", a.overlap, 0);
+        cli_json_str(sf, "window", "hamming", 0);
+        fprintf(sf, "  \"peaks\": [");
+        int c;
+        while ((c = fgetc(pf)) != EOF) fputc(c, sf);
+        fprintf(sf, "\n  ],\n  \"skipped\": [");
+        rewind(skf);
+        while ((c = fgetc(skf)) != EOF) fputc(c, sf);
+        fprintf(sf, "\n  ],\n  \"runs\": [");
+        for (int s = 0; s < ns; ++s) {
+            fprintf(sf, "%s\n    {", s ? "," : "");
+            cli_json_num(sf, "speed_mps", res[s].speed, 0);
+            cli_json_str(sf, "status", rotyre_status_name(res[s].status), 0);
+            if (res[s].status) cli_json_str(sf, "message", res[s].message, 0);
+            cli_json_num(sf, "axle_height_m", res[s].axle_height, 0);
+            cli_json_num(sf, "omega0_rad_per_s", res[s].omega0, 0);
+            cli_json_num(sf, "segments", res[s].segments, 0);
+            cli_json_num(sf, "wall_linear_s", res[s].wall_linear_s, 0);
+            cli_json_num(sf, "wall_nonlinear_s", res[s].wall_nonlinear_s, 0);
+            cli_json_num(sf, "wall_h1_s", res[s].wall_h1_s, 0);
+            cli_json_num(sf, "wall_linsim_s", res[s].wall_linsim_s, 1);
+            fprintf(sf, "}");
+        }
+        fprintf(sf, "\n  ],\n");
+        cli_json_num(sf, "wall_s", cli_wall() - wall0, 1);
+        fprintf(sf, "}\n");
+    }
+    if (pf) fclose(pf);
+    fclose(skf);
+    remove(skpath);
+    if (sf) fclose(sf);
+    remove(path);
+    rotyre_tyre_free(t);
+    if (!failed) printf("compare poster: %d speed(s) in %.0f s; results in %s/\n", ns, cli_wall() - wall0, a.out);
+    return failed ? 1 : 0;
+}
+
+static void help(FILE *f)
+{
+    fprintf(f, "usage: rotyre compare poster [options]   (rotyre compare poster --help)\n\n"
+               "Linear against nonlinear: poster (pink noise, H1 against G).\n");
+}
+
+int job_compare(int argc, char **argv)
+{
+    if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) {
+        help(argc < 2 ? stderr : stdout);
+        return argc < 2 ? 2 : 0;
+    }
+    if (!strcmp(argv[1], "poster")) return compare_poster(argc - 1, argv + 1);
+    fprintf(stderr, "rotyre compare: unknown comparison '%s' (poster)\n", argv[1]);
+    return 2;
+}

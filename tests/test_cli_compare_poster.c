@@ -1,0 +1,84 @@
+/*
+ * `rotyre compare poster` end to end on the coarse tyre, standing, 1 s of +-1 mm pink noise
+ * (docs/theory.md §18.3), Hamming blocks of 2048 (8 segments): the summary's peaks. Asserted:
+ * the vertical mode (70-100 Hz) is a resonance of G and of the nonlinear H1; against the linear
+ * model's own H1 (same signal, same estimator, so what is left is the tyre's nonlinearity) the
+ * nonlinear peak is within 2 % in frequency and 1.5 dB in level (the acceptance's figures;
+ * measured 0.03 % and -0.26 dB); its coherence is reported (0.65 here: blocks of 2048 smear the
+ * 8 Hz wide peak, 0.88 with 4096 x 28 segments, §18.3); Fx is listed as skipped (zero by
+ * symmetry standing).
+ *   test_cli_compare_poster ROTYRE_EXE TYRE.tir OUT_DIR
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "check.h"
+
+static char *slurp(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) return NULL;
+    fseek(f, 0, SEEK_END);
+    const long n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    char *s = n >= 0 ? malloc((size_t)n + 1) : NULL;
+    if (s) s[fread(s, 1, (size_t)n, f)] = 0;
+    fclose(f);
+    return s;
+}
+
+/* the number after "key": within [p, end); NAN if absent or null */
+static double num(const char *p, const char *end, const char *key)
+{
+    char pat[64];
+    snprintf(pat, sizeof pat, "\"%s\":", key);
+    const char *q = strstr(p, pat);
+    if (!q || q >= end) return NAN;
+    q += strlen(pat);
+    while (*q == ' ') ++q;
+    if (!strncmp(q, "null", 4)) return NAN;
+    return strtod(q, NULL);
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 4) {
+        fprintf(stderr, "usage: test_cli_compare_poster ROTYRE_EXE TYRE.tir OUT_DIR\n");
+        return 2;
+    }
+    char cmd[8192];
+    snprintf(cmd, sizeof cmd,
+             "\"%s\" compare poster --tyre \"%s\" --speeds 0 --duration 1.0 --block 2048 --overlap 1024 --out \"%s\"",
+             argv[1], argv[2], argv[3]);
+    CHECK_MSG(system(cmd) == 0, "%s failed", cmd);
+    char path[4200];
+    snprintf(path, sizeof path, "%s/summary.json", argv[3]);
+    char *js = slurp(path);
+    CHECK_MSG(js != NULL, "no %s", path);
+    if (!js) return 1;
+    CHECK(strstr(js, "\"status\": \"OK\"") != NULL);
+    const char *peaks = strstr(js, "\"peaks\": ["), *skipped = strstr(js, "\"skipped\": [");
+    CHECK(peaks && skipped && skipped > peaks);
+    if (!peaks || !skipped) return 1;
+    int found = 0;
+    for (const char *p = strstr(peaks, "{\"output\""); p && p < skipped; p = strstr(p + 1, "{\"output\"")) {
+        const char *end = strchr(p, '}');
+        const int fz = !strncmp(p, "{\"output\": \"Fz\"", 15);
+        const double fl = num(p, end, "f_linear_hz"), fn = num(p, end, "f_nonlinear_hz");
+        const double fh = num(p, end, "f_linear_h1_hz"), dh = num(p, end, "level_diff_h1_db");
+        const double coh = num(p, end, "coherence"), dg = num(p, end, "level_diff_db");
+        printf("%s %.2f Hz: nonlinear %.2f Hz (%+.2f dB on G), linear H1 %.2f Hz (%+.2f dB), coherence %.3f\n",
+               fz ? "Fz" : "Fx", fl, fn, dg, fh, dh, coh);
+        if (!fz || !(fl >= 70 && fl <= 100)) continue;
+        found = 1;
+        CHECK_MSG(coh > 0.0 && coh <= 1.0, "vertical mode: coherence %g", coh);
+        CHECK_MSG(fabs(fn / fh - 1.0) < 0.02, "vertical mode: nonlinear %g Hz, linear H1 %g Hz", fn, fh);
+        CHECK_MSG(fabs(dh) < 1.5, "vertical mode: level difference to the linear H1 %g dB", dh);
+    }
+    CHECK_MSG(found, "no Fz resonance of G in 70-100 Hz");
+    CHECK_MSG(strstr(skipped, "\"output\": \"Fx\", \"speed_mps\": 0") != NULL, "standing Fx not skipped");
+    free(js);
+    return check_failures ? 1 : 0;
+}
