@@ -10,29 +10,14 @@
 #include <time.h>
 
 #include "eig_band.h"
+#include "linear_handle.h"
 #include "linearise.h"
 #include "linsim.h"
 #include "mat_file.h"
 #include "rotyre/rotyre.h"
-#include "rt_object.h"
 #include "steady_rolling.h"
 #include "transfer.h"
 #include "tyre_internal.h"
-
-#define NOP 16
-
-struct rotyre_linear {
-    rt_object obj;
-    int have;
-    rt_lti sys;
-    char **state_names, **input_names, **output_names;
-    double *x0, y0[6];
-    int nop;
-    char op_names[NOP][32];
-    double op_values[NOP];
-    char *tyre_file;
-    rotyre_linear_info info;
-};
 
 static double wall(void)
 {
@@ -77,7 +62,7 @@ void rotyre_linear_free(rotyre_linear *m)
 
 static void op_add(rotyre_linear *m, const char *name, double v)
 {
-    if (m->nop >= NOP) return;
+    if (m->nop >= RT_LINEAR_NOP) return;
     strncpy(m->op_names[m->nop], name, sizeof m->op_names[0] - 1);
     m->op_values[m->nop++] = v;
 }
@@ -179,7 +164,7 @@ int rotyre_linear_save(rotyre_linear *m, const char *path)
     if (!m || !path) return ROTYRE_E_ARG;
     rt_err *e = &m->obj.err;
     if (!m->have) return rt_err_set(e, ROTYRE_E_STATE, "rotyre_linear_save: no model (linearise or load one first)");
-    const char *fields[NOP];
+    const char *fields[RT_LINEAR_NOP];
     for (int k = 0; k < m->nop; ++k) fields[k] = m->op_names[k];
     const rt_lti *s = &m->sys;
     rt_mat_linear_model lm = {s->nx, s->nu, s->ny, view(&s->A), view(&s->B), view(&s->Bp), view(&s->C), view(&s->D),

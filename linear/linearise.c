@@ -87,8 +87,14 @@ int rt_lin_state_matrix(rt_euler *E, const double *y, rt_lin_rim rim, int inner_
 {
     memset(A, 0, sizeof *A);
     *state_of = NULL;
+    /* free rim as a state: the transport spin follows the rim's spin (the steady problem's
+     * pinned form, §17.1), so a change of spin carries the material with it and the rim angle
+     * beyond the transport angle stays 0: it is not a state. With the rim angle beyond a fixed
+     * Omega0 t as a state instead, the linear rolling tyre had a spurious real eigenvalue
+     * (+5.5 1/s at 20 m/s on the coarse mesh, ~0.27 V). Driven: Omega0 fixed, angle an input. */
+    const int follow = E->free_rim && rim == RT_LIN_RIM_FREE;
     const int pin = E->pin_rim;
-    E->pin_rim = 0;
+    E->pin_rim = follow;
     double *yl = malloc((size_t)E->n * sizeof *yl);
     if (!yl) return rt_err_set(e, ROTYRE_E_NOMEM, "state matrix: out of memory");
     memcpy(yl, y, (size_t)E->n * sizeof *yl);
@@ -108,6 +114,7 @@ int rt_lin_state_matrix(rt_euler *E, const double *y, rt_lin_rim rim, int inner_
     for (int k = 0; k < E->n; ++k) {
         int keep = inner_friction || k < md->off_ef || k >= md->off_zb;
         if (E->free_rim && rim == RT_LIN_RIM_DRIVEN && k >= md->off_rim) keep = 0;
+        if (follow && k == md->off_rim) keep = 0;
         new_of[k] = keep ? n : -1;
         if (keep) old_of[n++] = k;
     }

@@ -83,6 +83,11 @@ void rt_road_free(rt_road *r)
 rt_ground *rt_road_ground(rt_road *r) { return r ? &r->ground : NULL; }
 const rt_ground *rt_road_ground_const(const rt_road *r) { return r ? &r->ground : NULL; }
 rt_road_kind rt_road_get_kind(const rt_road *r) { return r->s.kind; }
+
+const rt_iso8608 *rt_road_iso8608_params(const rt_road *r)
+{
+    return r && r->s.kind == RT_ROAD_ISO8608 ? &r->s.iso : NULL;
+}
 const rt_grid *rt_road_grid(const rt_road *r) { return r ? r->s.grid : NULL; }
 
 const char *rt_road_kind_name(rt_road_kind k)

@@ -139,6 +139,9 @@ typedef enum rt_road_kind {
 } rt_road_kind;
 
 rt_road_kind rt_road_get_kind(const rt_road *r);
+struct rt_iso8608;
+/** The parameters of an ISO 8608 road (NULL for any other type). */
+const struct rt_iso8608 *rt_road_iso8608_params(const rt_road *r);
 /** Upper-case name as in .rdf ROAD_TYPE ("PLANK", "ISO8608", "CRG", ...). */
 const char *rt_road_kind_name(rt_road_kind k);
 
@@ -249,6 +252,8 @@ void rt_iso8608_defaults(rt_iso8608 *p, char road_class);
 double rt_iso8608_class_gd(char road_class);
 /** Ammon coherence presets (omega_p [rad/m], p) for a class (F-H take E's values). */
 void rt_iso8608_class_coherence(char road_class, double *omega_p, double *p);
+/** The displacement PSD G_d(n) = G_d(n0) (n / n0)^-w [m^3], n0 = 0.1 cycles/m (one-sided). */
+double rt_iso8608_gd(const rt_iso8608 *p, double n);
 /** The model's magnitude-squared coherence of the two tracks at n [cycles/m]. */
 double rt_iso8608_track_coherence(const rt_iso8608 *p, double n);
 

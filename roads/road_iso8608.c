@@ -87,6 +87,8 @@ static double gd_n0(const rt_iso8608 *p)
     return p->gd_n0 > 0.0 ? p->gd_n0 : rt_iso8608_class_gd(p->road_class);
 }
 
+double rt_iso8608_gd(const rt_iso8608 *p, double n) { return gd_n0(p) * pow(n / 0.1, -p->waviness); }
+
 int rt_iso8608_check(const rt_iso8608 *p, rt_err *e)
 {
     if (!p) return rt_err_set(e, ROTYRE_E_ARG, "ISO 8608: NULL parameters");

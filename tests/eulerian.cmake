@@ -33,7 +33,7 @@ if(TARGET rotyre)
   add_test(NAME test_cli_linearise COMMAND rotyre linearise --tyre ${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir
            --load 4000 --speed 20 --patch 5x3 --check --out ${CMAKE_CURRENT_BINARY_DIR}/linearise-out)
   set_tests_properties(test_cli_linearise PROPERTIES ENVIRONMENT "${ROTYRE_TEST_ENV}" TIMEOUT 600
-                       PASS_REGULAR_EXPRESSION "2162 states, 27 inputs, 6 outputs.*step check.*A [0-9.]+e-0[6-9]")
+                       PASS_REGULAR_EXPRESSION "2161 states, 27 inputs, 6 outputs.*step check.*A [0-9.]+e-0[6-9]")
   add_test(NAME test_cli_tf COMMAND rotyre tf --model ${CMAKE_CURRENT_BINARY_DIR}/linearise-out/model.mat
            --method both --fmin 0 --fmax 250 --nf 26 --out ${CMAKE_CURRENT_BINARY_DIR}/tf-out)
   set_tests_properties(test_cli_tf PROPERTIES ENVIRONMENT "${ROTYRE_TEST_ENV}" TIMEOUT 600 DEPENDS test_cli_linearise

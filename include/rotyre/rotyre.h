@@ -359,6 +359,51 @@ typedef struct rotyre_linsim_opts {
 int rotyre_linear_sim(rotyre_linear *m, const rotyre_linsim_opts *opts, long nsteps, int nin, const int *inputs,
                       const double *u, double *y, rotyre_tf_stats *stats);
 
+/* ---- the road patch of a rolling linear model (docs/theory.md §18.4) ---- */
+
+/** Index of the patch input at point (i, j): i along the heading (nx-1 is the leading edge),
+ *  j across; -1 when the model has no such point. */
+int rotyre_linear_patch_input(const rotyre_linear *m, int i, int j);
+
+/**
+ * Patch-input histories from a road at the model's speed, the phase delays exact: u holds
+ * nsteps samples of the patch_nx x patch_ny inputs, u[k np + i + nx j] = height of the road under
+ * point (i, j) at t_k = k dt, with the patch centre at road point (s0, y0) at t = 0 and the road
+ * moving under it at -speed. Feed them to rotyre_linear_sim with the inputs
+ * rotyre_linear_patch_input(m, i, j) in the same order (the heights' deviation from a level road:
+ * pass a road that is level where the steady state was, e.g. flat plus the perturbation).
+ */
+int rotyre_linear_patch_road(rotyre_linear *m, const rotyre_road *road, double s0, double y0, double dt, long nsteps,
+                             double *u);
+
+/**
+ * Lane transfers at nf frequencies: H[(k ny + q) patch_ny + j] = sum_i G_q,(i,j)(i w_k)
+ * exp(-i w_k tau_i), tau_i = (nx-1-i) dx / speed: output q per unit of lane j's road signal at
+ * the leading edge (ny the model's outputs). opts as rotyre_linear_tf.
+ */
+int rotyre_linear_lane_tf(rotyre_linear *m, const rotyre_tf_opts *opts, int nf, const double *f_hz, double *H_re,
+                          double *H_im, rotyre_tf_stats *stats);
+
+/**
+ * The outputs' spectrum of a road record straight in the frequency domain: the lanes' leading-
+ * edge signals over nsteps samples at dt (patch centre at (s0, y0) at t = 0), each padded with
+ * `pad` zeros (so that the response of the padded record has died out: then the result equals
+ * the DFT of the linear time-domain response to the padded record), their DFT Z_j, and
+ * Y_q(f_k) = sum_j H_qj Z_j at f_k = k / ((nsteps + pad) dt), k = 0 .. nfreq-1 (nfreq <=
+ * (nsteps + pad) / 2 + 1; k = 0 is skipped when the model has a pole there: Y = 0).
+ * Y[k ny + q], DFT convention sum_n x_n exp(-i 2 pi k n / N) (no scaling).
+ */
+int rotyre_linear_road_spectrum(rotyre_linear *m, const rotyre_tf_opts *opts, const rotyre_road *road, double s0,
+                                double y0, double dt, long nsteps, long pad, int nfreq, double *Y_re, double *Y_im);
+
+/**
+ * One-sided PSD of the outputs on an ISO 8608 road (a road of that type, e.g. an .rdf with
+ * ROAD_TYPE = 'ISO8608'; its G_d, waviness, band and lateral coherence), at nf frequencies:
+ * S[k ny + q] = sum_jl H_qj S_jl conj(H_ql) [output unit^2 / Hz], no time simulation.
+ */
+int rotyre_linear_road_psd(rotyre_linear *m, const rotyre_tf_opts *opts, const rotyre_road *road, int nf,
+                           const double *f_hz, double *S);
+
 /** Transient roll (and poster, cleat): static preload first, then the axle held at that height. */
 typedef struct rotyre_roll_opts {
     double speed;         /**< forward speed of the wheel centre [m/s] */
