@@ -143,6 +143,21 @@ static void json_peak(FILE *js, int *first, const char *out, double v, double fl
                     : "null");
 }
 
+static int parse_speeds(const char *job, const char *list, double *speeds, int cap)
+{
+    char buf[512], *save = NULL;
+    int ns = 0;
+    snprintf(buf, sizeof buf, "%s", list);
+    for (char *p = strtok_r(buf, ",", &save); p; p = strtok_r(NULL, ",", &save)) {
+        if (ns == cap || cli_double(job, "--speeds", p, &speeds[ns]) || speeds[ns] < 0) {
+            fprintf(stderr, "rotyre %s: --speeds: up to %d speeds >= 0, comma separated\n", job, cap);
+            return -1;
+        }
+        ++ns;
+    }
+    return ns;
+}
+
 /* one speed: linear model, nonlinear run, spectra, peaks; appends peaks to js */
 static int compare_speed(rotyre_tyre *t, const poster_args *a, double v, const char *dir, FILE *js, int *first,
                          FILE *skipped, int *nskip, speed_result *res)
@@ -383,18 +398,8 @@ static int compare_poster(int argc, char **argv)
     const int pr = cli_parse("compare poster", argc, argv, defs, (int)(sizeof defs / sizeof defs[0]), help_poster);
     if (pr) return pr == 1 ? 0 : 2;
     double speeds[MAX_SPEEDS];
-    int ns = 0;
-    {
-        char buf[512], *save = NULL;
-        snprintf(buf, sizeof buf, "%s", a.speeds);
-        for (char *p = strtok_r(buf, ",", &save); p; p = strtok_r(NULL, ",", &save)) {
-            if (ns == MAX_SPEEDS || cli_double("compare poster", "--speeds", p, &speeds[ns]) || speeds[ns] < 0) {
-                fprintf(stderr, "rotyre compare poster: --speeds: up to %d speeds >= 0, comma separated\n", MAX_SPEEDS);
-                return 2;
-            }
-            ++ns;
-        }
-    }
+    const int ns = parse_speeds("compare poster", a.speeds, speeds, MAX_SPEEDS);
+    if (ns < 0) return 2;
     if (ns == 0 || !(a.block >= 64) || a.block != floor(a.block) || !(a.overlap >= 0) || !(a.overlap < a.block) ||
         a.overlap != floor(a.overlap) || !(a.rate > 0) || !(a.duration > 0) || !(a.peak > 0) || !(a.f1 > a.f0) ||
         !(a.f0 > 0) || !(a.f1 <= 0.5 * a.rate) || !(a.fmax > 0) || !(a.settle >= 0) || !(a.prominence > 0)) {
@@ -489,10 +494,284 @@ static int compare_poster(int argc, char **argv)
     return failed ? 1 : 0;
 }
 
+
+/* ---- rotyre compare road ------------------------------------------------------------- */
+
+typedef struct road_args {
+    const char *tyre, *out, *speeds, *road;
+    double load, duration, rate, amplitude, wavelength, start, settle;
+} road_args;
+
+static void help_road(FILE *f)
+{
+    fprintf(f,
+            "usage: rotyre compare road [--road FILE | --amplitude M --wavelength M] [--tyre FILE.tir] [--load N]\n"
+            "                           [--speeds V1,V2,..] [--duration S] [--rate HZ] [--start M] [--settle S]\n"
+            "                           [--out DIR]\n\n"
+            "The nonlinear tyre rolling over a road against its linear model fed by the phase-delayed road\n"
+            "patch (the property file's [LINEARISATION] grid), at each speed (default 10,20 m/s): the\n"
+            "nonlinear roll (free rim, axle at the steady state's height) and the linear simulation\n"
+            "(implicit) of the patch heights under the same wheel path. Default road: a sine of --amplitude\n"
+            "0.001 m and --wavelength 0.5 m from --start 0.3 m (written as road.rdf). Writes DIR (default\n"
+            "out/compare-road): summary.json (per speed: the road frequency, the Fz and Fx amplitudes at\n"
+            "it of both, their ratio and phase difference, the rms difference over the second half),\n"
+            "v<speed>/road.csv (t, Fx, Fz nonlinear and linear), road.png, spectrum.csv/.png (|FFT|).\n");
+}
+
+/* least-squares a cos(w t) + b sin(w t) + c over samples [k0, k1): amplitude and phase of a cos + b sin */
+static void fit_sine(const double *y, long k0, long k1, double dt, double w, double *amp, double *phase)
+{
+    double M[3][4] = {{0}};
+    for (long k = k0; k < k1; ++k) {
+        const double t = k * dt, r[3] = {cos(w * t), sin(w * t), 1.0};
+        for (int i = 0; i < 3; ++i) {
+            for (int j = 0; j < 3; ++j) M[i][j] += r[i] * r[j];
+            M[i][3] += r[i] * y[k];
+        }
+    }
+    for (int c = 0; c < 3; ++c) /* Gauss-Jordan on the 3 x 3 normal equations */
+        for (int r = 0; r < 3; ++r) {
+            if (r == c || M[c][c] == 0) continue;
+            const double g = M[r][c] / M[c][c];
+            for (int j = 0; j < 4; ++j) M[r][j] -= g * M[c][j];
+        }
+    const double a = M[0][3] / M[0][0], b = M[1][3] / M[1][1];
+    *amp = hypot(a, b), *phase = atan2(-b, a); /* a cos + b sin = amp cos(w t + phase) */
+}
+
+typedef struct road_result {
+    double speed, f_road, amp_nl[2], amp_l[2], ph_nl[2], ph_l[2], rms_diff[2], rms_nl[2], wall_nl, wall_l;
+    int status;
+    char message[4600];
+} road_result;
+
+static int compare_road_speed(rotyre_tyre *t, rotyre_road *road, const road_args *a, int sine, double v,
+                              const char *dir, road_result *res)
+{
+    int st = 0;
+    memset(res, 0, sizeof *res);
+    res->speed = v;
+    rotyre_linear *lin = rotyre_linear_new();
+    poster_record rec;
+    memset(&rec, 0, sizeof rec);
+    double *u = NULL, *y = NULL;
+    int *inputs = NULL;
+    if (!lin) return ROTYRE_E_NOMEM;
+    double t0 = cli_wall();
+    rotyre_linearise_opts lo = {a->load, v, 0, -1, -1, 0, 0, 0, 0};
+    if ((st = rotyre_linearise(lin, t, &lo)) < 0) {
+        snprintf(res->message, sizeof res->message, "linearise: %s", rotyre_last_error(lin));
+        goto done;
+    }
+    rotyre_linear_info info;
+    rotyre_linear_get_info(lin, &info);
+    /* the nonlinear roll from x = 0 at the steady state's axle height */
+    if (cli_mkdir_p(dir) || cli_series_open(&rec.ser, dir, a->duration)) {
+        snprintf(res->message, sizeof res->message, "cannot write into %s", dir);
+        st = ROTYRE_E_IO;
+        goto done;
+    }
+    rotyre_roll_opts ro;
+    memset(&ro, 0, sizeof ro);
+    ro.speed = v, ro.load = a->load, ro.axle_height = info.axle_height, ro.duration = a->duration;
+    ro.rate = a->rate, ro.free_rim = 1, ro.settle = a->settle;
+    rotyre_run_stats rs;
+    st = rotyre_roll_run(t, road, &ro, record_sample, &rec, &rs);
+    cli_series_close(&rec.ser);
+    res->wall_nl = cli_wall() - t0;
+    if (st < 0) {
+        snprintf(res->message, sizeof res->message, "nonlinear roll: %s", rotyre_last_error(t));
+        goto done;
+    }
+    /* the linear model on the patch heights under the same path: centre at x = v t + patch_x */
+    t0 = cli_wall();
+    const long n = rec.n;
+    const int np = info.patch_nx * info.patch_ny;
+    u = malloc((size_t)n * np * sizeof *u), y = malloc((size_t)n * info.ny * sizeof *y);
+    inputs = malloc((size_t)np * sizeof *inputs);
+    if (!u || !y || !inputs) {
+        st = ROTYRE_E_NOMEM;
+        snprintf(res->message, sizeof res->message, "out of memory");
+        goto done;
+    }
+    for (int j = 0; j < info.patch_ny; ++j)
+        for (int i = 0; i < info.patch_nx; ++i) inputs[i + info.patch_nx * j] = rotyre_linear_patch_input(lin, i, j);
+    const double dt = 1.0 / a->rate;
+    if ((st = rotyre_linear_patch_road(lin, road, info.patch_x, info.patch_y, dt, n, u)) < 0 ||
+        (st = rotyre_linear_sim(lin, &(rotyre_linsim_opts){ROTYRE_TF_EXACT, dt, 0, 0}, n, np, inputs, u, y, NULL)) < 0) {
+        snprintf(res->message, sizeof res->message, "linear: %s", rotyre_last_error(lin));
+        goto done;
+    }
+    res->wall_l = cli_wall() - t0;
+    const int iq[2] = {rotyre_linear_output_index(lin, "Fz"), rotyre_linear_output_index(lin, "Fx")};
+    /* the second half of the record: after the start transient of the road's first wave */
+    const long k0 = n / 2, k1 = n;
+    FILE *cf = cli_open_out(dir, "road.csv");
+    if (cf) fprintf(cf, "t_s,Fx_nonlinear_N,Fz_nonlinear_N,Fx_linear_dev_N,Fz_linear_dev_N\n");
+    double mean_nl[2] = {0, 0};
+    for (long k = k0; k < k1; ++k) mean_nl[0] += rec.fz[k] / (k1 - k0), mean_nl[1] += rec.fx[k] / (k1 - k0);
+    for (int o = 0; o < 2; ++o) {
+        double *ynl = o == 0 ? rec.fz : rec.fx, *yl = malloc((size_t)n * sizeof *yl), se = 0, sn = 0, ml = 0;
+        if (!yl) {
+            st = ROTYRE_E_NOMEM;
+            goto done;
+        }
+        for (long k = 0; k < n; ++k) yl[k] = y[(size_t)k * info.ny + iq[o]];
+        for (long k = k0; k < k1; ++k) ml += yl[k] / (k1 - k0);
+        for (long k = k0; k < k1; ++k) {
+            const double dn = ynl[k] - mean_nl[o], dl = yl[k] - ml;
+            se += (dn - dl) * (dn - dl), sn += dn * dn;
+        }
+        res->rms_diff[o] = sqrt(se / (k1 - k0)), res->rms_nl[o] = sqrt(sn / (k1 - k0));
+        if (sine) {
+            res->f_road = v / a->wavelength;
+            /* whole periods at the end */
+            const long per = (long)floor((k1 - k0) * dt * res->f_road);
+            const long kk0 = k1 - (long)lround(per / res->f_road / dt);
+            fit_sine(ynl, kk0, k1, dt, 2 * M_PI * res->f_road, &res->amp_nl[o], &res->ph_nl[o]);
+            fit_sine(yl, kk0, k1, dt, 2 * M_PI * res->f_road, &res->amp_l[o], &res->ph_l[o]);
+        }
+        if (cf && o == 1)
+            for (long k = 0; k < n; ++k)
+                fprintf(cf, "%.6g,%.7g,%.7g,%.7g,%.7g\n", k * dt, rec.fx[k], rec.fz[k], yl[k],
+                        y[(size_t)k * info.ny + iq[0]]);
+        free(yl);
+    }
+    if (cf) fclose(cf);
+    {
+        char script[2000];
+        snprintf(script, sizeof script,
+                 "set terminal pngcairo size 1000,700\nset output 'road.png'\nset datafile separator ','\n"
+                 "set multiplot layout 2,1 title 'road at %.4g m/s: nonlinear roll vs linear patch model'\nset grid\n"
+                 "set ylabel 'Fz [N]'\nplot 'road.csv' every ::1 using 1:3 with lines lw 2 title 'nonlinear', '' every ::1 "
+                 "using 1:($5+%.9g) with lines lw 2 title 'linear (+ the nonlinear mean)'\nset ylabel 'Fx [N]'\nset xlabel 't [s]'\n"
+                 "plot 'road.csv' every ::1 using 1:2 with lines lw 2 title 'nonlinear', '' every ::1 using 1:($4+%.9g) "
+                 "with lines lw 2 title 'linear (+ the nonlinear mean)'\nunset multiplot\n",
+                 v, mean_nl[0], mean_nl[1]);
+        cli_gnuplot(dir, "road.gp", script);
+    }
+    st = 0;
+done:
+    res->status = st;
+    free(rec.z), free(rec.fz), free(rec.fx), free(u), free(y), free(inputs);
+    rotyre_linear_free(lin);
+    return st;
+}
+
+static int compare_road(int argc, char **argv)
+{
+    road_args a = {cli_default_tyre(), "out/compare-road", "10,20", NULL, 0, 0.5, 10000, 1e-3, 0.5, 0.3, 0.3};
+    const cli_optdef defs[] = {
+        {"--tyre", CLI_STR, &a.tyre},         {"--out", CLI_STR, &a.out},         {"--speeds", CLI_STR, &a.speeds},
+        {"--road", CLI_STR, &a.road},         {"--load", CLI_NUM, &a.load},       {"--duration", CLI_NUM, &a.duration},
+        {"--rate", CLI_NUM, &a.rate},         {"--amplitude", CLI_NUM, &a.amplitude},
+        {"--wavelength", CLI_NUM, &a.wavelength}, {"--start", CLI_NUM, &a.start}, {"--settle", CLI_NUM, &a.settle},
+    };
+    const int pr = cli_parse("compare road", argc, argv, defs, (int)(sizeof defs / sizeof defs[0]), help_road);
+    if (pr) return pr == 1 ? 0 : 2;
+    double speeds[MAX_SPEEDS];
+    const int ns = parse_speeds("compare road", a.speeds, speeds, MAX_SPEEDS);
+    if (ns < 0) return 2;
+    for (int s = 0; s < ns; ++s)
+        if (!(speeds[s] > 0)) {
+            fprintf(stderr, "rotyre compare road: speeds must be > 0 (the patch's delays)\n");
+            return 2;
+        }
+    if (ns == 0 || !(a.duration > 0) || !(a.rate > 0) || !(a.wavelength > 0) || !(a.settle >= 0) ||
+        !isfinite(a.amplitude) || !isfinite(a.start)) {
+        fprintf(stderr, "rotyre compare road: need speeds, --duration, --rate, --wavelength > 0, --settle >= 0\n");
+        return 2;
+    }
+    rotyre_tyre *t = cli_open_tyre("compare road", a.tyre, a.out);
+    if (!t) return 1;
+    if (!(a.load > 0)) a.load = cli_nominal_load(t);
+    char road_path[4200];
+    const int sine = !a.road;
+    if (sine) {
+        snprintf(road_path, sizeof road_path, "%s/road.rdf", a.out);
+        FILE *f = fopen(road_path, "w");
+        if (!f) {
+            fprintf(stderr, "rotyre compare road: cannot write %s\n", road_path);
+            rotyre_tyre_free(t);
+            return 1;
+        }
+        fprintf(f, "[MDI_HEADER]\nFILE_TYPE = 'rdf'\nFILE_VERSION = 5.0\nFILE_FORMAT = 'ASCII'\n[UNITS]\n"
+                   "LENGTH = 'meter'\nFORCE = 'newton'\nANGLE = 'degree'\nMASS = 'kg'\nTIME = 'second'\n"
+                   "[MODEL]\nMETHOD = '2D'\nROAD_TYPE = 'SINE'\n[PARAMETERS]\nAMPLITUDE = %.9g\nWAVE_LENGTH = %.9g\n"
+                   "START = %.9g\n",
+                a.amplitude, a.wavelength, a.start);
+        fclose(f);
+        a.road = road_path;
+    }
+    rotyre_road *road = rotyre_road_new();
+    int st = road ? rotyre_road_load(road, a.road) : ROTYRE_E_NOMEM;
+    if (st < 0) {
+        fprintf(stderr, "rotyre compare road: %s\n", road ? rotyre_last_error(road) : "out of memory");
+        rotyre_road_free(road);
+        rotyre_tyre_free(t);
+        return 1;
+    }
+    road_result res[MAX_SPEEDS];
+    int failed = 0;
+    const double wall0 = cli_wall();
+    for (int s = 0; s < ns; ++s) {
+        char dir[4300];
+        snprintf(dir, sizeof dir, "%s/v%g", a.out, speeds[s]);
+        if (cli_is_tty()) fprintf(stderr, "compare road: %g m/s\n", speeds[s]);
+        if (compare_road_speed(t, road, &a, sine, speeds[s], dir, &res[s]) < 0) {
+            fprintf(stderr, "rotyre compare road: %g m/s: %s\n", speeds[s], res[s].message);
+            failed = 1;
+        }
+    }
+    FILE *sf = cli_summary_open(a.out, "compare road", failed ? ROTYRE_E_SOLVER : 0,
+                                failed ? "a speed failed (see runs)" : NULL);
+    if (sf) {
+        cli_json_str(sf, "tyre", a.tyre, 0);
+        cli_json_str(sf, "road", a.road, 0);
+        cli_json_num(sf, "load_N", a.load, 0);
+        if (sine) cli_json_num(sf, "amplitude_m", a.amplitude, 0), cli_json_num(sf, "wavelength_m", a.wavelength, 0);
+        fprintf(sf, "  \"runs\": [");
+        for (int s = 0; s < ns; ++s) {
+            const road_result *r = &res[s];
+            fprintf(sf, "%s\n    {", s ? "," : "");
+            cli_json_num(sf, "speed_mps", r->speed, 0);
+            cli_json_str(sf, "status", rotyre_status_name(r->status), 0);
+            if (r->status) cli_json_str(sf, "message", r->message, 0);
+            if (sine) {
+                cli_json_num(sf, "road_frequency_hz", r->f_road, 0);
+                cli_json_num(sf, "Fz_amplitude_nonlinear_N", r->amp_nl[0], 0);
+                cli_json_num(sf, "Fz_amplitude_linear_N", r->amp_l[0], 0);
+                cli_json_num(sf, "Fz_amplitude_ratio", r->amp_l[0] / r->amp_nl[0], 0);
+                cli_json_num(sf, "Fz_phase_diff_deg", remainder(r->ph_l[0] - r->ph_nl[0], 2 * M_PI) * 180 / M_PI, 0);
+                cli_json_num(sf, "Fx_amplitude_nonlinear_N", r->amp_nl[1], 0);
+                cli_json_num(sf, "Fx_amplitude_linear_N", r->amp_l[1], 0);
+                cli_json_num(sf, "Fx_amplitude_ratio", r->amp_l[1] / r->amp_nl[1], 0);
+                cli_json_num(sf, "Fx_phase_diff_deg", remainder(r->ph_l[1] - r->ph_nl[1], 2 * M_PI) * 180 / M_PI, 0);
+            }
+            cli_json_num(sf, "rms_diff_Fz_N", r->rms_diff[0], 0);
+            cli_json_num(sf, "rms_Fz_nonlinear_N", r->rms_nl[0], 0);
+            cli_json_num(sf, "rms_diff_Fx_N", r->rms_diff[1], 0);
+            cli_json_num(sf, "rms_Fx_nonlinear_N", r->rms_nl[1], 0);
+            cli_json_num(sf, "wall_nonlinear_s", r->wall_nl, 0);
+            cli_json_num(sf, "wall_linear_s", r->wall_l, 1);
+            fprintf(sf, "}");
+        }
+        fprintf(sf, "\n  ],\n");
+        cli_json_num(sf, "wall_s", cli_wall() - wall0, 1);
+        fprintf(sf, "}\n");
+        fclose(sf);
+    }
+    rotyre_road_free(road);
+    rotyre_tyre_free(t);
+    if (!failed) printf("compare road: %d speed(s) in %.0f s; results in %s/\n", ns, cli_wall() - wall0, a.out);
+    return failed ? 1 : 0;
+}
+
 static void help(FILE *f)
 {
-    fprintf(f, "usage: rotyre compare poster [options]   (rotyre compare poster --help)\n\n"
-               "Linear against nonlinear: poster (pink noise, H1 against G).\n");
+    fprintf(f, "usage: rotyre compare poster|road [options]   (rotyre compare KIND --help)\n\n"
+               "Linear against nonlinear: poster (pink noise, H1 against G), road (a roll over a road against\n"
+               "the linear model fed by the phase-delayed road patch).\n");
 }
 
 int job_compare(int argc, char **argv)
@@ -502,6 +781,7 @@ int job_compare(int argc, char **argv)
         return argc < 2 ? 2 : 0;
     }
     if (!strcmp(argv[1], "poster")) return compare_poster(argc - 1, argv + 1);
-    fprintf(stderr, "rotyre compare: unknown comparison '%s' (poster)\n", argv[1]);
+    if (!strcmp(argv[1], "road")) return compare_road(argc - 1, argv + 1);
+    fprintf(stderr, "rotyre compare: unknown comparison '%s' (poster, road)\n", argv[1]);
     return 2;
 }

@@ -138,6 +138,8 @@ int rotyre_linearise(rotyre_linear *m, rotyre_tyre *t, const rotyre_linearise_op
     in->rolling_radius = R.effective_radius, in->steady_residual = R.residual;
     in->footprint_length = L.footprint_length, in->footprint_width = L.footprint_width;
     in->patch_nx = L.patch.nx, in->patch_ny = L.patch.ny, in->patch_dx = L.patch.dx, in->patch_dy = L.patch.dy;
+    /* the patch centre from the wheel centre (the carrier's position in the linearisation) */
+    in->patch_x = L.patch.c[0] - R.rig.line.c0[0], in->patch_y = L.patch.c[1] - R.rig.line.c0[1];
     in->rim_driven = L.rim == RT_LIN_RIM_DRIVEN;
     op_add(m, "speed_mps", R.speed), op_add(m, "load_N", o->load), op_add(m, "Omega0_rad_s", R.omega0);
     op_add(m, "pressure_Pa", R.rig.md.pressure), op_add(m, "camber_rad", R.rig.line.camber);
@@ -145,7 +147,7 @@ int rotyre_linearise(rotyre_linear *m, rotyre_tyre *t, const rotyre_linearise_op
     op_add(m, "rolling_radius_m", R.effective_radius), op_add(m, "rim_driven", in->rim_driven);
     op_add(m, "patch_nx", L.patch.nx), op_add(m, "patch_ny", L.patch.ny);
     op_add(m, "patch_dx_m", L.patch.dx), op_add(m, "patch_dy_m", L.patch.dy);
-    op_add(m, "patch_x_m", L.patch.c[0]), op_add(m, "patch_y_m", L.patch.c[1]);
+    op_add(m, "patch_x_m", in->patch_x), op_add(m, "patch_y_m", in->patch_y);
     op_add(m, "steady_residual", R.residual), op_add(m, "inner_friction_states", lo.inner_friction);
     if (t->p.source[0]) {
         m->tyre_file = malloc(strlen(t->p.source) + 1);
@@ -249,6 +251,8 @@ int rotyre_linear_load(rotyre_linear *m, const char *path)
         else if (!strcmp(f, "patch_ny")) in->patch_ny = (int)v;
         else if (!strcmp(f, "patch_dx_m")) in->patch_dx = v;
         else if (!strcmp(f, "patch_dy_m")) in->patch_dy = v;
+        else if (!strcmp(f, "patch_x_m")) in->patch_x = v;
+        else if (!strcmp(f, "patch_y_m")) in->patch_y = v;
         else if (!strcmp(f, "steady_residual")) in->steady_residual = v;
     }
     return ROTYRE_OK;
@@ -271,20 +275,21 @@ const char *rotyre_linear_output_name(const rotyre_linear *m, int k)
     return m && m->have && k >= 0 && k < m->sys.ny ? m->output_names[k] : NULL;
 }
 
+static int name_index(char *const *names, int n, const char *name)
+{
+    for (int k = 0; names && name && k < n; ++k)
+        if (!strcmp(names[k], name)) return k;
+    return -1;
+}
+
 int rotyre_linear_input_index(const rotyre_linear *m, const char *name)
 {
-    if (!m || !m->have || !name) return -1;
-    for (int k = 0; k < m->sys.nu; ++k)
-        if (!strcmp(m->input_names[k], name)) return k;
-    return -1;
+    return m && m->have ? name_index(m->input_names, m->sys.nu, name) : -1;
 }
 
 int rotyre_linear_output_index(const rotyre_linear *m, const char *name)
 {
-    if (!m || !m->have || !name) return -1;
-    for (int k = 0; k < m->sys.ny; ++k)
-        if (!strcmp(m->output_names[k], name)) return k;
-    return -1;
+    return m && m->have ? name_index(m->output_names, m->sys.ny, name) : -1;
 }
 
 /* every mode of A in 0-band Hz (lam, V malloc'd) */

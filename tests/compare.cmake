@@ -3,9 +3,13 @@ set(COMPARE_TMP ${CMAKE_CURRENT_BINARY_DIR}/compare-tmp)
 file(MAKE_DIRECTORY ${COMPARE_TMP})
 if(TARGET rotyre)
   # `rotyre compare poster`, coarse tyre standing, 1 s of pink noise: the vertical mode's peak
-  rotyre_add_test(test_cli_compare_poster SOURCES test_cli_compare_poster.c LIBS rotyre_base
-                  ARGS $<TARGET_FILE:rotyre> ${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir ${COMPARE_TMP}/poster)
+  rotyre_add_test(test_cli_compare_poster SOURCES test_cli_compare.c LIBS rotyre_base
+                  ARGS poster $<TARGET_FILE:rotyre> ${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir ${COMPARE_TMP}/poster)
   set_tests_properties(test_cli_compare_poster PROPERTIES TIMEOUT 900)
+  # `rotyre compare road`, coarse tyre at 10 m/s over a 1 mm sine: Fz amplitude within 10 %
+  add_test(NAME test_cli_compare_road COMMAND test_cli_compare_poster road $<TARGET_FILE:rotyre>
+           ${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir ${COMPARE_TMP}/road)
+  set_tests_properties(test_cli_compare_road PROPERTIES TIMEOUT 900 ENVIRONMENT "${ROTYRE_TEST_ENV}")
 endif()
 # the phase-delayed road patch: delays, frequency domain = DFT of the time domain, ISO PSD
 rotyre_add_test(test_patch_road SOURCES test_patch_road.c LIBS rotyre_linear rotyre_core rotyre_roads rotyre_base

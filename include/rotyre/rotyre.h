@@ -304,6 +304,7 @@ typedef struct rotyre_linear_info {
     double footprint_length, footprint_width;  /**< [m] */
     int patch_nx, patch_ny, rim_driven;
     double patch_dx, patch_dy;                 /**< [m] */
+    double patch_x, patch_y;                   /**< patch centre relative to the wheel centre, carrier axes [m] */
     int step_checked;
     double step_change[6];  /**< ||X(h) - X(h/2)|| / ||X(h)|| for A, B, B', C, D, D' */
     double wall_steady_s, wall_linearise_s;

@@ -1,5 +1,8 @@
 /*
- * `rotyre compare poster` end to end on the coarse tyre, standing, 1 s of +-1 mm pink noise
+ * `rotyre compare poster|road` end to end on the coarse tyre, asserting their summaries.
+ *   test_cli_compare poster|road ROTYRE_EXE TYRE.tir OUT_DIR
+ *
+ * poster: standing, 1 s of +-1 mm pink noise
  * (docs/theory.md §18.3), Hamming blocks of 2048 (8 segments): the summary's peaks. Asserted:
  * the vertical mode (70-100 Hz) is a resonance of G and of the nonlinear H1; against the linear
  * model's own H1 (same signal, same estimator, so what is left is the tyre's nonlinearity) the
@@ -7,7 +10,12 @@
  * measured 0.03 % and -0.26 dB); its coherence is reported (0.65 here: blocks of 2048 smear the
  * 8 Hz wide peak, 0.88 with 4096 x 28 segments, §18.3); Fx is listed as skipped (zero by
  * symmetry standing).
- *   test_cli_compare_poster ROTYRE_EXE TYRE.tir OUT_DIR
+ *
+ * road: 10 m/s over a 1 mm sine of 0.5 m wavelength (20 Hz), 0.3 s (docs/theory.md §18.5): the
+ * linear patch model's Fz amplitude at the road frequency within 10 % and 10 degrees of the
+ * nonlinear roll's (the acceptance line; measured 1.030 and 3.7 degrees on this coarse mesh,
+ * whose 24-node polygon adds +-200 N at the 127 Hz node passing that the fit over whole road
+ * periods rejects).
  */
 #include <math.h>
 #include <stdio.h>
@@ -42,12 +50,32 @@ static double num(const char *p, const char *end, const char *key)
     return strtod(q, NULL);
 }
 
-int main(int argc, char **argv)
+static int road(char **argv)
 {
-    if (argc < 4) {
-        fprintf(stderr, "usage: test_cli_compare_poster ROTYRE_EXE TYRE.tir OUT_DIR\n");
-        return 2;
-    }
+    char cmd[8192];
+    snprintf(cmd, sizeof cmd, "\"%s\" compare road --tyre \"%s\" --speeds 10 --duration 0.3 --out \"%s\"", argv[1],
+             argv[2], argv[3]);
+    CHECK_MSG(system(cmd) == 0, "%s failed", cmd);
+    char path[4200];
+    snprintf(path, sizeof path, "%s/summary.json", argv[3]);
+    char *js = slurp(path);
+    CHECK_MSG(js != NULL, "no %s", path);
+    if (!js) return 1;
+    const char *end = js + strlen(js);
+    CHECK(strstr(js, "\"status\": \"OK\"") != NULL);
+    const double f = num(js, end, "road_frequency_hz"), r = num(js, end, "Fz_amplitude_ratio");
+    const double ph = num(js, end, "Fz_phase_diff_deg"), a = num(js, end, "Fz_amplitude_nonlinear_N");
+    printf("road %.1f Hz: Fz amplitude nonlinear %.1f N, linear / nonlinear %.3f, phase %+.1f deg\n", f, a, r, ph);
+    CHECK_MSG(fabs(f - 20.0) < 1e-9, "road frequency %g Hz", f);
+    CHECK_MSG(a > 100.0, "nonlinear Fz amplitude %g N: the sine was not felt", a);
+    CHECK_MSG(fabs(r - 1.0) < 0.10, "Fz amplitude ratio %g", r);
+    CHECK_MSG(fabs(ph) < 10.0, "Fz phase difference %g deg", ph);
+    free(js);
+    return check_failures ? 1 : 0;
+}
+
+static int poster(char **argv)
+{
     char cmd[8192];
     snprintf(cmd, sizeof cmd,
              "\"%s\" compare poster --tyre \"%s\" --speeds 0 --duration 1.0 --block 2048 --overlap 1024 --out \"%s\"",
@@ -81,4 +109,13 @@ int main(int argc, char **argv)
     CHECK_MSG(strstr(skipped, "\"output\": \"Fx\", \"speed_mps\": 0") != NULL, "standing Fx not skipped");
     free(js);
     return check_failures ? 1 : 0;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 5 || (strcmp(argv[1], "poster") && strcmp(argv[1], "road"))) {
+        fprintf(stderr, "usage: test_cli_compare poster|road ROTYRE_EXE TYRE.tir OUT_DIR\n");
+        return 2;
+    }
+    return !strcmp(argv[1], "poster") ? poster(argv + 1) : road(argv + 1);
 }
