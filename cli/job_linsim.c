@@ -14,19 +14,26 @@ static void help(FILE *f)
 {
     fprintf(f, "usage: rotyre linsim --model DIR/model.mat [--input NAME] [--signal sine|sweep|pink|pulse]\n"
                "                     [--peak M] [--freq HZ] [--f0 HZ] [--f1 HZ] [--width S] [--seed N]\n"
-               "                     [--duration S] [--rate HZ] [--method implicit|modal] [--out DIR]\n\n"
+               "                     [--duration S] [--rate HZ] [--method implicit|modal] [--out DIR]\n"
+               "       rotyre linsim --model DIR/model.mat --road FILE [--x0 M] [--y0 M] [--duration S] [--rate HZ] ...\n\n"
                "Time response of the linear model (rotyre linearise) from its steady state to one input\n"
                "signal (default ground_z, the poster; any input name of the model, e.g. patch_4_2), the\n"
                "poster signals of rotyre poster (default pink noise, peak 1 mm, 5-250 Hz, 1 s at 10 kHz).\n"
                "implicit: generalized-alpha with one sparse LU (docs/theory.md §17.3); modal: the modes of\n"
                "A to 350 Hz, exact per step, with a static residual. Writes DIR (default out/linsim):\n"
                "linsim.csv (t, the input, Fx..Mz deviations from the steady state), summary.json,\n"
-               "linsim.png (gnuplot).\n");
+               "linsim.png (gnuplot).\n"
+               "--road: the model's road-patch inputs from a road file instead (a rolling model with a patch):\n"
+               "every patch point samples the road under it as the wheel centre moves from (--x0, --y0) at the\n"
+               "model's speed, so the node-to-node delays dx / v are exact (docs/theory.md §18.4); the input\n"
+               "column is the road under the patch centre.\n");
 }
 
 int job_linsim(int argc, char **argv)
 {
     const char *out = "out/linsim", *model = NULL, *input = "ground_z", *kind = "pink", *method = "implicit";
+    const char *road_file = NULL;
+    double x0 = 0, y0 = 0;
     signal_opts sig = {SIG_PINK, 1e-3, 20, 5, 250, 0.01, 10000, 1.0, 1};
     double seed = 1;
     const cli_optdef defs[] = {
@@ -34,7 +41,8 @@ int job_linsim(int argc, char **argv)
         {"--signal", CLI_STR, &kind},    {"--method", CLI_STR, &method},  {"--peak", CLI_NUM, &sig.peak},
         {"--freq", CLI_NUM, &sig.freq},  {"--f0", CLI_NUM, &sig.f0},      {"--f1", CLI_NUM, &sig.f1},
         {"--width", CLI_NUM, &sig.width}, {"--duration", CLI_NUM, &sig.duration}, {"--rate", CLI_NUM, &sig.rate},
-        {"--seed", CLI_NUM, &seed},
+        {"--seed", CLI_NUM, &seed},      {"--road", CLI_STR, &road_file}, {"--x0", CLI_NUM, &x0},
+        {"--y0", CLI_NUM, &y0},
     };
     const int pr = cli_parse("linsim", argc, argv, defs, (int)(sizeof defs / sizeof defs[0]), help);
     if (pr) return pr == 1 ? 0 : 2;
@@ -65,30 +73,66 @@ int job_linsim(int argc, char **argv)
         rotyre_linear_free(m);
         return 1;
     }
-    const int k_in = rotyre_linear_input_index(m, input);
-    if (k_in < 0) {
-        fprintf(stderr, "rotyre linsim: no input '%s' in %s\n", input, model);
-        rotyre_linear_free(m);
-        return 2;
-    }
-    int n = 0;
-    double *z = poster_signal(&sig, &n);
-    if (!z || n < 3) {
-        fprintf(stderr, "rotyre linsim: could not make the signal (check its options)\n");
-        free(z);
-        rotyre_linear_free(m);
-        return 2;
-    }
     rotyre_linear_info in;
     rotyre_linear_get_info(m, &in);
+    int n = 0, nin = 1, k_in = -1;
+    double *z = NULL, *u = NULL;
+    int *inputs = NULL;
+    if (road_file) {
+        /* the patch inputs from the road under the moving wheel */
+        rotyre_road *road = rotyre_road_new();
+        st = road ? rotyre_road_load(road, road_file) : ROTYRE_E_NOMEM;
+        if (st < 0) {
+            fprintf(stderr, "rotyre linsim: %s\n", road ? rotyre_last_error(road) : "out of memory");
+            rotyre_road_free(road);
+            rotyre_linear_free(m);
+            return 1;
+        }
+        n = (int)llround(sig.duration * sig.rate);
+        nin = in.patch_nx * in.patch_ny;
+        u = nin > 0 ? malloc((size_t)n * nin * sizeof *u) : NULL;
+        z = malloc((size_t)n * sizeof *z);
+        inputs = nin > 0 ? malloc((size_t)nin * sizeof *inputs) : NULL;
+        for (int j = 0; inputs && j < in.patch_ny; ++j)
+            for (int i = 0; i < in.patch_nx; ++i) inputs[i + in.patch_nx * j] = rotyre_linear_patch_input(m, i, j);
+        st = nin > 0 && u && z && inputs
+                 ? rotyre_linear_patch_road(m, road, x0 + in.patch_x, y0 + in.patch_y, 1.0 / sig.rate, n, u)
+                 : nin > 0 ? ROTYRE_E_NOMEM : ROTYRE_E_STATE;
+        rotyre_road_free(road);
+        if (st < 0) {
+            fprintf(stderr, "rotyre linsim: %s\n", nin > 0 ? rotyre_last_error(m) : "the model has no road patch");
+            free(u), free(z), free(inputs);
+            rotyre_linear_free(m);
+            return 1;
+        }
+        const int ic = in.patch_nx / 2 + in.patch_nx * (in.patch_ny / 2);
+        for (int k = 0; k < n; ++k) z[k] = u[(size_t)k * nin + ic];
+        input = "road_z_centre";
+    } else {
+        k_in = rotyre_linear_input_index(m, input);
+        if (k_in < 0) {
+            fprintf(stderr, "rotyre linsim: no input '%s' in %s\n", input, model);
+            rotyre_linear_free(m);
+            return 2;
+        }
+        z = poster_signal(&sig, &n);
+        if (!z || n < 3) {
+            fprintf(stderr, "rotyre linsim: could not make the signal (check its options)\n");
+            free(z);
+            rotyre_linear_free(m);
+            return 2;
+        }
+    }
     double *y = malloc((size_t)n * in.ny * sizeof *y);
     rotyre_linsim_opts lo = {modal ? ROTYRE_TF_MODAL : ROTYRE_TF_EXACT, 1.0 / sig.rate, 0, 0};
     rotyre_tf_stats ts;
     memset(&ts, 0, sizeof ts);
-    st = y ? rotyre_linear_sim(m, &lo, n, 1, &k_in, z, y, &ts) : ROTYRE_E_NOMEM;
+    st = !y ? ROTYRE_E_NOMEM
+         : road_file ? rotyre_linear_sim(m, &lo, n, nin, inputs, u, y, &ts)
+                     : rotyre_linear_sim(m, &lo, n, 1, &k_in, z, y, &ts);
     FILE *csv = st ? NULL : cli_open_out(out, "linsim.csv");
     if (csv) {
-        fprintf(csv, "t [s],%s [%s]", input, k_in % 6 >= 3 && k_in < 12 ? "rad" : "m");
+        fprintf(csv, "t [s],%s [%s]", input, k_in >= 0 && k_in % 6 >= 3 && k_in < 12 ? "rad" : "m");
         for (int q = 0; q < in.ny; ++q) fprintf(csv, ",%s [%s]", rotyre_linear_output_name(m, q), q < 3 ? "N" : "N m");
         fprintf(csv, "\n");
         for (int k = 0; k < n; ++k) {
@@ -114,6 +158,7 @@ int job_linsim(int argc, char **argv)
     if (js) {
         cli_json_str(js, "model", model, 0);
         cli_json_str(js, "input", input, 0);
+        if (road_file) cli_json_str(js, "road", road_file, 0), cli_json_num(js, "patch_inputs", nin, 0);
         cli_json_str(js, "method", modal ? "modal" : "implicit", 0);
         cli_json_num(js, "samples", n, 0);
         cli_json_num(js, "rate_Hz", sig.rate, 0);
@@ -130,7 +175,7 @@ int job_linsim(int argc, char **argv)
         printf("linear response to %s, %d samples at %g Hz (%s): rms Fx %.3g N, Fz %.3g N; %.2f s (steps %.2f s)\n"
                "results in %s/ (linsim.csv, summary.json, linsim.png)\n",
                input, n, sig.rate, modal ? "modal" : "implicit", rms[0], rms[2], ts.wall_s, ts.wall_eval_s, out);
-    free(z), free(y);
+    free(z), free(y), free(u), free(inputs);
     rotyre_linear_free(m);
     return st ? 1 : 0;
 }

@@ -56,6 +56,13 @@ if(TARGET rotyre)
   set_tests_properties(test_cli_linsim PROPERTIES ENVIRONMENT "${ROTYRE_TEST_ENV}" TIMEOUT 600 DEPENDS test_cli_linearise
                        PASS_REGULAR_EXPRESSION "501 samples at 10000 Hz \\(implicit\\): rms Fx [0-9.e+]+ N, Fz [0-9.e+]+ N")
 endif()
+# `rotyre linsim --road`: the patch inputs of that model from a road file (1 mm sine from x = 2 m)
+if(TARGET rotyre)
+  add_test(NAME test_cli_linsim_road COMMAND rotyre linsim --model ${CMAKE_CURRENT_BINARY_DIR}/linearise-out/model.mat
+           --road ${ROTYRE_SOURCE_DIR}/data/roads/sine.rdf --x0 1.9 --duration 0.05 --out ${CMAKE_CURRENT_BINARY_DIR}/linsim-road-out)
+  set_tests_properties(test_cli_linsim_road PROPERTIES ENVIRONMENT "${ROTYRE_TEST_ENV}" TIMEOUT 600 DEPENDS test_cli_linearise
+                       PASS_REGULAR_EXPRESSION "linear response to road_z_centre, 500 samples at 10000 Hz \\(implicit\\): rms Fx [0-9.e+]+ N, Fz [1-9][0-9.e+]* N")
+endif()
 # the two paths to steady rolling (direct continuation; transient roll mapped to the slots) agree
 rotyre_add_test(test_steady_paths SOURCES test_steady_paths.c LIBS rotyre_linear rotyre_core rotyre_roads rotyre_base
                 ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/205_55R16.tir)
