@@ -539,6 +539,31 @@ static void fit_sine(const double *y, long k0, long k1, double dt, double w, dou
     *amp = hypot(a, b), *phase = atan2(-b, a); /* a cos + b sin = amp cos(w t + phase) */
 }
 
+
+/* the linear model's outputs (deviations, n x ny) on the patch heights of `road` under the wheel
+   moving from x = 0 at the model's speed (centre of the patch at x = v t + patch_x) */
+static int linear_on_road(rotyre_linear *lin, const rotyre_linear_info *info, const rotyre_road *road, long n,
+                          double dt, double *y, char *msg, size_t msg_size)
+{
+    const int np = info->patch_nx * info->patch_ny;
+    double *u = np > 0 ? malloc((size_t)n * np * sizeof *u) : NULL;
+    int *inputs = np > 0 ? malloc((size_t)np * sizeof *inputs) : NULL;
+    int st = ROTYRE_E_NOMEM;
+    if (u && inputs) {
+        for (int j = 0; j < info->patch_ny; ++j)
+            for (int i = 0; i < info->patch_nx; ++i) inputs[i + info->patch_nx * j] = rotyre_linear_patch_input(lin, i, j);
+        const rotyre_linsim_opts so = {ROTYRE_TF_EXACT, dt, 0, 0};
+        st = rotyre_linear_patch_road(lin, road, info->patch_x, info->patch_y, dt, n, u);
+        if (st >= 0) st = rotyre_linear_sim(lin, &so, n, np, inputs, u, y, NULL);
+        if (st < 0) snprintf(msg, msg_size, "linear: %s", rotyre_last_error(lin));
+    } else {
+        snprintf(msg, msg_size, np > 0 ? "out of memory" : "the linear model has no road patch");
+        if (np == 0) st = ROTYRE_E_STATE;
+    }
+    free(u), free(inputs);
+    return st < 0 ? st : 0;
+}
+
 typedef struct road_result {
     double speed, f_road, amp_nl[2], amp_l[2], ph_nl[2], ph_l[2], rms_diff[2], rms_nl[2], wall_nl, wall_l;
     int status;
@@ -554,8 +579,7 @@ static int compare_road_speed(rotyre_tyre *t, rotyre_road *road, const road_args
     rotyre_linear *lin = rotyre_linear_new();
     poster_record rec;
     memset(&rec, 0, sizeof rec);
-    double *u = NULL, *y = NULL;
-    int *inputs = NULL;
+    double *y = NULL;
     if (!lin) return ROTYRE_E_NOMEM;
     double t0 = cli_wall();
     rotyre_linearise_opts lo = {a->load, v, 0, -1, -1, 0, 0, 0, 0};
@@ -583,25 +607,17 @@ static int compare_road_speed(rotyre_tyre *t, rotyre_road *road, const road_args
         snprintf(res->message, sizeof res->message, "nonlinear roll: %s", rotyre_last_error(t));
         goto done;
     }
-    /* the linear model on the patch heights under the same path: centre at x = v t + patch_x */
+    /* the linear model on the patch heights under the same path */
     t0 = cli_wall();
     const long n = rec.n;
-    const int np = info.patch_nx * info.patch_ny;
-    u = malloc((size_t)n * np * sizeof *u), y = malloc((size_t)n * info.ny * sizeof *y);
-    inputs = malloc((size_t)np * sizeof *inputs);
-    if (!u || !y || !inputs) {
+    const double dt = 1.0 / a->rate;
+    y = malloc((size_t)n * info.ny * sizeof *y);
+    if (!y) {
         st = ROTYRE_E_NOMEM;
         snprintf(res->message, sizeof res->message, "out of memory");
         goto done;
     }
-    for (int j = 0; j < info.patch_ny; ++j)
-        for (int i = 0; i < info.patch_nx; ++i) inputs[i + info.patch_nx * j] = rotyre_linear_patch_input(lin, i, j);
-    const double dt = 1.0 / a->rate;
-    if ((st = rotyre_linear_patch_road(lin, road, info.patch_x, info.patch_y, dt, n, u)) < 0 ||
-        (st = rotyre_linear_sim(lin, &(rotyre_linsim_opts){ROTYRE_TF_EXACT, dt, 0, 0}, n, np, inputs, u, y, NULL)) < 0) {
-        snprintf(res->message, sizeof res->message, "linear: %s", rotyre_last_error(lin));
-        goto done;
-    }
+    if ((st = linear_on_road(lin, &info, road, n, dt, y, res->message, sizeof res->message)) < 0) goto done;
     res->wall_l = cli_wall() - t0;
     const int iq[2] = {rotyre_linear_output_index(lin, "Fz"), rotyre_linear_output_index(lin, "Fx")};
     /* the second half of the record: after the start transient of the road's first wave */
@@ -653,7 +669,7 @@ static int compare_road_speed(rotyre_tyre *t, rotyre_road *road, const road_args
     st = 0;
 done:
     res->status = st;
-    free(rec.z), free(rec.fz), free(rec.fx), free(u), free(y), free(inputs);
+    free(rec.z), free(rec.fz), free(rec.fx), free(y);
     rotyre_linear_free(lin);
     return st;
 }
@@ -767,11 +783,226 @@ static int compare_road(int argc, char **argv)
     return failed ? 1 : 0;
 }
 
+/* ---- rotyre compare cleat ------------------------------------------------------------ */
+
+static void help_cleat(FILE *f)
+{
+    fprintf(f,
+            "usage: rotyre compare cleat [--tyre FILE.tir] [--golden FILE.tir] [--load N] [--speed M/S]\n"
+            "                            [--height M] [--length M] [--bevel M] [--start M] [--rate HZ]\n"
+            "                            [--settle S] [--out DIR]\n\n"
+            "The paper's Figs 11 and 13: the nonlinear tyre over a plank (default the 4 mm x 200 mm trapeze\n"
+            "with 4 mm bevels, leading edge at --start 0.5 m) at --speed (10 m/s), the axle at the steady\n"
+            "state's height, against the linear model fed by the phase-delayed patch with the raw road,\n"
+            "with the golden tyre's enveloped road (rotyre envelope, --golden default\n"
+            "data/tyres/golden_245_40R18.tir) and with the geometric closing. The event: from the leading\n"
+            "edge 0.15 m ahead of the wheel centre to the trailing edge 0.15 m behind it plus 30 ms. Writes\n"
+            "DIR (default out/compare-cleat): summary.json (rms_error_raw_Fx_N, rms_error_raw_Fz_N,\n"
+            "rms_error_enveloped_Fx_N, rms_error_enveloped_Fz_N, rms_error_geometric_*, over the event),\n"
+            "cleat.csv, cleat.png, the roads (cleat.rdf, enveloped.rgd, geometric.rgd).\n");
+}
+
+static double rms_window(const double *a, const double *b, long k0, long k1)
+{
+    double s = 0;
+    for (long k = k0; k < k1; ++k) s += (a[k] - b[k]) * (a[k] - b[k]);
+    return k1 > k0 ? sqrt(s / (k1 - k0)) : NAN;
+}
+
+static int compare_cleat(int argc, char **argv)
+{
+    char golden_default[4200];
+    snprintf(golden_default, sizeof golden_default, "%s", cli_default_tyre());
+    char *slash = strrchr(golden_default, '/');
+    if (slash) snprintf(slash + 1, sizeof golden_default - (size_t)(slash + 1 - golden_default), "golden_245_40R18.tir");
+    const char *tyre = cli_default_tyre(), *golden = golden_default, *out = "out/compare-cleat";
+    double load = 0, speed = 10, h = 0.004, len = 0.2, bevel = 0.004, start = 0.5, rate = 10000, settle = 0.1;
+    const cli_optdef defs[] = {
+        {"--tyre", CLI_STR, &tyre},   {"--golden", CLI_STR, &golden}, {"--out", CLI_STR, &out},
+        {"--load", CLI_NUM, &load},   {"--speed", CLI_NUM, &speed},   {"--height", CLI_NUM, &h},
+        {"--length", CLI_NUM, &len},  {"--bevel", CLI_NUM, &bevel},   {"--start", CLI_NUM, &start},
+        {"--rate", CLI_NUM, &rate},   {"--settle", CLI_NUM, &settle},
+    };
+    const int pr = cli_parse("compare cleat", argc, argv, defs, (int)(sizeof defs / sizeof defs[0]), help_cleat);
+    if (pr) return pr == 1 ? 0 : 2;
+    if (!(speed > 0) || !(len > 0) || !(rate > 0) || !(settle >= 0) || !(start > 0.2) || !isfinite(h)) {
+        fprintf(stderr, "rotyre compare cleat: need --speed, --length, --rate > 0, --settle >= 0, --start > 0.2 m\n");
+        return 2;
+    }
+    rotyre_tyre *t = cli_open_tyre("compare cleat", tyre, out), *g = t ? cli_open_tyre("compare cleat", golden, NULL) : NULL;
+    rotyre_road *raw = rotyre_road_new(), *env = rotyre_road_new(), *geo = rotyre_road_new();
+    rotyre_linear *lin = rotyre_linear_new();
+    poster_record rec;
+    memset(&rec, 0, sizeof rec);
+    double *y[3] = {NULL, NULL, NULL};
+    char msg[4600] = "";
+    int st = ROTYRE_E_NOMEM;
+    if (!t || !g || !raw || !env || !geo || !lin) goto done;
+    if (!(load > 0)) load = cli_nominal_load(t);
+    char path[4300], gpath[4300], opath[4300];
+    snprintf(path, sizeof path, "%s/cleat.rdf", out);
+    FILE *f = fopen(path, "w");
+    if (!f) {
+        snprintf(msg, sizeof msg, "cannot write %s", path);
+        st = ROTYRE_E_IO;
+        goto done;
+    }
+    fprintf(f, "[MDI_HEADER]\nFILE_TYPE = 'rdf'\nFILE_VERSION = 5.0\nFILE_FORMAT = 'ASCII'\n[UNITS]\n"
+               "LENGTH = 'meter'\nFORCE = 'newton'\nANGLE = 'degree'\nMASS = 'kg'\nTIME = 'second'\n"
+               "[MODEL]\nMETHOD = '2D'\nROAD_TYPE = 'PLANK'\n[PARAMETERS]\nHEIGHT = %.9g\nSTART = %.9g\n"
+               "LENGTH = %.9g\nBEVEL_EDGE_LENGTH = %.9g\nDIRECTION = 0.0\n",
+            h, start, len, bevel);
+    fclose(f);
+    if ((st = rotyre_road_load(raw, path)) < 0) {
+        snprintf(msg, sizeof msg, "%s", rotyre_last_error(raw));
+        goto done;
+    }
+    /* the event and the record: the wheel centre from x = 0 to the trailing edge + 0.15 m + 30 ms */
+    const double x_a = start - 0.15, x_b = start + len + 0.15;
+    const double duration = x_b / speed + 0.03;
+    /* the enveloped roads over the travel (the golden tyre from a little before) */
+    rotyre_envelope_opts eo;
+    memset(&eo, 0, sizeof eo);
+    eo.load = load, eo.x_start = 0.0, eo.x_end = x_b + 0.3, eo.width = 0.24;
+    rotyre_envelope_result er;
+    snprintf(gpath, sizeof gpath, "%s/enveloped.rgd", out);
+    snprintf(opath, sizeof opath, "%s/geometric.rgd", out);
+    double R = NAN, L = NAN;
+    const double w0 = cli_wall();
+    if ((st = rotyre_envelope_run(g, raw, &eo, gpath, &er)) < 0 ||
+        (st = rotyre_envelope_geometric(g, raw, &eo, opath, &er, &R, &L)) < 0) {
+        snprintf(msg, sizeof msg, "envelope: %s", rotyre_last_error(g));
+        goto done;
+    }
+    const double w_env = cli_wall() - w0;
+    if ((st = rotyre_road_load(env, gpath)) < 0 || (st = rotyre_road_load(geo, opath)) < 0) {
+        snprintf(msg, sizeof msg, "enveloped road: %s", rotyre_last_error(st < 0 && env ? env : geo));
+        goto done;
+    }
+    /* the linear model at steady rolling, and the nonlinear roll at its axle height */
+    rotyre_linearise_opts lo = {load, speed, 0, -1, -1, 0, 0, 0, 0};
+    if ((st = rotyre_linearise(lin, t, &lo)) < 0) {
+        snprintf(msg, sizeof msg, "linearise: %s", rotyre_last_error(lin));
+        goto done;
+    }
+    rotyre_linear_info info;
+    rotyre_linear_get_info(lin, &info);
+    if (cli_series_open(&rec.ser, out, duration)) {
+        st = ROTYRE_E_IO;
+        goto done;
+    }
+    rotyre_roll_opts ro;
+    memset(&ro, 0, sizeof ro);
+    ro.speed = speed, ro.load = load, ro.axle_height = info.axle_height, ro.duration = duration, ro.rate = rate;
+    ro.free_rim = 1, ro.settle = settle;
+    rotyre_run_stats rs;
+    const double w1 = cli_wall();
+    st = rotyre_roll_run(t, raw, &ro, record_sample, &rec, &rs);
+    cli_series_close(&rec.ser);
+    const double w_nl = cli_wall() - w1;
+    if (st < 0) {
+        snprintf(msg, sizeof msg, "nonlinear roll: %s", rotyre_last_error(t));
+        goto done;
+    }
+    const long n = rec.n;
+    const double dt = 1.0 / rate;
+    const rotyre_road *roads[3] = {raw, env, geo};
+    for (int r = 0; r < 3; ++r) {
+        if (!(y[r] = malloc((size_t)n * info.ny * sizeof *y[r]))) {
+            st = ROTYRE_E_NOMEM;
+            goto done;
+        }
+        if ((st = linear_on_road(lin, &info, roads[r], n, dt, y[r], msg, sizeof msg)) < 0) goto done;
+    }
+    /* errors over the event: the nonlinear forces less their level before the cleat */
+    const long k0 = (long)ceil(x_a / speed / dt), k1 = n;
+    const int iq[2] = {rotyre_linear_output_index(lin, "Fx"), rotyre_linear_output_index(lin, "Fz")};
+    double *dn[2] = {malloc((size_t)n * sizeof(double)), malloc((size_t)n * sizeof(double))};
+    double *dl[3][2];
+    double err[3][2], base[2] = {0, 0};
+    for (int r = 0; r < 3; ++r)
+        for (int o = 0; o < 2; ++o) dl[r][o] = malloc((size_t)n * sizeof(double));
+    for (int o = 0; o < 2; ++o) {
+        const double *ynl = o == 0 ? rec.fx : rec.fz;
+        long nb = 0;
+        for (long k = 0; k < k0; ++k) base[o] += ynl[k], ++nb; /* before the event: steady rolling */
+        base[o] = nb ? base[o] / nb : 0.0;
+        for (long k = 0; dn[o] && k < n; ++k) dn[o][k] = ynl[k] - base[o];
+        for (int r = 0; r < 3; ++r)
+            for (long k = 0; dl[r][o] && k < n; ++k) dl[r][o][k] = y[r][(size_t)k * info.ny + iq[o]];
+    }
+    for (int r = 0; r < 3; ++r)
+        for (int o = 0; o < 2; ++o) err[r][o] = dn[o] && dl[r][o] ? rms_window(dn[o], dl[r][o], k0, k1) : NAN;
+    FILE *cf = cli_open_out(out, "cleat.csv");
+    if (cf) {
+        fprintf(cf, "t_s,x_m,Fx_nonlinear_N,Fz_nonlinear_N,Fx_linear_raw_N,Fz_linear_raw_N,Fx_linear_enveloped_N,"
+                    "Fz_linear_enveloped_N,Fx_linear_geometric_N,Fz_linear_geometric_N\n");
+        for (long k = 0; k < n; ++k) {
+            fprintf(cf, "%.6g,%.6g,%.7g,%.7g", k * dt, speed * k * dt, rec.fx[k], rec.fz[k]);
+            for (int r = 0; r < 3; ++r)
+                for (int o = 0; o < 2; ++o) fprintf(cf, ",%.7g", base[o] + y[r][(size_t)k * info.ny + iq[o]]);
+            fprintf(cf, "\n");
+        }
+        fclose(cf);
+        char script[2400];
+        snprintf(script, sizeof script,
+                 "set terminal pngcairo size 1000,800\nset output 'cleat.png'\nset datafile separator ','\n"
+                 "set multiplot layout 2,1 title 'cleat %.3g x %.3g m at %.3g m/s: nonlinear vs linear'\nset grid\n"
+                 "set xrange [%g:%g]\nset ylabel 'Fx [N]'\n"
+                 "plot 'cleat.csv' every ::1 using 1:3 with lines lw 2 title 'nonlinear', '' every ::1 using 1:5 with lines "
+                 "title 'linear, raw road', '' every ::1 using 1:7 with lines lw 2 title 'linear, golden-tyre envelope', "
+                 "'' every ::1 using 1:9 with lines dt 2 title 'linear, geometric closing'\n"
+                 "set ylabel 'Fz [N]'\nset xlabel 't [s]'\n"
+                 "plot 'cleat.csv' every ::1 using 1:4 with lines lw 2 title 'nonlinear', '' every ::1 using 1:6 with lines "
+                 "title 'linear, raw road', '' every ::1 using 1:8 with lines lw 2 title 'linear, golden-tyre envelope', "
+                 "'' every ::1 using 1:10 with lines dt 2 title 'linear, geometric closing'\nunset multiplot\n",
+                 h, len, speed, k0 * dt, (k1 - 1) * dt);
+        cli_gnuplot(out, "cleat.gp", script);
+    }
+    for (int o = 0; o < 2; ++o) free(dn[o]);
+    for (int r = 0; r < 3; ++r)
+        for (int o = 0; o < 2; ++o) free(dl[r][o]);
+    FILE *js = cli_summary_open(out, "compare cleat", 0, NULL);
+    if (js) {
+        cli_json_str(js, "tyre", tyre, 0);
+        cli_json_str(js, "golden", golden, 0);
+        cli_json_num(js, "speed_mps", speed, 0), cli_json_num(js, "load_N", load, 0);
+        cli_json_num(js, "cleat_height_m", h, 0), cli_json_num(js, "cleat_length_m", len, 0);
+        cli_json_num(js, "event_start_s", k0 * dt, 0), cli_json_num(js, "event_end_s", (k1 - 1) * dt, 0);
+        cli_json_num(js, "rms_error_raw_Fx_N", err[0][0], 0), cli_json_num(js, "rms_error_raw_Fz_N", err[0][1], 0);
+        cli_json_num(js, "rms_error_enveloped_Fx_N", err[1][0], 0);
+        cli_json_num(js, "rms_error_enveloped_Fz_N", err[1][1], 0);
+        cli_json_num(js, "rms_error_geometric_Fx_N", err[2][0], 0);
+        cli_json_num(js, "rms_error_geometric_Fz_N", err[2][1], 0);
+        cli_json_num(js, "golden_touched_cells", (double)er.touched_cells, 0);
+        cli_json_num(js, "geometric_radius_m", R, 0), cli_json_num(js, "geometric_flat_m", L, 0);
+        cli_json_num(js, "wall_envelope_s", w_env, 0), cli_json_num(js, "wall_nonlinear_s", w_nl, 1);
+        fprintf(js, "}\n");
+        fclose(js);
+    }
+    printf("compare cleat: rms error over the event, Fx / Fz [N]: raw %.1f / %.1f, enveloped %.1f / %.1f, "
+           "geometric %.1f / %.1f; results in %s/\n",
+           err[0][0], err[0][1], err[1][0], err[1][1], err[2][0], err[2][1], out);
+    st = 0;
+done:
+    if (st < 0) {
+        fprintf(stderr, "rotyre compare cleat: %s\n", msg[0] ? msg : "out of memory");
+        FILE *jf = cli_summary_open(out, "compare cleat", st, msg);
+        if (jf) fprintf(jf, "  \"tyre\": \"%s\"\n}\n", tyre), fclose(jf);
+    }
+    for (int r = 0; r < 3; ++r) free(y[r]);
+    free(rec.z), free(rec.fz), free(rec.fx);
+    rotyre_linear_free(lin);
+    rotyre_road_free(raw), rotyre_road_free(env), rotyre_road_free(geo);
+    rotyre_tyre_free(g), rotyre_tyre_free(t);
+    return st < 0 ? 1 : 0;
+}
+
 static void help(FILE *f)
 {
-    fprintf(f, "usage: rotyre compare poster|road [options]   (rotyre compare KIND --help)\n\n"
+    fprintf(f, "usage: rotyre compare poster|road|cleat [options]   (rotyre compare KIND --help)\n\n"
                "Linear against nonlinear: poster (pink noise, H1 against G), road (a roll over a road against\n"
-               "the linear model fed by the phase-delayed road patch).\n");
+               "the linear model fed by the phase-delayed road patch), cleat (the plank, raw and enveloped).\n");
 }
 
 int job_compare(int argc, char **argv)
@@ -782,6 +1013,7 @@ int job_compare(int argc, char **argv)
     }
     if (!strcmp(argv[1], "poster")) return compare_poster(argc - 1, argv + 1);
     if (!strcmp(argv[1], "road")) return compare_road(argc - 1, argv + 1);
-    fprintf(stderr, "rotyre compare: unknown comparison '%s' (poster, road)\n", argv[1]);
+    if (!strcmp(argv[1], "cleat")) return compare_cleat(argc - 1, argv + 1);
+    fprintf(stderr, "rotyre compare: unknown comparison '%s' (poster, road, cleat)\n", argv[1]);
     return 2;
 }

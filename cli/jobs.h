@@ -22,5 +22,6 @@ int job_linearise(int argc, char **argv);
 int job_tf(int argc, char **argv);
 int job_linsim(int argc, char **argv);
 int job_compare(int argc, char **argv);
+int job_envelope(int argc, char **argv);
 
 #endif

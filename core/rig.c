@@ -334,6 +334,9 @@ int rotyre_roll_run(rotyre_tyre *t, rotyre_road *road, const rotyre_roll_opts *o
     }
     const double dt = 1.0 / o->rate;
     const long nout = (long)floor(o->duration * o->rate + 1e-9);
+    double *cpts = NULL;
+    if (!st && o->contact_points && !(cpts = malloc((size_t)4 * (rig.md.mesh.ntread > 0 ? rig.md.mesh.ntread : 1) * sizeof *cpts)))
+        st = rt_err_set(e, ROTYRE_E_NOMEM, "rotyre_roll_run: out of memory for the contact points");
     long k = o->settle > 0 ? -1 : 0;
     for (; !st && k <= nout; ++k) {
         const double tout = k < 0 ? 0.0 : k * dt;
@@ -355,6 +358,18 @@ int rotyre_roll_run(rotyre_tyre *t, rotyre_road *road, const rotyre_roll_opts *o
         rt_ground_state_at(rt_road_ground_const(road), tout, &gs);
         smp.ground_z = gs.pos[2];
         smp.contact_elements = md->contact.in_contact;
+        if (o->contact_points && cpts) {
+            /* the road surface under each tip in contact: the tip moved back along +z by its
+               penetration (the road's normal is near z wherever a tyre can roll) */
+            int n = 0;
+            for (int q = 0; q < md->mesh.ntread; ++q) {
+                const rt_tread_state *ts = &md->tread[q];
+                if (!(ts->pen > 0.0)) continue;
+                double *c = &cpts[4 * n++];
+                c[0] = ts->p[0], c[1] = ts->p[1], c[2] = ts->p[2] + ts->pen, c[3] = ts->fn;
+            }
+            smp.n_contact_points = n, smp.contact_points = cpts;
+        }
         if (fn && fn(user, &smp)) break;
     }
     if (stats && tr) {
@@ -367,6 +382,7 @@ int rotyre_roll_run(rotyre_tyre *t, rotyre_road *road, const rotyre_roll_opts *o
         stats->states = rig.md.n;
     }
     if (stats) stats->wall_s = wall_now() - wall0, stats->preload_wall_s = wall_preload;
+    free(cpts);
     rt_transient_free(tr);
     rt_rig_free(&rig);
     rotyre_road_free(own);

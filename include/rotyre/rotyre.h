@@ -152,6 +152,9 @@ typedef struct rotyre_sample {
     double centre[3];       /**< wheel centre, world [m] */
     double ground_z;        /**< vertical displacement of the ground body [m] */
     int contact_elements;   /**< tread elements in contact */
+    int n_contact_points;   /**< with rotyre_roll_opts.contact_points: the tread elements in contact ... */
+    const double *contact_points; /**< ... as x, y, z (road surface under the tread tip, world [m]) and the
+                                       normal force [N], 4 per element; valid during the callback only */
 } rotyre_sample;
 
 /** Called for every output sample; return non-zero to stop the run early. */
@@ -405,6 +408,44 @@ int rotyre_linear_road_spectrum(rotyre_linear *m, const rotyre_tf_opts *opts, co
 int rotyre_linear_road_psd(rotyre_linear *m, const rotyre_tf_opts *opts, const rotyre_road *road, int nf,
                            const double *f_hz, double *S);
 
+/* ---- enveloping (docs/theory.md §18.6) ---- */
+
+typedef struct rotyre_envelope_opts {
+    double load;            /**< preload of the golden tyre [N] (0: its FNOMIN); the axle then held at that height */
+    double speed;           /**< rolling speed [m/s] (0: 5, nearly quasi-static) */
+    double x_start, x_end;  /**< the wheel centre's travel along x [m]; the grid spans it */
+    double y0, width;       /**< the grid's centre line and width across [m] (width 0: 0.2 m) */
+    double dx, dy;          /**< grid steps [m] (0: 2 mm along, 10 mm across) */
+    double fn_min;          /**< a tread element touches from this normal force [N] (0: 0.5 N) */
+    double settle;          /**< rolling before x_start [s] (0: 0.1 s) */
+} rotyre_envelope_opts;
+
+typedef struct rotyre_envelope_result {
+    int nx, ny;
+    double x0, y0, dx, dy;  /**< the grid written */
+    long touched_cells, samples;
+    rotyre_run_stats run;   /**< the golden tyre's transient */
+} rotyre_envelope_result;
+
+/**
+ * Golden-tyre enveloping: roll `golden` (any property file) over `road` from x_start to x_end,
+ * collect the road height under every tread element in contact, bridge the cells no element
+ * touched (linearly along x per row) and write the enveloped height grid as a .rgd file (a road
+ * the linear model can read). Errors in rotyre_last_error(golden).
+ */
+int rotyre_envelope_run(rotyre_tyre *golden, rotyre_road *road, const rotyre_envelope_opts *opts,
+                        const char *rgd_path, rotyre_envelope_result *res);
+
+/**
+ * The geometric alternative, no tyre run: each lane of the road (rows y0 - width/2 .. y0 +
+ * width/2 at dy, sampled at dx over [x_start, x_end]) closed with the golden tyre's rigid
+ * outline at the load: a flat of its static footprint length with circular ends of its loaded
+ * radius (one static solve of `golden`), written as a .rgd. radius and flat (may be NULL) get
+ * the outline used. Errors in rotyre_last_error(golden).
+ */
+int rotyre_envelope_geometric(rotyre_tyre *golden, rotyre_road *road, const rotyre_envelope_opts *opts,
+                              const char *rgd_path, rotyre_envelope_result *res, double *radius, double *flat);
+
 /** Transient roll (and poster, cleat): static preload first, then the axle held at that height. */
 typedef struct rotyre_roll_opts {
     double speed;         /**< forward speed of the wheel centre [m/s] */
@@ -418,6 +459,7 @@ typedef struct rotyre_roll_opts {
     double spin;          /**< driven rim: spin [rad/s]; 0 with speed > 0: V / effective radius */
     double settle;        /**< time before t = 0 to reach steady rolling, not output [s] */
     double rim_impulse;   /**< free rim: angular impulse about the spin axis at t = 0 [N m s] (impulse tests) */
+    int contact_points;   /**< 1: every sample lists the tread elements in contact (enveloping) */
 } rotyre_roll_opts;
 
 /**
