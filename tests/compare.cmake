@@ -15,3 +15,13 @@ endif()
 rotyre_add_test(test_patch_road SOURCES test_patch_road.c LIBS rotyre_linear rotyre_core rotyre_roads rotyre_base
                 ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir)
 set_tests_properties(test_patch_road PROPERTIES TIMEOUT 900)
+# enveloping: the geometric closing's closed forms, the golden grid's bridging
+rotyre_add_test(test_envelope SOURCES test_envelope.c LIBS rotyre_linear rotyre_core rotyre_roads rotyre_base)
+if(TARGET rotyre)
+  # `rotyre envelope` with the coarse tyre as golden tyre over the 4 x 200 mm cleat: both methods
+  add_test(NAME test_cli_envelope COMMAND rotyre envelope --golden ${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir
+           --road ${ROTYRE_SOURCE_DIR}/data/roads/cleat_4x200.rdf --x0 0.8 --x1 1.4 --dx 0.004 --method both
+           --out ${COMPARE_TMP}/envelope)
+  set_tests_properties(test_cli_envelope PROPERTIES ENVIRONMENT "${ROTYRE_TEST_ENV}" TIMEOUT 900
+                       PASS_REGULAR_EXPRESSION "enveloped .*enveloped.rgd, .*geometric.rgd")
+endif()
