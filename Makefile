@@ -16,7 +16,7 @@ build:
 demo: build
 	@mkdir -p out
 	$(BUILD)/cli/rotyre check-tyre data/tyres/205_55R16.tir
-	$(BUILD)/cli/rotyre static --tyre data/tyres/205_55R16.tir --load 4000 --out out/static
+	OPENBLAS_NUM_THREADS=1 $(BUILD)/cli/rotyre demo --out out/demo
 
 test: test-unit test-fuzz
 

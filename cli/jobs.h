@@ -23,5 +23,6 @@ int job_tf(int argc, char **argv);
 int job_linsim(int argc, char **argv);
 int job_compare(int argc, char **argv);
 int job_envelope(int argc, char **argv);
+int job_demo(int argc, char **argv);
 
 #endif

@@ -18,6 +18,7 @@ static const cli_job JOBS[] = {
     {"linearise", "the linear state-space model at steady rolling (A, B, B', C, D, D') into model.mat", job_linearise},
     {"tf", "transfer functions of the linear model, exact or modal (CSV, Bode PNG)", job_tf},
     {"linsim", "time response of the linear model to a poster or road-patch signal", job_linsim},
+    {"demo", "the whole chain on the default tyre (static .. poster and cleat comparisons) with report.md", job_demo},
     {"envelope", "the road as the golden tyre touches it (and a geometric closing), as height grids", job_envelope},
     {"compare", "linear against nonlinear: poster (pink-noise H1 against G), road (a roll against the road patch)", job_compare},
 };
