@@ -78,6 +78,30 @@ static int record_sample(void *user, const rotyre_sample *s)
     return cli_series_sample(&r->ser, s);
 }
 
+
+/* the nonlinear transient at the linear model's operating point: free rim, axle at the steady
+   state's height, from x = 0 after `settle`; samples into rec (and DIR/timeseries.csv) */
+static int nonlinear_run(rotyre_tyre *t, rotyre_road *road, double speed, double load, double axle_height,
+                         double duration, double rate, double settle, const char *dir, poster_record *rec, double *wall,
+                         char *msg, size_t msg_size)
+{
+    if (cli_mkdir_p(dir) || cli_series_open(&rec->ser, dir, duration)) {
+        snprintf(msg, msg_size, "cannot write into %s", dir);
+        return ROTYRE_E_IO;
+    }
+    rotyre_roll_opts ro;
+    memset(&ro, 0, sizeof ro);
+    ro.speed = speed, ro.load = load, ro.axle_height = axle_height, ro.duration = duration, ro.rate = rate;
+    ro.free_rim = 1, ro.settle = settle;
+    rotyre_run_stats rs;
+    const double t0 = cli_wall();
+    const int st = rotyre_roll_run(t, road, &ro, record_sample, rec, &rs);
+    cli_series_close(&rec->ser);
+    *wall = cli_wall() - t0;
+    if (st < 0) snprintf(msg, msg_size, "nonlinear run: %s", rotyre_last_error(t));
+    return st < 0 ? st : 0;
+}
+
 /* |G| and arg G on a frequency list for one output of ground_z */
 typedef struct curve {
     double *mag, *ph;
@@ -210,24 +234,9 @@ static int compare_speed(rotyre_tyre *t, const poster_args *a, double v, const c
         snprintf(res->message, sizeof res->message, "%s", rotyre_last_error(road));
         goto done;
     }
-    if (cli_mkdir_p(dir) || cli_series_open(&rec.ser, dir, a->duration)) {
-        snprintf(res->message, sizeof res->message, "cannot write into %s", dir);
-        st = ROTYRE_E_IO;
+    if ((st = nonlinear_run(t, road, v, a->load, info.axle_height, a->duration, a->rate, a->settle, dir, &rec,
+                            &res->wall_nonlinear_s, res->message, sizeof res->message)) < 0)
         goto done;
-    }
-    rotyre_roll_opts ro;
-    memset(&ro, 0, sizeof ro);
-    ro.speed = v, ro.load = a->load, ro.axle_height = info.axle_height, ro.duration = a->duration;
-    ro.rate = a->rate, ro.free_rim = 1, ro.settle = a->settle;
-    rotyre_run_stats rs;
-    t0 = cli_wall();
-    st = rotyre_roll_run(t, road, &ro, record_sample, &rec, &rs);
-    cli_series_close(&rec.ser);
-    res->wall_nonlinear_s = cli_wall() - t0;
-    if (st < 0) {
-        snprintf(res->message, sizeof res->message, "nonlinear poster: %s", rotyre_last_error(t));
-        goto done;
-    }
     /* the record's samples are the signal's, k / rate from t = 0 */
     const long n = rec.n < nz ? rec.n : nz;
     /* 3. H1 and coherence, nonlinear and linear (the linear model's response to the same z) */
@@ -590,23 +599,9 @@ static int compare_road_speed(rotyre_tyre *t, rotyre_road *road, const road_args
     rotyre_linear_info info;
     rotyre_linear_get_info(lin, &info);
     /* the nonlinear roll from x = 0 at the steady state's axle height */
-    if (cli_mkdir_p(dir) || cli_series_open(&rec.ser, dir, a->duration)) {
-        snprintf(res->message, sizeof res->message, "cannot write into %s", dir);
-        st = ROTYRE_E_IO;
+    if ((st = nonlinear_run(t, road, v, a->load, info.axle_height, a->duration, a->rate, a->settle, dir, &rec,
+                            &res->wall_nl, res->message, sizeof res->message)) < 0)
         goto done;
-    }
-    rotyre_roll_opts ro;
-    memset(&ro, 0, sizeof ro);
-    ro.speed = v, ro.load = a->load, ro.axle_height = info.axle_height, ro.duration = a->duration;
-    ro.rate = a->rate, ro.free_rim = 1, ro.settle = a->settle;
-    rotyre_run_stats rs;
-    st = rotyre_roll_run(t, road, &ro, record_sample, &rec, &rs);
-    cli_series_close(&rec.ser);
-    res->wall_nl = cli_wall() - t0;
-    if (st < 0) {
-        snprintf(res->message, sizeof res->message, "nonlinear roll: %s", rotyre_last_error(t));
-        goto done;
-    }
     /* the linear model on the patch heights under the same path */
     t0 = cli_wall();
     const long n = rec.n;
@@ -887,23 +882,10 @@ static int compare_cleat(int argc, char **argv)
     }
     rotyre_linear_info info;
     rotyre_linear_get_info(lin, &info);
-    if (cli_series_open(&rec.ser, out, duration)) {
-        st = ROTYRE_E_IO;
+    double w_nl = 0;
+    if ((st = nonlinear_run(t, raw, speed, load, info.axle_height, duration, rate, settle, out, &rec, &w_nl, msg,
+                            sizeof msg)) < 0)
         goto done;
-    }
-    rotyre_roll_opts ro;
-    memset(&ro, 0, sizeof ro);
-    ro.speed = speed, ro.load = load, ro.axle_height = info.axle_height, ro.duration = duration, ro.rate = rate;
-    ro.free_rim = 1, ro.settle = settle;
-    rotyre_run_stats rs;
-    const double w1 = cli_wall();
-    st = rotyre_roll_run(t, raw, &ro, record_sample, &rec, &rs);
-    cli_series_close(&rec.ser);
-    const double w_nl = cli_wall() - w1;
-    if (st < 0) {
-        snprintf(msg, sizeof msg, "nonlinear roll: %s", rotyre_last_error(t));
-        goto done;
-    }
     const long n = rec.n;
     const double dt = 1.0 / rate;
     const rotyre_road *roads[3] = {raw, env, geo};

@@ -50,19 +50,26 @@ static double num(const char *p, const char *end, const char *key)
     return strtod(q, NULL);
 }
 
+/* run the command, then read OUT_DIR/summary.json (NULL, with a failed check, if missing or not OK) */
+static char *run_and_read(const char *cmd, const char *dir)
+{
+    CHECK_MSG(system(cmd) == 0, "%s failed", cmd);
+    char path[4200];
+    snprintf(path, sizeof path, "%s/summary.json", dir);
+    char *js = slurp(path);
+    CHECK_MSG(js != NULL, "no %s", path);
+    if (js) CHECK(strstr(js, "\"status\": \"OK\"") != NULL);
+    return js;
+}
+
 static int road(char **argv)
 {
     char cmd[8192];
     snprintf(cmd, sizeof cmd, "\"%s\" compare road --tyre \"%s\" --speeds 10 --duration 0.3 --out \"%s\"", argv[1],
              argv[2], argv[3]);
-    CHECK_MSG(system(cmd) == 0, "%s failed", cmd);
-    char path[4200];
-    snprintf(path, sizeof path, "%s/summary.json", argv[3]);
-    char *js = slurp(path);
-    CHECK_MSG(js != NULL, "no %s", path);
+    char *js = run_and_read(cmd, argv[3]);
     if (!js) return 1;
     const char *end = js + strlen(js);
-    CHECK(strstr(js, "\"status\": \"OK\"") != NULL);
     const double f = num(js, end, "road_frequency_hz"), r = num(js, end, "Fz_amplitude_ratio");
     const double ph = num(js, end, "Fz_phase_diff_deg"), a = num(js, end, "Fz_amplitude_nonlinear_N");
     printf("road %.1f Hz: Fz amplitude nonlinear %.1f N, linear / nonlinear %.3f, phase %+.1f deg\n", f, a, r, ph);
@@ -80,13 +87,8 @@ static int poster(char **argv)
     snprintf(cmd, sizeof cmd,
              "\"%s\" compare poster --tyre \"%s\" --speeds 0 --duration 1.0 --block 2048 --overlap 1024 --out \"%s\"",
              argv[1], argv[2], argv[3]);
-    CHECK_MSG(system(cmd) == 0, "%s failed", cmd);
-    char path[4200];
-    snprintf(path, sizeof path, "%s/summary.json", argv[3]);
-    char *js = slurp(path);
-    CHECK_MSG(js != NULL, "no %s", path);
+    char *js = run_and_read(cmd, argv[3]);
     if (!js) return 1;
-    CHECK(strstr(js, "\"status\": \"OK\"") != NULL);
     const char *peaks = strstr(js, "\"peaks\": ["), *skipped = strstr(js, "\"skipped\": [");
     CHECK(peaks && skipped && skipped > peaks);
     if (!peaks || !skipped) return 1;
