@@ -22,14 +22,16 @@
 
 static void help(FILE *f)
 {
-    fprintf(f, "usage: rotyre demo [--tyre FILE.tir] [--coarse FILE.tir] [--out DIR] [--serial]\n\n"
+    fprintf(f, "usage: rotyre demo [--tyre FILE.tir] [--coarse FILE.tir] [--out DIR] [--serial] [--report FILE.md]\n\n"
                "The whole chain on the default tyre (or --tyre) into DIR (default out/demo), with report.md:\n"
                "static load, steady rolling at 20 m/s, the modes there, a Campbell table (0, 20 m/s), the\n"
                "linear model's transfer functions, and the linear model against the nonlinear tyre on a\n"
                "pink-noise poster (standing), over a 1 mm sine road and over the 4 x 200 mm cleat at 10 m/s\n"
                "(raw and enveloped road) on the coarse mesh of the same tyre (--coarse; give the tyre itself\n"
                "for the full-mesh comparisons, as make validation does). Two worker processes unless --serial;\n"
-               "their output goes to DIR/demo_a.log and DIR/demo_b.log. A few minutes on 2 cores.\n");
+               "their output goes to DIR/demo_a.log and DIR/demo_b.log. A few minutes on 2 cores.\n"
+               "--report: write the report there instead of DIR/report.md (make validation: docs/validation.md,\n"
+               "with --coarse the shipped tyre itself).\n");
 }
 
 typedef struct step {
@@ -126,22 +128,24 @@ static int have(const char *dir, const char *name)
     return access(path, R_OK) == 0;
 }
 
+static const char *link_prefix = ""; /* from the report's folder to the output folder */
+
 static void image(FILE *r, const char *out, const char *name, const char *caption)
 {
-    if (have(out, name)) fprintf(r, "\n![%s](%s)\n", caption, name);
+    if (have(out, name)) fprintf(r, "\n![%s](%s%s)\n", caption, link_prefix, name);
     else fprintf(r, "\n(%s: no figure, gnuplot missing or the step failed)\n", caption);
 }
 
-static void write_report(const char *out, const char *tyre, const char *coarse, double wall)
+static void write_report(const char *out, const char *report, const char *tyre, const char *coarse, double wall)
 {
     char path[4400];
     snprintf(path, sizeof path, "%s/report.md", out);
+    if (report) snprintf(path, sizeof path, "%s", report);
     FILE *r = fopen(path, "w");
     if (!r) return;
-    fprintf(r, "# rotyre demo: the default tyre end to end\n\nTyre `%s`; nonlinear comparisons on its coarse mesh "
-               "`%s`. rotyre %s, %.0f s wall on two worker processes. Method and the full-mesh figures: "
-               "`docs/theory.md`, `docs/validation.md`.\n",
-            tyre, coarse, rotyre_version(), wall);
+    fprintf(r, "# rotyre %s: the default tyre end to end\n\nTyre `%s`; nonlinear comparisons on `%s`. rotyre %s, "
+               "%.0f s wall on two worker processes (`rotyre demo`). Method: `docs/theory.md`.\n",
+            report ? "validation" : "demo", tyre, coarse, rotyre_version(), wall);
     char *s = slurp(out, "static/summary.json");
     fprintf(r, "\n## Static load (4000 N, 2.5 bar)\n\n| vertical stiffness | deflection | footprint length x width |\n"
                "|---|---|---|\n| %.1f N/mm | %.2f mm | %.0f x %.0f mm |\n",
@@ -214,7 +218,7 @@ static void write_report(const char *out, const char *tyre, const char *coarse, 
 
 int job_demo(int argc, char **argv)
 {
-    const char *tyre = cli_default_tyre(), *out = "out/demo";
+    const char *tyre = cli_default_tyre(), *out = "out/demo", *report = NULL;
     static char coarse_default[4400];
     snprintf(coarse_default, sizeof coarse_default, "%s", cli_default_tyre());
     char *slash = strrchr(coarse_default, '/');
@@ -222,7 +226,8 @@ int job_demo(int argc, char **argv)
     const char *coarse = coarse_default;
     int serial = 0;
     const cli_optdef defs[] = {
-        {"--tyre", CLI_STR, &tyre}, {"--coarse", CLI_STR, &coarse}, {"--out", CLI_STR, &out}, {"--serial", CLI_FLAG, &serial}};
+        {"--tyre", CLI_STR, &tyre},     {"--coarse", CLI_STR, &coarse},   {"--out", CLI_STR, &out},
+        {"--serial", CLI_FLAG, &serial}, {"--report", CLI_STR, &report}};
     const int pr = cli_parse("demo", argc, argv, defs, (int)(sizeof defs / sizeof defs[0]), help);
     if (pr) return pr == 1 ? 0 : 2;
     if (cli_mkdir_p(out)) {
@@ -258,8 +263,16 @@ int job_demo(int argc, char **argv)
             if (waitpid(pid[w], &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status)) failed = 1;
         }
     }
-    write_report(out, tyre, coarse, cli_wall() - w0);
-    printf("rotyre demo: %s in %.0f s; report %s/report.md\n", failed ? "a step FAILED (see the logs)" : "done",
-           cli_wall() - w0, out);
+    /* a report elsewhere links its figures through the output folder's path below the report's */
+    static char prefix[4400];
+    if (report) {
+        const char *rs = strrchr(report, '/');
+        const size_t rl = rs ? (size_t)(rs - report + 1) : 0;
+        snprintf(prefix, sizeof prefix, "%s/", strncmp(out, report, rl) ? out : out + rl);
+        link_prefix = prefix;
+    }
+    write_report(out, report, tyre, coarse, cli_wall() - w0);
+    printf("rotyre demo: %s in %.0f s; report %s%s\n", failed ? "a step FAILED (see the logs)" : "done",
+           cli_wall() - w0, report ? report : out, report ? "" : "/report.md");
     return failed ? 1 : 0;
 }
