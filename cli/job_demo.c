@@ -1,10 +1,11 @@
 /*
  * rotyre demo: the whole chain on the default tyre into one folder with report.md (issue 7):
  * static, steady rolling at 20 m/s, modes, Campbell, the linear model's G, and the linear
- * model against the nonlinear tyre on the poster and over the cleat. Two worker processes
- * (2 cores); the nonlinear comparisons run on the default tyre's coarse mesh
- * (data/tyres/test_coarse.tir, the same tyre on 24 x 13 nodes) so that the demo stays in
- * minutes; `make validation` runs them on the shipped mesh.
+ * model against the nonlinear tyre on the poster, a sine road and the cleat. Two worker
+ * processes (2 cores). The static load runs on the tyre's own mesh; everything after it on the
+ * default tyre's coarse mesh (data/tyres/test_coarse.tir, the same tyre on 24 x 13 nodes) so that
+ * the demo stays in minutes: on the shipped mesh one steady state at 20 m/s alone takes about
+ * 400 s with two running. `make validation` runs the chain on the shipped mesh.
  */
 #include <math.h>
 #include <stdio.h>
@@ -24,11 +25,11 @@ static void help(FILE *f)
 {
     fprintf(f, "usage: rotyre demo [--tyre FILE.tir] [--coarse FILE.tir] [--out DIR] [--serial] [--report FILE.md]\n\n"
                "The whole chain on the default tyre (or --tyre) into DIR (default out/demo), with report.md:\n"
-               "static load, steady rolling at 20 m/s, the modes there, a Campbell table (0, 20 m/s), the\n"
-               "linear model's transfer functions, and the linear model against the nonlinear tyre on a\n"
-               "pink-noise poster (standing), over a 1 mm sine road and over the 4 x 200 mm cleat at 10 m/s\n"
-               "(raw and enveloped road) on the coarse mesh of the same tyre (--coarse; give the tyre itself\n"
-               "for the full-mesh comparisons, as make validation does). Two worker processes unless --serial;\n"
+               "static load (on --tyre), then on the coarse mesh of the same tyre (--coarse; give the tyre\n"
+               "itself for the full mesh, as make validation does): steady rolling at 20 m/s, the modes\n"
+               "there, a Campbell table (0, 20 m/s), the linear model's transfer functions, and the linear\n"
+               "model against the nonlinear tyre on a pink-noise poster (standing), over a 1 mm sine road\n"
+               "and over the 4 x 200 mm cleat at 10 m/s (raw and enveloped road). Two worker processes unless --serial;\n"
                "their output goes to DIR/demo_a.log and DIR/demo_b.log. A few minutes on 2 cores.\n"
                "--report: write the report there instead of DIR/report.md (make validation: docs/validation.md,\n"
                "with --coarse the shipped tyre itself).\n");
@@ -67,17 +68,17 @@ static int run_step(const step *s, const char *tyre, const char *coarse, const c
 static const step CHAIN_A[] = {
     {"static load", job_static, {"static", "--tyre", "{T}", "--load", "4000", "--out", "{O}/static", NULL}},
     {"steady rolling at 20 m/s", job_steady,
-     {"steady", "--tyre", "{T}", "--load", "4000", "--speed", "20", "--out", "{O}/steady", NULL}},
+     {"steady", "--tyre", "{C}", "--load", "4000", "--speed", "20", "--out", "{O}/steady", NULL}},
     {"modes at 20 m/s", job_modes,
-     {"modes", "--tyre", "{T}", "--load", "4000", "--speed", "20", "--fmax", "250", "--out", "{O}/modes", NULL}},
+     {"modes", "--tyre", "{C}", "--load", "4000", "--speed", "20", "--fmax", "250", "--out", "{O}/modes", NULL}},
     {"Campbell table", job_campbell,
-     {"campbell", "--tyre", "{T}", "--load", "4000", "--speeds", "0,20", "--out", "{O}/campbell", NULL}},
+     {"campbell", "--tyre", "{C}", "--load", "4000", "--speeds", "0,20", "--out", "{O}/campbell", NULL}},
     {"road: nonlinear roll against the linear patch model (coarse mesh)", job_compare,
      {"compare", "road", "--tyre", "{C}", "--speeds", "10", "--duration", "0.3", "--out", "{O}/compare-road", NULL}},
 };
 static const step CHAIN_B[] = {
     {"linear model at 20 m/s", job_linearise,
-     {"linearise", "--tyre", "{T}", "--load", "4000", "--speed", "20", "--out", "{O}/linear", NULL}},
+     {"linearise", "--tyre", "{C}", "--load", "4000", "--speed", "20", "--out", "{O}/linear", NULL}},
     {"transfer functions", job_tf,
      {"tf", "--model", "{O}/linear/model.mat", "--inputs", "ground_z,patch_10_2", "--outputs", "Fx,Fz", "--fmin", "1",
       "--fmax", "250", "--nf", "250", "--method", "modal", "--out", "{O}/tf", NULL}},
@@ -143,8 +144,8 @@ static void write_report(const char *out, const char *report, const char *tyre, 
     if (report) snprintf(path, sizeof path, "%s", report);
     FILE *r = fopen(path, "w");
     if (!r) return;
-    fprintf(r, "# rotyre %s: the default tyre end to end\n\nTyre `%s`; nonlinear comparisons on `%s`. rotyre %s, "
-               "%.0f s wall on two worker processes (`rotyre demo`). Method: `docs/theory.md`.\n",
+    fprintf(r, "# rotyre %s: the default tyre end to end\n\nTyre `%s` for the static load; everything after it on "
+               "`%s`. rotyre %s, %.0f s wall on two worker processes (`rotyre demo`). Method: `docs/theory.md`.\n",
             report ? "validation" : "demo", tyre, coarse, rotyre_version(), wall);
     char *s = slurp(out, "static/summary.json");
     fprintf(r, "\n## Static load (4000 N, 2.5 bar)\n\n| vertical stiffness | deflection | footprint length x width |\n"
@@ -210,8 +211,10 @@ static void write_report(const char *out, const char *report, const char *tyre, 
             num(s, "rms_error_raw_Fx_N"), num(s, "rms_error_raw_Fz_N"), num(s, "rms_error_enveloped_Fx_N"),
             num(s, "rms_error_enveloped_Fz_N"), num(s, "rms_error_geometric_Fx_N"), num(s, "rms_error_geometric_Fz_N"));
     free(s);
-    fprintf(r, "\nOn the coarse mesh the nonlinear tyre's 24-node polygon adds a node-passing oscillation (127 Hz at "
-               "10 m/s) that no linear model has; the shipped mesh's figures are in `docs/validation.md`.\n");
+    if (strcmp(tyre, coarse))
+        fprintf(r, "\nOn the coarse mesh the nonlinear tyre's 24-node polygon adds a node-passing oscillation (127 Hz "
+                   "at 10 m/s) that no linear model has; on the shipped mesh the enveloped road halves the Fz error "
+                   "(`docs/theory.md` §18.7).\n");
     image(r, out, "compare-cleat/cleat.png", "cleat forces");
     fclose(r);
 }
