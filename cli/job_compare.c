@@ -102,11 +102,6 @@ static int nonlinear_run(rotyre_tyre *t, rotyre_road *road, double speed, double
     return st < 0 ? st : 0;
 }
 
-/* |G| and arg G on a frequency list for one output of ground_z */
-typedef struct curve {
-    double *mag, *ph;
-} curve;
-
 static double deg(double complex z) { return carg(z) * 180.0 / M_PI; }
 
 static double interp(const double *f, const double *y, size_t n, double x)

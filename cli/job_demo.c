@@ -41,7 +41,7 @@ typedef struct step {
     const char *argv[MAXARG];
 } step;
 
-/* run one job with its argument list, placeholders {T} tyre, {C} coarse tyre, {O} out folder */
+/* run one job with its argument list; {T} stands for the tyre, {C} the coarse tyre, {O} the out folder */
 static int run_step(const step *s, const char *tyre, const char *coarse, const char *out)
 {
     char buf[MAXARG][4400];

@@ -125,38 +125,27 @@ int rotyre_linear_road_spectrum(rotyre_linear *m, const rotyre_tf_opts *opts, co
         for (long k = 0; k < N; ++k) lane[k] = k < nsteps ? z[(size_t)k * L.ny + j] : 0.0;
         fftw_execute_dft_r2c(plan, lane, Z + (size_t)j * (N / 2 + 1));
     }
-    /* the lane transfers at the DFT's frequencies; f = 0 only when G exists there */
-    const int k0 = 1;
+    /* the lane transfers at the DFT's frequencies in one call (a modal G builds its modes once);
+       only when s = 0 is a pole (a standing model) again without f = 0, whose Y then stays 0 */
     for (int k = 0; k < nfreq; ++k) f[k] = k / (N * dt);
     for (int q = 0; q < nfreq * ny; ++q) Y_re[q] = Y_im[q] = 0.0;
-    if (nfreq > k0) {
-        st = rotyre_linear_lane_tf(m, opts, nfreq - k0, f + k0, Hre, Him, NULL);
-        if (st) goto done;
-        for (int k = k0; k < nfreq; ++k)
-            for (int q = 0; q < ny; ++q) {
-                double complex y = 0;
-                for (int j = 0; j < L.ny; ++j) {
-                    const size_t h = ((size_t)(k - k0) * ny + q) * L.ny + j;
-                    y += (Hre[h] + I * Him[h]) * Z[(size_t)j * (N / 2 + 1) + k];
-                }
-                Y_re[(size_t)k * ny + q] = creal(y), Y_im[(size_t)k * ny + q] = cimag(y);
-            }
+    int k0 = 0;
+    const rt_err keep = *e;
+    st = rotyre_linear_lane_tf(m, opts, nfreq, f, Hre, Him, NULL);
+    if (st && nfreq > 1) {
+        *e = keep, k0 = 1;
+        st = rotyre_linear_lane_tf(m, opts, nfreq - 1, f + 1, Hre, Him, NULL);
     }
-    /* f = 0: the static response, if the model has one (a free rim makes s = 0 a pole) */
-    {
-        double *G0r = malloc((size_t)ny * L.ny * sizeof *G0r), *G0i = malloc((size_t)ny * L.ny * sizeof *G0i);
-        const double f0 = 0.0;
-        rt_err keep = *e;
-        if (G0r && G0i && rotyre_linear_lane_tf(m, opts, 1, &f0, G0r, G0i, NULL) == ROTYRE_OK)
-            for (int q = 0; q < ny; ++q) {
-                double y = 0;
-                for (int j = 0; j < L.ny; ++j) y += G0r[(size_t)q * L.ny + j] * creal(Z[(size_t)j * (N / 2 + 1)]);
-                Y_re[q] = y;
+    if (st) goto done;
+    for (int k = k0; k < nfreq; ++k)
+        for (int q = 0; q < ny; ++q) {
+            double complex y = 0;
+            for (int j = 0; j < L.ny; ++j) {
+                const size_t h = ((size_t)(k - k0) * ny + q) * L.ny + j;
+                y += (Hre[h] + I * Him[h]) * Z[(size_t)j * (N / 2 + 1) + k];
             }
-        else
-            *e = keep; /* no static response: Y(0) stays 0 */
-        free(G0r), free(G0i);
-    }
+            Y_re[(size_t)k * ny + q] = creal(y), Y_im[(size_t)k * ny + q] = cimag(y);
+        }
 done:
     if (plan) fftw_destroy_plan(plan);
     free(z), fftw_free(lane), fftw_free(Z), free(f), free(Hre), free(Him);
