@@ -131,6 +131,15 @@ static void describe_json(const rotyre_tyre *t, rt_buf *b)
     rt_buf_json_string(b, p->source);
     rt_buf_printf(b, ",\n  \"model\": \"%s\",\n  \"road_source\": \"%s\",\n  \"units\": \"SI (m, N, kg, s, rad, Pa)\",\n",
                   p->model == RT_MODEL_SHELL ? "SHELL" : "LINEAR", p->road_source == RT_ROAD_SOURCE_HOST ? "HOST" : "FILE");
+    rt_buf_printf(b, "  \"linear_model_file\": ");
+    rt_buf_json_string(b, p->linear_model_file);
+    rt_buf_printf(b, ",\n  \"linear_load_N\": ");
+    rt_buf_json_number(b, p->linear_load > 0 ? p->linear_load : p->nominal_load);
+    rt_buf_printf(b, ",\n  \"linear_speed_mps\": ");
+    rt_buf_json_number(b, p->linear_speed);
+    rt_buf_printf(b, ",\n  \"linear_time_step_s\": ");
+    rt_buf_json_number(b, p->linear_time_step);
+    rt_buf_printf(b, ",\n");
     rt_buf_printf(b, "  \"parameters\": {\n");
 #define NUM(key, v)                        \
     do {                                   \

@@ -81,6 +81,9 @@ static const real_key REAL_KEYS[] = {
     {"LINEARISATION", "PATCH_LENGTH", RT_LENGTH, OPT, 0.2, 0.01, 2.0, F(patch_length)},
     {"LINEARISATION", "PATCH_WIDTH", RT_LENGTH, OPT, 0.16, 0.01, 2.0, F(patch_width)},
     {"LINEARISATION", "FD_REL_STEP", RT_DIMLESS, OPT, 1e-6, 1e-12, 1e-2, F(fd_rel_step)},
+    {"LINEARISATION", "LOAD", RT_FORCE, OPT, 0.0, 0.0, 2e5, F(linear_load)},
+    {"LINEARISATION", "SPEED", RT_VELOCITY, OPT, -1.0, -1.0, 200.0, F(linear_speed)},
+    {"LINEARISATION", "TIME_STEP", RT_TIME, OPT, 1e-4, 1e-6, 1e-2, F(linear_time_step)},
 };
 
 typedef struct int_key {
@@ -216,6 +219,21 @@ static int read_model(rt_teim *t, rt_tyre_params *p, rt_err *e)
     else
         return rt_err_set(e, ROTYRE_E_INPUT, "%s:%d: ROAD_SOURCE: '%s' is not FILE or HOST", t->path,
                           key_line(t, "MODEL", NULL, "ROAD_SOURCE"), s);
+    /* the linear mode's model file, relative to the property file */
+    char name[512];
+    st = rt_teim_string(t, "LINEARISATION", NULL, "MODEL_FILE", OPT, "", name, sizeof name, e);
+    if (st) return st;
+    p->linear_model_file[0] = 0;
+    if (name[0]) {
+        const char *slash = strrchr(t->path, '/');
+        const int w = name[0] == '/' || !slash
+                          ? snprintf(p->linear_model_file, sizeof p->linear_model_file, "%s", name)
+                          : snprintf(p->linear_model_file, sizeof p->linear_model_file, "%.*s/%s",
+                                     (int)(slash - t->path), t->path, name);
+        if (w < 0 || (size_t)w >= sizeof p->linear_model_file)
+            return rt_err_set(e, ROTYRE_E_INPUT, "%s:%d: MODEL_FILE: path too long", t->path,
+                              key_line(t, "LINEARISATION", NULL, "MODEL_FILE"));
+    }
     /* informative keys the STI hosts read themselves; accepted so they raise no warning */
     static const char *const host_keys[] = {"PROPERTY_FILE_FORMAT", "FUNCTION_NAME", "TYRESIDE", NULL};
     for (const char *const *k = host_keys; *k; ++k) {

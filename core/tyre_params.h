@@ -129,6 +129,12 @@ typedef struct rt_tyre_params {
     double patch_length, patch_width; /* road patch Lcp, Wcp [m] */
     int patch_nx, patch_ny;
     double fd_rel_step;           /* relative finite-difference step [-] */
+    /* the STI plugin's linear mode (read by sti/; docs/sti.md) */
+    char linear_model_file[512];  /* MODEL_FILE: a model.mat of rotyre linearise, resolved
+                                     relative to the property file ("": linearise at the start) */
+    double linear_load;           /* LOAD: the operating point's load [N] (0: FNOMIN) */
+    double linear_speed;          /* SPEED: its speed [m/s] (< 0: the host's at the start) */
+    double linear_time_step;      /* TIME_STEP: the linear integrator's internal step [s] */
 } rt_tyre_params;
 
 /**

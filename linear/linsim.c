@@ -25,6 +25,7 @@ struct rt_linsim {
     double *z, *zd, *m, *rhs, *w; /* nx each */
     /* both */
     double *Dt, *Dp;    /* ny x nu column-major: D + C Bp (implicit) or D + R (modal); Dp */
+    double *D;          /* ny x nu: D itself (the outputs' change with u at a fixed state x) */
     double *ua, *d, *v; /* nu each: interpolated input, the derivative recursion's d and v */
     /* modal */
     double complex *E, *p1, *p2; /* nm: e^{lambda h}, h phi1(lambda h), h phi2(lambda h) */
@@ -170,7 +171,7 @@ void rt_linsim_free(rt_linsim *sim)
     free(sim->Lp), free(sim->Lj), free(sim->Up), free(sim->Ui), free(sim->Pr), free(sim->Qc);
     free(sim->Lx), free(sim->Ux), free(sim->rs);
     free(sim->z), free(sim->zd), free(sim->m), free(sim->rhs), free(sim->w);
-    free(sim->Dt), free(sim->Dp), free(sim->ua), free(sim->d), free(sim->v);
+    free(sim->Dt), free(sim->Dp), free(sim->D), free(sim->ua), free(sim->d), free(sim->v);
     free(sim->E), free(sim->p1), free(sim->p2), free(sim->P), free(sim->Pp), free(sim->Cv), free(sim->wt);
     free(sim->q), free(sim->beta), free(sim->beta1);
     free(sim);
@@ -208,6 +209,7 @@ static int create_common(rt_linsim **out, const rt_lti *s, double h, const rt_li
     const size_t nyu = (size_t)s->ny * (size_t)s->nu;
     sim->Dt = zalloc(nyu, sizeof *sim->Dt, &fail);
     sim->Dp = zalloc(nyu, sizeof *sim->Dp, &fail);
+    sim->D = zalloc(nyu, sizeof *sim->D, &fail);
     sim->ua = zalloc((size_t)s->nu, sizeof *sim->ua, &fail);
     sim->d = zalloc((size_t)s->nu, sizeof *sim->d, &fail);
     sim->v = zalloc((size_t)s->nu, sizeof *sim->v, &fail);
@@ -216,6 +218,7 @@ static int create_common(rt_linsim **out, const rt_lti *s, double h, const rt_li
         return rt_err_set(e, ROTYRE_E_NOMEM, "linear simulation: out of memory");
     }
     csc_add_dense(&s->D, sim->Dt);
+    csc_add_dense(&s->D, sim->D);
     csc_add_dense(&s->Dp, sim->Dp);
     *out = sim;
     return ROTYRE_OK;
@@ -483,6 +486,19 @@ void rt_linsim_get_info(const rt_linsim *sim, rt_linsim_info *info)
 
 /* ---- run ---- */
 
+/* The scheme's own du/dt (RT_LINSIM_DU_SCHEME) advanced from the sample u0 to the next, u1:
+ * u_k = u_{k-1} + h ((1 - gamma) d_{k-1} + gamma d_k);
+ * alpha_m d_k + (1 - alpha_m) d_{k-1} = (1 - alpha_f) v_{k-1} + alpha_f v_k */
+static void scheme_derivative(const rt_linsim *sim, const double *u0, const double *u1, double *d, double *v)
+{
+    const double am = sim->am, af = sim->af, ga = sim->ga, h = sim->h;
+    for (int j = 0; j < sim->nu; ++j) {
+        const double dn = ((u1[j] - u0[j]) / h - (1.0 - ga) * d[j]) / ga;
+        v[j] = (am * dn + (1.0 - am) * d[j] - (1.0 - af) * v[j]) / af;
+        d[j] = dn;
+    }
+}
+
 /* du/dt at sample k into sim->v (central, or the scheme's recursion advanced from k-1 to k). */
 static void derivative(rt_linsim *sim, int64_t k, int64_t n, const double *u)
 {
@@ -504,25 +520,13 @@ static void derivative(rt_linsim *sim, int64_t k, int64_t n, const double *u)
                                   : (3.0 * uk[j] - 4.0 * uk[j - nu] + uk[j - 2 * nu]) / (2 * h);
         return;
     }
-    /* u_k = u_{k-1} + h ((1 - gamma) d_{k-1} + gamma d_k);
-       alpha_m d_k + (1 - alpha_m) d_{k-1} = (1 - alpha_f) v_{k-1} + alpha_f v_k */
-    const double am = sim->am, af = sim->af, ga = sim->ga;
-    for (int j = 0; j < nu; ++j) {
-        const double dn = ((uk[j] - uk[j - nu]) / h - (1.0 - ga) * sim->d[j]) / ga;
-        sim->v[j] = (am * dn + (1.0 - am) * sim->d[j] - (1.0 - af) * sim->v[j]) / af;
-        sim->d[j] = dn;
-    }
+    scheme_derivative(sim, uk - nu, uk, sim->d, sim->v);
 }
 
 /* y = Dt u + Dp v (+ what the caller added before) */
 static void feedthrough(const rt_linsim *sim, const double *uk, double *y)
 {
-    const int nu = sim->nu, ny = sim->ny;
-    for (int j = 0; j < nu; ++j) {
-        const double a = uk[j], b = sim->v[j];
-        const double *dt = sim->Dt + (int64_t)j * ny, *dp = sim->Dp + (int64_t)j * ny;
-        for (int i = 0; i < ny; ++i) y[i] += dt[i] * a + dp[i] * b;
-    }
+    rt_linsim_feedthrough(sim, uk, sim->v, y);
 }
 
 static int finite_row(const double *y, int ny)
@@ -532,11 +536,32 @@ static int finite_row(const double *y, int ny)
     return 1;
 }
 
+/* One generalized-alpha step of z, zd from the input uk to uk1 (sim's work vectors). */
+static void implicit_advance(rt_linsim *sim, double *z, double *zd, const double *uk, const double *uk1)
+{
+    const int nx = sim->nx, nu = sim->nu;
+    const double h = sim->h, af = sim->af, ga = sim->ga, c = sim->c, c1 = sim->c1;
+    double *m = sim->m, *rhs = sim->rhs;
+    for (int j = 0; j < nu; ++j) sim->ua[j] = (1.0 - af) * uk[j] + af * uk1[j];
+    /* (I - c A) z_{k+alpha_f} = z_k + c1 z'_k + c Bt u(t_k + alpha_f h) */
+    if (c1 != 0.0)
+        for (int i = 0; i < nx; ++i) rhs[i] = z[i] + c1 * zd[i];
+    else memcpy(rhs, z, (size_t)nx * sizeof *rhs);
+    rt_csc_gemv(&sim->Bt, c, sim->ua, rhs);
+    lu_solve(sim, rhs, m, sim->w);
+    const double ia = 1.0 / af, g1 = 1.0 - 1.0 / ga, ihg = 1.0 / (h * ga);
+    for (int i = 0; i < nx; ++i) {
+        const double dz = (m[i] - z[i]) * ia;
+        zd[i] = g1 * zd[i] + dz * ihg;
+        z[i] += dz;
+    }
+}
+
 static int run_implicit(rt_linsim *sim, int64_t n, const double *u, double *y, rt_err *e)
 {
     const int nx = sim->nx, nu = sim->nu, ny = sim->ny;
-    const double h = sim->h, af = sim->af, ga = sim->ga, c = sim->c, c1 = sim->c1;
-    double *z = sim->z, *zd = sim->zd, *m = sim->m, *rhs = sim->rhs;
+    const double h = sim->h;
+    double *z = sim->z, *zd = sim->zd;
     /* x(0) = 0: z0 = -Bp u0, z'(0) = A z0 + (B + A Bp) u0 = B u0 */
     memset(z, 0, (size_t)nx * sizeof *z), memset(zd, 0, (size_t)nx * sizeof *zd);
     rt_csc_gemv(&sim->Bp, -1.0, u, z);
@@ -547,19 +572,7 @@ static int run_implicit(rt_linsim *sim, int64_t n, const double *u, double *y, r
     feedthrough(sim, u, y);
     for (int64_t k = 0; k + 1 < n; ++k) {
         const double *uk = u + k * nu, *uk1 = uk + nu;
-        for (int j = 0; j < nu; ++j) sim->ua[j] = (1.0 - af) * uk[j] + af * uk1[j];
-        /* (I - c A) z_{k+alpha_f} = z_k + c1 z'_k + c Bt u(t_k + alpha_f h) */
-        if (c1 != 0.0)
-            for (int i = 0; i < nx; ++i) rhs[i] = z[i] + c1 * zd[i];
-        else memcpy(rhs, z, (size_t)nx * sizeof *rhs);
-        rt_csc_gemv(&sim->Bt, c, sim->ua, rhs);
-        lu_solve(sim, rhs, m, sim->w);
-        const double ia = 1.0 / af, g1 = 1.0 - 1.0 / ga, ihg = 1.0 / (h * ga);
-        for (int i = 0; i < nx; ++i) {
-            const double dz = (m[i] - z[i]) * ia;
-            zd[i] = g1 * zd[i] + dz * ihg;
-            z[i] += dz;
-        }
+        implicit_advance(sim, z, zd, uk, uk1);
         double *yk = y + (k + 1) * ny;
         memset(yk, 0, (size_t)ny * sizeof *yk);
         rt_csc_gemv(&sim->C, 1.0, z, yk);
@@ -640,4 +653,111 @@ int rt_linsim_run(rt_linsim *sim, int64_t nsteps, const double *u, double *y, rt
     if (sim->nu == 0) u = &none;
     if (sim->ny == 0) y = &none;
     return sim->modal ? run_modal(sim, nsteps, u, y, e) : run_implicit(sim, nsteps, u, y, e);
+}
+
+/* ---- step by step ---- */
+
+int rt_linsim_state_alloc(rt_linsim_state *s, const rt_linsim *sim, rt_err *e)
+{
+    memset(s, 0, sizeof *s);
+    if (!sim) return rt_err_set(e, ROTYRE_E_ARG, "linear simulation state: no handle");
+    int fail = 0;
+    s->nx = sim->nx, s->nu = sim->nu;
+    s->z = zalloc((size_t)sim->nx, sizeof *s->z, &fail), s->zd = zalloc((size_t)sim->nx, sizeof *s->zd, &fail);
+    s->u = zalloc((size_t)sim->nu, sizeof *s->u, &fail), s->d = zalloc((size_t)sim->nu, sizeof *s->d, &fail);
+    s->v = zalloc((size_t)sim->nu, sizeof *s->v, &fail);
+    if (fail) {
+        rt_linsim_state_free(s);
+        return rt_err_set(e, ROTYRE_E_NOMEM, "linear simulation state: out of memory (n = %d)", sim->nx);
+    }
+    return ROTYRE_OK;
+}
+
+void rt_linsim_state_free(rt_linsim_state *s)
+{
+    if (!s) return;
+    free(s->z), free(s->zd), free(s->u), free(s->d), free(s->v);
+    memset(s, 0, sizeof *s);
+}
+
+void rt_linsim_state_copy(rt_linsim_state *dst, const rt_linsim_state *src)
+{
+    memcpy(dst->z, src->z, (size_t)src->nx * sizeof *dst->z);
+    memcpy(dst->zd, src->zd, (size_t)src->nx * sizeof *dst->zd);
+    memcpy(dst->u, src->u, (size_t)src->nu * sizeof *dst->u);
+    memcpy(dst->d, src->d, (size_t)src->nu * sizeof *dst->d);
+    memcpy(dst->v, src->v, (size_t)src->nu * sizeof *dst->v);
+}
+
+static int stepping_handle(const rt_linsim *sim, const rt_linsim_state *s, rt_err *e)
+{
+    if (!sim || !s || !s->z) return rt_err_set(e, ROTYRE_E_ARG, "linear simulation step: no handle or state");
+    if (sim->modal || sim->du != RT_LINSIM_DU_SCHEME)
+        return rt_err_set(e, ROTYRE_E_ARG,
+                          "linear simulation step: only the full implicit integrator with its own derivative steps");
+    if (s->nx != sim->nx || s->nu != sim->nu)
+        return rt_err_set(e, ROTYRE_E_ARG, "linear simulation step: a state of another model (%d, %d states, inputs)",
+                          s->nx, s->nu);
+    return ROTYRE_OK;
+}
+
+int rt_linsim_state_set(const rt_linsim *sim, rt_linsim_state *s, const double *x0, const double *xd0,
+                        const double *u0, const double *ud0, rt_err *e)
+{
+    int st = stepping_handle(sim, s, e);
+    if (st) return st;
+    const int nx = sim->nx, nu = sim->nu;
+    for (int i = 0; i < nx; ++i) s->z[i] = x0 ? x0[i] : 0.0, s->zd[i] = xd0 ? xd0[i] : 0.0;
+    for (int j = 0; j < nu; ++j) s->u[j] = u0 ? u0[j] : 0.0, s->d[j] = s->v[j] = ud0 ? ud0[j] : 0.0;
+    rt_csc_gemv(&sim->Bp, -1.0, s->u, s->z);
+    rt_csc_gemv(&sim->Bp, -1.0, s->v, s->zd);
+    for (int i = 0; i < nx; ++i)
+        if (!isfinite(s->z[i]) || !isfinite(s->zd[i]))
+            return rt_err_set(e, ROTYRE_E_ARG, "linear simulation state: state %d is not finite", i);
+    return ROTYRE_OK;
+}
+
+int rt_linsim_step(rt_linsim *sim, rt_linsim_state *s, const double *u1, double *y1, rt_err *e)
+{
+    int st = stepping_handle(sim, s, e);
+    if (st) return st;
+    for (int j = 0; j < sim->nu; ++j)
+        if (!isfinite(u1[j])) return rt_err_set(e, ROTYRE_E_ARG, "linear simulation step: input %d is not finite", j);
+    implicit_advance(sim, s->z, s->zd, s->u, u1);
+    scheme_derivative(sim, s->u, u1, s->d, s->v);
+    memcpy(s->u, u1, (size_t)sim->nu * sizeof *s->u);
+    if (y1) {
+        memset(y1, 0, (size_t)sim->ny * sizeof *y1);
+        rt_csc_gemv(&sim->C, 1.0, s->z, y1);
+        rt_linsim_feedthrough(sim, s->u, s->v, y1);
+        if (!finite_row(y1, sim->ny))
+            return rt_err_set(e, ROTYRE_E_SOLVER, "linear simulation step: the response is not finite");
+    }
+    return ROTYRE_OK;
+}
+
+void rt_linsim_state_cz(const rt_linsim *sim, const rt_linsim_state *s, double *cz, double *czd)
+{
+    if (cz) memset(cz, 0, (size_t)sim->ny * sizeof *cz), rt_csc_gemv(&sim->C, 1.0, s->z, cz);
+    if (czd) memset(czd, 0, (size_t)sim->ny * sizeof *czd), rt_csc_gemv(&sim->C, 1.0, s->zd, czd);
+}
+
+void rt_linsim_feedthrough(const rt_linsim *sim, const double *u, const double *v, double *y)
+{
+    const int nu = sim->nu, ny = sim->ny;
+    for (int j = 0; j < nu; ++j) {
+        const double *dt = sim->Dt + (int64_t)j * ny, *dp = sim->Dp + (int64_t)j * ny;
+        for (int i = 0; i < ny; ++i) y[i] += dt[i] * u[j] + dp[i] * v[j];
+    }
+}
+
+void rt_linsim_direct(const rt_linsim *sim, const double *du, const double *dv, double *y)
+{
+    const int nu = sim->nu, ny = sim->ny;
+    for (int j = 0; j < nu; ++j) {
+        const double *d = sim->D + (int64_t)j * ny, *dp = sim->Dp + (int64_t)j * ny;
+        const double a = du ? du[j] : 0.0, b = dv ? dv[j] : 0.0;
+        if (a != 0.0 || b != 0.0)
+            for (int i = 0; i < ny; ++i) y[i] += d[i] * a + dp[i] * b;
+    }
 }

@@ -104,6 +104,44 @@ int rt_linsim_run(rt_linsim *sim, int64_t nsteps, const double *u, double *y, rt
 
 void rt_linsim_free(rt_linsim *sim);
 
+/*
+ * Step by step (full implicit handles with RT_LINSIM_DU_SCHEME only): a host that gives the
+ * inputs one step at a time (the STI plugin, linear/linear_stepper.c) keeps the integrator's
+ * state itself, so that it can go back to an accepted state. rt_linsim_step is exactly one
+ * step of rt_linsim_run: from the same start, the same inputs give the same outputs.
+ */
+typedef struct rt_linsim_state {
+    int nx, nu;
+    double *z, *zd; /* nx: z = x - Bp u and its rate */
+    double *u;      /* nu: the input at the state's time */
+    double *d, *v;  /* nu: the derivative recursion (v: du/dt there) */
+} rt_linsim_state;
+
+/** Room for a state of sim (all 0); ROTYRE_E_NOMEM. */
+int rt_linsim_state_alloc(rt_linsim_state *s, const rt_linsim *sim, rt_err *e);
+void rt_linsim_state_free(rt_linsim_state *s);
+/** dst = src (both allocated for the same handle). */
+void rt_linsim_state_copy(rt_linsim_state *dst, const rt_linsim_state *src);
+
+/**
+ * The state with x = x0 (NULL: 0), dx/dt = xd0 (NULL: 0), input u0 and du/dt = ud0 (NULL: 0).
+ * An equilibrium at u0: x0 solving A x0 = -B u0, xd0 = ud0 = 0.
+ */
+int rt_linsim_state_set(const rt_linsim *sim, rt_linsim_state *s, const double *x0, const double *xd0,
+                        const double *u0, const double *ud0, rt_err *e);
+
+/** One step h from s with the input u1 at its end (s is advanced); y1 (NULL: none) = outputs there. */
+int rt_linsim_step(rt_linsim *sim, rt_linsim_state *s, const double *u1, double *y1, rt_err *e);
+
+/** cz = C z and czd = C dz/dt of a state (ny each; either may be NULL). */
+void rt_linsim_state_cz(const rt_linsim *sim, const rt_linsim_state *s, double *cz, double *czd);
+
+/** y += (D + C Bp) u + Dp v: the outputs' direct part for an input u and its rate v (ny). */
+void rt_linsim_feedthrough(const rt_linsim *sim, const double *u, const double *v, double *y);
+
+/** y += D du + Dp dv (either may be NULL): the outputs' change with the inputs at a fixed state x. */
+void rt_linsim_direct(const rt_linsim *sim, const double *du, const double *dv, double *y);
+
 typedef struct rt_linsim_info {
     int modal; /* 1: the modal integrator */
     int nx, nu, ny, nmodes;

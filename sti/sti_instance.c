@@ -161,9 +161,9 @@ static int status_to_ierr(int st)
 static int apply_ground(sti_instance *inst, sti_result *r)
 {
     if (!inst->ground_dirty) return 0;
-    const int st = rotyre_sim_set_ground(inst->sim, &inst->ground);
+    const int st = sti_engine_set_ground(inst, &inst->ground);
     if (st < 0) {
-        set_msg(r, ROTYRE_STI_ERROR, "ground state: %s", rotyre_last_error(inst->sim));
+        set_msg(r, ROTYRE_STI_ERROR, "ground state: %s", sti_engine_error(inst));
         return -1;
     }
     inst->ground_dirty = 0;
@@ -173,10 +173,9 @@ static int apply_ground(sti_instance *inst, sti_result *r)
 /* A fresh rotyre_sim for the instance (after a failed start, or for a re-init). */
 static int renew_sim(sti_instance *inst, sti_result *r)
 {
-    rotyre_sim_free(inst->sim);
-    inst->sim = rotyre_sim_new();
+    const int fail = sti_engine_renew(inst);
     inst->started = inst->pending = inst->have_last = 0;
-    if (!inst->sim) {
+    if (fail) {
         set_msg(r, ROTYRE_STI_FATAL, "out of memory");
         return -1;
     }
@@ -189,10 +188,10 @@ static int start(sti_instance *inst, double t, const rotyre_wheel_state *k, sti_
 {
     if (apply_ground(inst, r)) return -1;
     rotyre_wheel_output out;
-    const int st = rotyre_sim_start(inst->sim, inst->tyre, inst->road, t, k, inst->free_rim, &out);
+    const int st = sti_engine_start(inst, t, k, &out);
     if (st < 0) {
         set_msg(r, ROTYRE_STI_ERROR, "start at t = %.9g s (inflation, static equilibrium at the given pose): %s", t,
-                rotyre_last_error(inst->sim));
+                sti_engine_error(inst));
         renew_sim(inst, r); /* rotyre_sim_start is not retried on a failed sim */
         r->ierr = ROTYRE_STI_ERROR;
         return -1;
@@ -203,14 +202,14 @@ static int start(sti_instance *inst, double t, const rotyre_wheel_state *k, sti_
     inst->last_k = *k;
     inst->have_last = 1;
     put_output(inst, k, &out, r);
-    if (st > 0) set_msg(r, ROTYRE_STI_WARNING, "start: %s", rotyre_warnings(inst->sim));
+    if (st > 0) set_msg(r, ROTYRE_STI_WARNING, "start: %s", sti_engine_warnings(inst));
     return 0;
 }
 
 /* Integrate to t with the rim at k (pending result). */
 static int advance(sti_instance *inst, double t, const rotyre_wheel_state *k, sti_result *r)
 {
-    const double ta = rotyre_sim_time(inst->sim);
+    const double ta = sti_engine_time(inst);
     if (t < ta) {
         set_msg(r, ROTYRE_STI_ERROR,
                 "t = %.9g s is earlier than the last accepted time %.9g s: the tyre cannot go back beyond an accepted "
@@ -219,24 +218,24 @@ static int advance(sti_instance *inst, double t, const rotyre_wheel_state *k, st
         return -1;
     }
     if (inst->pending && !inst->explicit_accept && t > inst->t_pending) {
-        rotyre_sim_accept(inst->sim); /* the host moved on: it kept the pending step */
+        sti_engine_accept(inst); /* the host moved on: it kept the pending step */
         inst->pending = 0;
     }
     if (apply_ground(inst, r)) return -1;
     rotyre_wheel_output out;
     /* t equal to the accepted time: the accepted state with the rim at k (nothing pending) */
-    const int st = rotyre_sim_advance(inst->sim, t, k, &out);
-    inst->pending = st >= 0 && t > rotyre_sim_time(inst->sim);
+    const int st = sti_engine_advance(inst, t, k, &out);
+    inst->pending = st >= 0 && t > sti_engine_time(inst);
     inst->t_pending = t;
     if (st < 0) {
-        set_msg(r, ROTYRE_STI_ERROR, "t = %.9g s: %s", t, rotyre_last_error(inst->sim));
+        set_msg(r, ROTYRE_STI_ERROR, "t = %.9g s: %s", t, sti_engine_error(inst));
         return -1;
     }
     inst->last = out;
     inst->last_k = *k;
     inst->have_last = 1;
     put_output(inst, k, &out, r);
-    if (st > 0) set_msg(r, status_to_ierr(st), "t = %.9g s: %s", t, rotyre_warnings(inst->sim));
+    if (st > 0) set_msg(r, status_to_ierr(st), "t = %.9g s: %s", t, sti_engine_warnings(inst));
     return 0;
 }
 
@@ -246,27 +245,6 @@ static void last_output(sti_instance *inst, sti_result *r)
 }
 
 /* ---- init ------------------------------------------------------------------------------ */
-
-/* Line of the first "KEY =" in a file (1-based), 0 if not found: only to point at a key in a message. */
-static int key_line(const char *path, const char *key)
-{
-    FILE *f = fopen(path, "r");
-    if (!f) return 0;
-    char line[1024];
-    int n = 0, found = 0;
-    const size_t kl = strlen(key);
-    while (!found && fgets(line, sizeof line, f)) {
-        ++n;
-        const char *p = line;
-        while (*p == ' ' || *p == '\t') ++p;
-        if (strncasecmp(p, key, kl)) continue;
-        p += kl;
-        while (*p == ' ' || *p == '\t') ++p;
-        if (*p == '=') found = n;
-    }
-    fclose(f);
-    return found;
-}
 
 /* A number or string after "key": in the describe JSON (flat lookup; the keys used are unique). */
 static double json_number(const char *json, const char *key, double dflt)
@@ -283,6 +261,25 @@ static int json_string_is(const char *json, const char *key, const char *value)
     char pat[128];
     snprintf(pat, sizeof pat, "\"%s\": \"%s\"", key, value);
     return strstr(json, pat) != NULL;
+}
+
+/* A JSON string value after "key" (escapes \\ and \" undone) into out; "" when absent, -1 if too long. */
+static int json_string(const char *json, const char *key, char *out, size_t size)
+{
+    char pat[96];
+    snprintf(pat, sizeof pat, "\"%s\": \"", key);
+    out[0] = 0;
+    const char *p = strstr(json, pat);
+    if (!p) return 0;
+    p += strlen(pat);
+    size_t n = 0;
+    for (; *p && *p != '"'; ++p) {
+        if (*p == '\\' && p[1]) ++p;
+        if (n + 1 >= size) return -1;
+        out[n++] = *p;
+    }
+    out[n] = 0;
+    return 0;
 }
 
 static int is_flat(const char *road)
@@ -318,9 +315,8 @@ static void do_init(sti_instance *inst, const sti_call *c, sti_result *r)
     }
     rotyre_tyre *tyre = rotyre_tyre_new();
     rotyre_road *road = rotyre_road_new();
-    rotyre_sim *sim = rotyre_sim_new();
     char *json = NULL;
-    if (!tyre || !road || !sim) {
+    if (!tyre || !road) {
         set_msg(r, ROTYRE_STI_FATAL, "out of memory");
         goto fail;
     }
@@ -337,18 +333,10 @@ static void do_init(sti_instance *inst, const sti_call *c, sti_result *r)
         set_msg(r, ROTYRE_STI_FATAL, "property file %s: cannot describe the tyre", c->tir);
         goto fail;
     }
-    const int file_linear = json_string_is(json, "model", "LINEAR");
-    if (model_digit == 2 || (model_digit == 0 && file_linear)) {
-        if (model_digit == 2)
-            set_msg(r, ROTYRE_STI_FATAL,
-                    "ISWTCH = %d: tens digit 2 selects the LINEAR model, which is not available yet (issues 6 and 7 "
-                    "build it); use 0 or 1 for the SHELL model",
-                    sw);
-        else
-            set_msg(r, ROTYRE_STI_FATAL,
-                    "%s:%d: MODEL: 'LINEAR' selects the linearised model, which is not available yet (issues 6 and "
-                    "7 build it); use MODEL = 'SHELL'",
-                    c->tir, key_line(c->tir, "MODEL"));
+    const int linear = model_digit == 2 || (model_digit == 0 && json_string_is(json, "model", "LINEAR"));
+    char lin_file[STI_PATH_MAX];
+    if (json_string(json, "linear_model_file", lin_file, sizeof lin_file)) {
+        set_msg(r, ROTYRE_STI_FATAL, "property file %s: [LINEARISATION] MODEL_FILE is too long", c->tir);
         goto fail;
     }
     const int host_road = road_digit == 2 || (road_digit == 0 && json_string_is(json, "road_source", "HOST"));
@@ -382,12 +370,22 @@ static void do_init(sti_instance *inst, const sti_call *c, sti_result *r)
         if (st > 0 && !warn[0]) textf(warn, sizeof warn, "road file %s: %s", c->road, rotyre_warnings(road));
     }
     /* all read: replace the instance's model (a failed init above leaves it as it was) */
-    rotyre_sim_free(inst->sim);
+    sti_engine_free(inst);
     rotyre_road_free(inst->road);
     rotyre_tyre_free(inst->tyre);
     inst->tyre = tyre;
     inst->road = road;
-    inst->sim = sim;
+    inst->linear = linear;
+    snprintf(inst->lin_file, sizeof inst->lin_file, "%s", lin_file);
+    inst->lin_load = json_number(json, "linear_load_N", 0.0);
+    inst->lin_speed = json_number(json, "linear_speed_mps", -1.0);
+    inst->lin_step = json_number(json, "linear_time_step_s", 0.0);
+    tyre = NULL, road = NULL;
+    if (sti_engine_renew(inst)) {
+        set_msg(r, ROTYRE_STI_FATAL, "out of memory");
+        inst->loaded = 0;
+        goto fail;
+    }
     inst->loaded = 1;
     snprintf(inst->tir_path, sizeof inst->tir_path, "%s", c->tir);
     snprintf(inst->road_path, sizeof inst->road_path, "%s", is_flat(c->road) && !host_road ? "" : c->road);
@@ -397,10 +395,19 @@ static void do_init(sti_instance *inst, const sti_call *c, sti_result *r)
     inst->unloaded_radius = json_number(json, "unloaded_radius_m", 0.0);
     inst->started = inst->pending = inst->explicit_accept = inst->have_last = 0;
     inst->ground_set = inst->ground_dirty = 0;
+    if (sti_engine_load_model(inst) < 0) { /* linear mode's MODEL_FILE */
+        set_msg(r, ROTYRE_STI_FATAL, "property file %s: %s", c->tir, inst->engine_msg);
+        inst->loaded = 0;
+        goto fail;
+    }
     const char *mesh = strstr(json, "\"mesh\":");
     const int nc = mesh ? (int)json_number(mesh, "nc", 0) : 0, nl = mesh ? (int)json_number(mesh, "nl", 0) : 0;
-    snprintf(inst->model_desc, sizeof inst->model_desc, "rotyre %s SHELL structural tyre, mesh %d x %d, rim %s",
-             rotyre_version(), nc, nl, inst->free_rim ? "free (own inertia)" : "driven by the host");
+    if (linear)
+        snprintf(inst->model_desc, sizeof inst->model_desc, "rotyre %s LINEAR model of the %d x %d shell tyre, rim %s",
+                 rotyre_version(), nc, nl, inst->free_rim ? "free (own inertia)" : "driven by the host");
+    else
+        snprintf(inst->model_desc, sizeof inst->model_desc, "rotyre %s SHELL structural tyre, mesh %d x %d, rim %s",
+                 rotyre_version(), nc, nl, inst->free_rim ? "free (own inertia)" : "driven by the host");
     free(json);
     r->typarr_radius = inst->unloaded_radius;
     if (warn[0])
@@ -412,7 +419,6 @@ static void do_init(sti_instance *inst, const sti_call *c, sti_result *r)
     return;
 fail:
     free(json);
-    rotyre_sim_free(sim);
     rotyre_road_free(road);
     rotyre_tyre_free(tyre);
 }
@@ -460,7 +466,7 @@ static void do_model_call(sti_instance *inst, const sti_call *c, sti_result *r)
         sti_result rk;
         memset(&rk, 0, sizeof rk);
         const int valid = !kinematics(c, &k, &rk);
-        if (valid && c->time >= rotyre_sim_time(inst->sim)) {
+        if (valid && c->time >= sti_engine_time(inst)) {
             /* the accepted step is the one at TIME with this pose: the cached pending result
              * when the last normal call had them, else integrate to it now */
             if (advance(inst, c->time, &k, r)) return;
@@ -473,10 +479,10 @@ static void do_model_call(sti_instance *inst, const sti_call *c, sti_result *r)
             set_msg(r, ROTYRE_STI_OK, "%s", inst->model_desc);
             return;
         }
-        rotyre_sim_accept(inst->sim);
+        sti_engine_accept(inst);
         inst->pending = 0;
         last_output(inst, r);
-        if (!r->ierr) set_msg(r, ROTYRE_STI_OK, "%s: accepted t = %.9g s", inst->model_desc, rotyre_sim_time(inst->sim));
+        if (!r->ierr) set_msg(r, ROTYRE_STI_OK, "%s: accepted t = %.9g s", inst->model_desc, sti_engine_time(inst));
         return;
     }
     if (jf != ROTYRE_STI_NORMAL && jf != ROTYRE_STI_DIFFERENCING && jf != ROTYRE_STI_INITIAL_COND) {
@@ -498,13 +504,13 @@ static void do_model_call(sti_instance *inst, const sti_call *c, sti_result *r)
     }
     /* differencing, initial conditions once started: forces of the current state, no side effects */
     rotyre_wheel_output out;
-    const int st = rotyre_sim_evaluate(inst->sim, &k, &out);
+    const int st = sti_engine_evaluate(inst, &k, &out);
     if (st < 0) {
-        set_msg(r, ROTYRE_STI_ERROR, "t = %.9g s (differencing): %s", c->time, rotyre_last_error(inst->sim));
+        set_msg(r, ROTYRE_STI_ERROR, "t = %.9g s (differencing): %s", c->time, sti_engine_error(inst));
         return;
     }
     put_output(inst, &k, &out, r);
-    set_msg(r, status_to_ierr(st), "%s", st ? rotyre_warnings(inst->sim) : inst->model_desc);
+    set_msg(r, status_to_ierr(st), "%s", st ? sti_engine_warnings(inst) : inst->model_desc);
 }
 
 void sti_dispatch(const sti_call *c, sti_result *r)

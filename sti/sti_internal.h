@@ -31,7 +31,13 @@ typedef struct sti_instance {
     int loaded;                 /* init (JOBFLG 2) succeeded */
     rotyre_tyre *tyre;
     rotyre_road *road;
-    rotyre_sim *sim;
+    rotyre_sim *sim;            /* the SHELL model's simulation (NULL in linear mode) */
+    int linear;                 /* linear mode: ISWTCH tens digit 2, or [MODEL] MODEL = 'LINEAR' */
+    rotyre_linear *lin;         /* the linear model: MODEL_FILE, or linearised at the first start */
+    rotyre_linear_stepper *lstep; /* its stepping (NULL in SHELL mode) */
+    char lin_file[STI_PATH_MAX]; /* [LINEARISATION] MODEL_FILE ("" = linearise) */
+    double lin_load, lin_speed, lin_step; /* LOAD [N], SPEED [m/s] (< 0: the host's), TIME_STEP [s] */
+    char engine_msg[STI_MSG_MAX]; /* why building the linear model failed */
     char tir_path[STI_PATH_MAX];
     char road_path[STI_PATH_MAX]; /* "" = flat road; the host road's CHRDST when host_road */
     int host_road;              /* the road is the host's ROAD routine */
@@ -113,6 +119,25 @@ int sti_host_road_height(void *user, double t, double x, double y, double *z, do
  * (0, 1 with the warning in why, >= 2 with the error in why).
  */
 int sti_host_road_event(sti_instance *inst, int jflag, double t, double x, double y, char *why, size_t why_size);
+
+/* ---- the tyre behind an instance: the SHELL simulation or the linear stepper (sti_engine.c) ---- */
+
+/** A fresh simulation of the instance's mode (the linear model itself is kept); -1: out of memory. */
+int sti_engine_renew(sti_instance *inst);
+/** Linear mode with [LINEARISATION] MODEL_FILE: read it (at init, so that a bad file is fatal there). */
+int sti_engine_load_model(sti_instance *inst);
+/** Free the simulation, the stepper and the linear model. */
+void sti_engine_free(sti_instance *inst);
+/** rotyre_sim_start or, in linear mode, the linear model (read or linearised once) and its start. */
+int sti_engine_start(sti_instance *inst, double t, const rotyre_wheel_state *k, rotyre_wheel_output *out);
+int sti_engine_advance(sti_instance *inst, double t, const rotyre_wheel_state *k, rotyre_wheel_output *out);
+int sti_engine_evaluate(sti_instance *inst, const rotyre_wheel_state *k, rotyre_wheel_output *out);
+int sti_engine_accept(sti_instance *inst);
+double sti_engine_time(const sti_instance *inst);
+int sti_engine_set_ground(sti_instance *inst, const rotyre_ground_state *g);
+/** The last error and warnings of the instance's simulation. */
+const char *sti_engine_error(const sti_instance *inst);
+const char *sti_engine_warnings(const sti_instance *inst);
 
 /* ---- helpers ----------------------------------------------------------------------- */
 

@@ -27,7 +27,7 @@ static int table_n = 0, table_cap = 0;
 
 static void instance_destroy(sti_instance *inst)
 {
-    rotyre_sim_free(inst->sim);
+    sti_engine_free(inst);
     rotyre_road_free(inst->road);
     rotyre_tyre_free(inst->tyre);
     pthread_mutex_destroy(&inst->mu);

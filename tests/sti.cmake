@@ -5,7 +5,7 @@ file(MAKE_DIRECTORY ${STI_TMP})
 # the C host: one program, one ctest per part (compare, difference, multi, threads, errors,
 # poster, poster_rig, host_road)
 find_package(Threads REQUIRED)
-rotyre_add_test(test_sti_host SOURCES test_sti_host.c LIBS rotyre_core rotyre_roads rotyre_base ${CMAKE_DL_LIBS} Threads::Threads
+rotyre_add_test(test_sti_host SOURCES test_sti_host.c sti_host_abi.c LIBS rotyre_core rotyre_roads rotyre_base ${CMAKE_DL_LIBS} Threads::Threads
                 ARGS compare $<TARGET_FILE:rotyre_sti> ${ROTYRE_SOURCE_DIR} ${STI_TMP})
 add_dependencies(test_sti_host rotyre_sti)
 if(ROTYRE_STI_LEN_AFTER_EACH)
@@ -16,6 +16,14 @@ foreach(part difference multi threads errors poster poster_rig host_road)
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(test_sti_${part} PROPERTIES ENVIRONMENT "${ROTYRE_TEST_ENV}")
 endforeach()
+# linear mode (ISWTCH 1x2 / MODEL = 'LINEAR'): against the library's linear simulation and SHELL mode
+rotyre_add_test(test_sti_linear SOURCES test_sti_linear.c sti_host_abi.c
+                LIBS rotyre_linear rotyre_core rotyre_roads rotyre_base ${CMAKE_DL_LIBS}
+                ARGS $<TARGET_FILE:rotyre_sti> ${ROTYRE_SOURCE_DIR} ${STI_TMP})
+add_dependencies(test_sti_linear rotyre_sti)
+if(ROTYRE_STI_LEN_AFTER_EACH)
+  target_compile_definitions(test_sti_linear PRIVATE ROTYRE_STI_LEN_AFTER_EACH)
+endif()
 # the Fortran 77 host (gfortran: lengths after the last argument), linked against the plugin,
 # with a C reference run
 if(ROTYRE_FORTRAN_TESTS AND NOT ROTYRE_STI_LEN_AFTER_EACH)

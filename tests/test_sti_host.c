@@ -37,35 +37,15 @@
 #include "check.h"
 #include "rotyre/rotyre.h"
 #include "rotyre/rotyre_sti.h"
+#include "sti_host_abi.h"
 
-#define SLEN 256
 #define DT 1e-3
-
-typedef struct host {
-    void *dl;
-    void (*road)(void); /* passed as ROAD (argument 18); NULL: none */
-    const char *chrdst; /* CHRDST of the calls that name no road (a host repeats its road file on every call) */
-    rotyre_sti_tyr501_fn tyr501;
-    int (*set_ground)(int, const double *, const double *, const double *, const double *);
-    int (*count)(void);
-} host;
-
-/* what the host knows of one wheel at one time */
-typedef struct wheel {
-    double dis[3], tramat[9], vel[3], omega[3], angtwc, omegar;
-} wheel;
 
 /* one rolling case: fixed axle height h, speed V, start x0, rim spin V / Re */
 typedef struct roll_case {
     double h, V, x0, Re;
 } roll_case;
 
-typedef struct result {
-    double F[3], M[3];
-    double varinf[ROTYRE_STI_NVARS];
-    int ierr;
-    char tyrmod[SLEN + 1];
-} result;
 
 static const char *src_dir, *scratch;
 static char tir_a[4096], tir_b[4096], tir_tight[4096], road_cleat[4096];
@@ -85,64 +65,6 @@ static void wheel_at(const roll_case *rc, double t, wheel *w)
     w->vel[0] = rc->V;
     w->omegar = rc->V / rc->Re;
     w->angtwc = w->omegar * t;
-}
-
-static void fstring(char out[SLEN], const char *s)
-{
-    memset(out, ' ', SLEN);
-    memcpy(out, s, strlen(s) < SLEN ? strlen(s) : SLEN);
-}
-
-/* One TYR501 call as a Fortran host makes it. */
-static void call(host *H, int jobflg, int id, int iswtch, double t, const wheel *w, const char *tir, const char *road,
-                 result *r)
-{
-    static const wheel zero;
-    if (!w) w = &zero;
-    if (!road) road = H->chrdst;
-    char chtdst[SLEN], chrdst[SLEN], tyrmod[SLEN];
-    fstring(chtdst, tir ? tir : "");
-    fstring(chrdst, road ? road : "");
-    memset(tyrmod, '#', SLEN); /* must come back blank-padded */
-    int ndev = 6, ndeqvr = 0, ntypar = ROTYRE_STI_NTYPAR, nchtds = (int)strlen(tir ? tir : ""), idroad = 0,
-        nropar = 1, nchrds = (int)strlen(road ? road : ""), nvars = ROTYRE_STI_NVARS, nwork = 1, niwork = 1,
-        iwrkar[1] = {0}, ierr = -99;
-    double deqvar[1] = {0}, typarr[ROTYRE_STI_NTYPAR] = {0}, ropar[1] = {0}, deqini[1], deqder[1], wrkarr[1] = {0};
-    memset(r, 0, sizeof *r);
-#ifdef ROTYRE_STI_LEN_AFTER_EACH /* the plugin built for hosts that pass each length after its string */
-    H->tyr501(&ndev, &iswtch, &jobflg, &id, &t, w->dis, w->tramat, &w->angtwc, w->vel, w->omega, &w->omegar, &ndeqvr,
-              deqvar, &ntypar, typarr, &nchtds, chtdst, (size_t)SLEN, H->road, &idroad, &nropar, ropar, &nchrds, chrdst,
-              (size_t)SLEN, r->F, r->M, deqini, deqder, tyrmod, (size_t)SLEN, &nvars, r->varinf, &nwork, wrkarr,
-              &niwork, iwrkar, &ierr);
-#else
-    H->tyr501(&ndev, &iswtch, &jobflg, &id, &t, w->dis, w->tramat, &w->angtwc, w->vel, w->omega, &w->omegar, &ndeqvr,
-              deqvar, &ntypar, typarr, &nchtds, chtdst, H->road, &idroad, &nropar, ropar, &nchrds, chrdst, r->F, r->M,
-              deqini, deqder, tyrmod, &nvars, r->varinf, &nwork, wrkarr, &niwork, iwrkar, &ierr, (size_t)SLEN,
-              (size_t)SLEN, (size_t)SLEN);
-#endif
-    r->ierr = ierr;
-    memcpy(r->tyrmod, tyrmod, SLEN);
-    r->tyrmod[SLEN] = 0;
-    for (int i = SLEN - 1; i >= 0 && r->tyrmod[i] == ' '; --i) r->tyrmod[i] = 0; /* trim for printing */
-}
-
-static int open_host(host *H, const char *lib)
-{
-    memset(H, 0, sizeof *H);
-    H->dl = dlopen(lib, RTLD_NOW | RTLD_LOCAL);
-    if (!H->dl) {
-        fprintf(stderr, "dlopen %s: %s\n", lib, dlerror());
-        return -1;
-    }
-    *(void **)&H->tyr501 = dlsym(H->dl, "TYR501");
-    void *lower = dlsym(H->dl, "tyr501"), *under = dlsym(H->dl, "tyr501_");
-    *(void **)&H->set_ground = dlsym(H->dl, "rotyre_sti_set_ground");
-    *(void **)&H->count = dlsym(H->dl, "rotyre_sti_instance_count");
-    CHECK(H->tyr501 && lower && under && H->set_ground && H->count);
-    CHECK((void *)H->tyr501 == lower && lower == under); /* one function, three names */
-    /* only the STI entries are exported: rotyre's own API stays inside the plugin */
-    CHECK(dlsym(H->dl, "rotyre_sim_new") == NULL && dlsym(H->dl, "rotyre_tyre_load") == NULL);
-    return H->tyr501 ? 0 : -1;
 }
 
 /* ---- driving sequences ----------------------------------------------------------------- */
@@ -484,11 +406,14 @@ static void test_errors(host *H)
     wheel w;
     char bad_tir[4096 + 32], linear_tir[4096 + 32], bad_road[4096 + 32], missing[4096 + 32];
     snprintf(bad_tir, sizeof bad_tir, "%s/sti_bad.tir", scratch);
-    snprintf(linear_tir, sizeof linear_tir, "%s/sti_linear.tir", scratch);
+    snprintf(linear_tir, sizeof linear_tir, "%s/sti_linear_missing_model.tir", scratch);
     snprintf(bad_road, sizeof bad_road, "%s/sti_bad.rdf", scratch);
     snprintf(missing, sizeof missing, "%s/no_such_tyre.tir", scratch);
     CHECK(write_file(bad_tir, tir_a, "INFLPRES", "INFLPRES           = -3.0e5\n") == 0);
-    CHECK(write_file(linear_tir, tir_a, "MODEL", "MODEL              = 'LINEAR'\n") == 0);
+    CHECK(write_file(bad_tir, tir_a, "MODEL", "MODEL              = 'LINEAR'\n") == 0); /* then the model file */
+    CHECK(write_file(linear_tir, bad_tir, "FD_REL_STEP",
+                     "FD_REL_STEP        = 1.0e-6\nMODEL_FILE         = 'no_such_model.mat'\n") == 0);
+    CHECK(write_file(bad_tir, tir_a, "INFLPRES", "INFLPRES           = -3.0e5\n") == 0);
     CHECK(write_file(bad_road, road_cleat, "HEIGHT", "HEIGHT                  = four\n") == 0);
 
     /* sizing: the array sizes, TYRMOD blank-padded */
@@ -523,10 +448,10 @@ static void test_errors(host *H)
     call(H, ROTYRE_STI_INIT, 1, 1, 0.0, NULL, tir_a, bad_road, &r);
     EXPECT(r, ROTYRE_STI_FATAL, "sti_bad.rdf:");
     CHECK(strstr(r.tyrmod, "HEIGHT") != NULL);
-    call(H, ROTYRE_STI_INIT, 1, 1, 0.0, NULL, linear_tir, "flat", &r);
-    EXPECT(r, ROTYRE_STI_FATAL, "MODEL: 'LINEAR'");
-    call(H, ROTYRE_STI_INIT, 1, 21, 0.0, NULL, tir_a, "flat", &r);
-    EXPECT(r, ROTYRE_STI_FATAL, "ISWTCH = 21");
+    call(H, ROTYRE_STI_INIT, 1, 1, 0.0, NULL, linear_tir, "flat", &r); /* linear mode: the model file is read at init */
+    EXPECT(r, ROTYRE_STI_FATAL, "no_such_model.mat");
+    call(H, ROTYRE_STI_INIT, 1, 31, 0.0, NULL, tir_a, "flat", &r);
+    EXPECT(r, ROTYRE_STI_FATAL, "ISWTCH = 31");
     call(H, ROTYRE_STI_INIT, 1, -1, 0.0, NULL, tir_a, "flat", &r);
     EXPECT(r, ROTYRE_STI_FATAL, "mirrored");
     call(H, ROTYRE_STI_NORMAL, 1, 1, 0.0, NULL, NULL, NULL, &r);

@@ -559,6 +559,44 @@ int rotyre_sim_set_ground(rotyre_sim *sim, const rotyre_ground_state *g);
 /** Solver figures since the start. */
 int rotyre_sim_stats(const rotyre_sim *sim, rotyre_run_stats *stats);
 
+/* ---- the linear model stepped by a host (STI linear mode; docs/theory.md §18.8) ---- */
+
+/**
+ * A linear model driven call by call like rotyre_sim (start, advance, evaluate, accept), e.g.
+ * by the STI plugin in linear mode. Its reference is the model's operating point carried
+ * along the host's start: the carrier at the start's x, y and heading, the model's axle height
+ * and speed, upright, the rim at Omega0 t. The inputs are the host's deviations from it (rim
+ * position and rotation in the reference axes; a driven model's rim angle beyond Omega0 t),
+ * the ground body's from its start, and the road heights under the patch points on the
+ * reference path (phase delays exact). Integrated on a fixed internal grid (generalized-alpha,
+ * one LU) whatever the host's steps; the outputs are absolute (the steady loads plus the
+ * response). Several may run at once; the model must outlive the stepper.
+ */
+typedef struct rotyre_linear_stepper rotyre_linear_stepper;
+
+rotyre_linear_stepper *rotyre_linear_stepper_new(void);
+void rotyre_linear_stepper_free(rotyre_linear_stepper *s);
+
+/**
+ * Start at t0 with the rim at k0 on road (NULL: flat; a rough road needs a model with a road
+ * patch), internal step `step` [s] (0: 1e-4): the linear tyre in equilibrium at the inputs of
+ * k0 (A x = -B u). ROTYRE_WARNING when the host's speed or axle height is far from the model's
+ * (rotyre_warnings). Errors in rotyre_last_error(s).
+ */
+int rotyre_linear_stepper_start(rotyre_linear_stepper *s, rotyre_linear *m, const rotyre_road *road, double t0,
+                                const rotyre_wheel_state *k0, double step, rotyre_wheel_output *out);
+/** From the accepted state to t with the rim reaching k at t; pending until accepted (rotyre_sim_advance). */
+int rotyre_linear_stepper_advance(rotyre_linear_stepper *s, double t, const rotyre_wheel_state *k,
+                                  rotyre_wheel_output *out);
+/** Outputs of the current (pending, else accepted) state with the rim at k; changes nothing. */
+int rotyre_linear_stepper_evaluate(rotyre_linear_stepper *s, const rotyre_wheel_state *k, rotyre_wheel_output *out);
+/** The pending result becomes the accepted state (no-op without one). */
+int rotyre_linear_stepper_accept(rotyre_linear_stepper *s);
+/** Time of the accepted state [s] (NaN before the start). */
+double rotyre_linear_stepper_time(const rotyre_linear_stepper *s);
+/** Ground-body state at the time of the next advance (poster rigs; as rotyre_sim_set_ground). */
+int rotyre_linear_stepper_set_ground(rotyre_linear_stepper *s, const rotyre_ground_state *g);
+
 #ifdef __cplusplus
 }
 #endif
