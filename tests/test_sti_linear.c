@@ -18,7 +18,10 @@
  *   4. a start 1 mm below the model's axle height on a flat road: the linear tyre starts in
  *      equilibrium there (constant forces, Fz above the steady load).
  *
- *   test_sti_linear LIB SRC SCRATCH
+ *   test_sti_linear LIB SRC SCRATCH [TYRE.tir dynamic]
+ *
+ * With a tyre file (make validation: the shipped 205/55 R16) the same on that tyre, and
+ * "dynamic" also asks the dynamic part of Fz (each mode's mean taken off) to be within 10 %.
  */
 #include <math.h>
 #include <stdio.h>
@@ -188,16 +191,23 @@ int main(int argc, char **argv)
         return 2;
     }
     const char *src = argv[2], *scratch = argv[3];
-    snprintf(tir_coarse, sizeof tir_coarse, "%s/data/tyres/test_coarse.tir", src);
-    snprintf(tir_lin, sizeof tir_lin, "%s/sti_linear_mode.tir", scratch);
-    snprintf(tir_file, sizeof tir_file, "%s/sti_linear_mode_file.tir", scratch);
-    snprintf(road_sine, sizeof road_sine, "%s/sti_linear_sine.rdf", scratch);
-    snprintf(model_mat, sizeof model_mat, "%s/sti_linear_model.mat", scratch);
+    if (argc > 4)
+        snprintf(tir_coarse, sizeof tir_coarse, "%s", argv[4]);
+    else
+        snprintf(tir_coarse, sizeof tir_coarse, "%s/data/tyres/test_coarse.tir", src);
+    const int dynamic = argc > 5 && !strcmp(argv[5], "dynamic");
+    const char *tag = argc > 4 ? "given" : "coarse"; /* the two variants may run at once */
+    snprintf(tir_lin, sizeof tir_lin, "%s/sti_linear_mode_%s.tir", scratch, tag);
+    snprintf(tir_file, sizeof tir_file, "%s/sti_linear_mode_file_%s.tir", scratch, tag);
+    snprintf(road_sine, sizeof road_sine, "%s/sti_linear_sine_%s.rdf", scratch, tag);
+    snprintf(model_mat, sizeof model_mat, "%s/sti_linear_model_%s.mat", scratch, tag);
     host H;
     if (open_host(&H, argv[1])) return 1;
     CHECK(write_road() == 0);
     CHECK(write_tyre(tir_lin, tir_coarse, "LINEAR", "LOAD               = 4000.0\nSPEED              = 10.0\n") == 0);
-    CHECK(write_tyre(tir_file, tir_coarse, "LINEAR", "MODEL_FILE         = 'sti_linear_model.mat'\n") == 0);
+    char model_line[256];
+    snprintf(model_line, sizeof model_line, "MODEL_FILE         = 'sti_linear_model_%s.mat'\n", tag);
+    CHECK(write_tyre(tir_file, tir_coarse, "LINEAR", model_line) == 0);
 
     /* the reference model: what the plugin linearises at the start, here through the library */
     rotyre_tyre *tyre = rotyre_tyre_new();
@@ -261,6 +271,7 @@ int main(int argc, char **argv)
     CHECK_MSG(rms_rel <= 0.10, "%g", rms_rel);
     CHECK_MSG(fabs(amp_l / amp_n - 1) <= 0.10, "amplitude ratio %g", amp_l / amp_n);
     CHECK_MSG(amp_n > 100.0, "nonlinear 20 Hz amplitude %g N: the road was not felt", amp_n);
+    if (dynamic) CHECK_MSG(rms_dyn <= 0.10, "dynamic part: rms difference %g of the nonlinear swing", rms_dyn);
 
     /* 4: 1 mm low on a flat road: an equilibrium start */
     host_opts od = {102, 1, 0, 0, -1e-3, tir_file, "flat", 51};
