@@ -7,7 +7,8 @@
  *            I - c A and the equilibrium's LU of A), wall seconds per simulated second
  *   shell    rotyre_sim over --shell-duration s (0: skipped), wall seconds per simulated second
  * Prints a table; --json one JSON object. Not a test.
- *   linear_stepper [--json] [--tyre FILE.tir] [--duration S] [--host-step S] [--shell-duration S]
+ *   linear_stepper [--json] [--modal] [--tyre FILE.tir] [--duration S] [--host-step S] [--shell-duration S]
+ * --modal: the stepper's modal integrator (modes to 350 Hz; their computation counts in the start).
  */
 #include <math.h>
 #include <stdio.h>
@@ -39,15 +40,16 @@ int main(int argc, char **argv)
 {
     const char *tyre = ROTYRE_DEFAULT_TYRE;
     double duration = 1.0, host_step = 1e-3, shell_duration = 0.05;
-    int json = 0;
+    int json = 0, modal = 0;
     for (int i = 1; i < argc; ++i) {
         if (!strcmp(argv[i], "--json")) json = 1;
+        else if (!strcmp(argv[i], "--modal")) modal = 1;
         else if (!strcmp(argv[i], "--tyre") && i + 1 < argc) tyre = argv[++i];
         else if (!strcmp(argv[i], "--duration") && i + 1 < argc) duration = atof(argv[++i]);
         else if (!strcmp(argv[i], "--host-step") && i + 1 < argc) host_step = atof(argv[++i]);
         else if (!strcmp(argv[i], "--shell-duration") && i + 1 < argc) shell_duration = atof(argv[++i]);
         else {
-            fprintf(stderr, "usage: linear_stepper [--json] [--tyre FILE.tir] [--duration S] [--host-step S] "
+            fprintf(stderr, "usage: linear_stepper [--json] [--modal] [--tyre FILE.tir] [--duration S] [--host-step S] "
                             "[--shell-duration S]\n");
             return 2;
         }
@@ -89,7 +91,8 @@ int main(int argc, char **argv)
     rotyre_wheel_output o;
     wheel_at(0, V, h, spin, &k);
     t0 = now();
-    if (rotyre_linear_stepper_start(ls, m, road, 0.0, &k, 0.0, &o) < 0) {
+    const rotyre_linsim_opts so = {modal ? ROTYRE_TF_MODAL : ROTYRE_TF_EXACT, 1e-4, 0, 0};
+    if (rotyre_linear_stepper_start(ls, m, road, 0.0, &k, &so, &o) < 0) {
         fprintf(stderr, "linear_stepper: %s\n", rotyre_last_error(ls));
         return 1;
     }
@@ -133,15 +136,17 @@ int main(int argc, char **argv)
     }
     const double per_s = w_lin_steps / duration;
     if (json) {
-        printf("{\"tyre\": \"%s\", \"states\": %d, \"host_step_s\": %g, \"duration_s\": %g, \"wall_linearise_s\": %.3f, "
+        printf("{\"tyre\": \"%s\", \"integrator\": \"%s\", \"states\": %d, \"host_step_s\": %g, \"duration_s\": %g, \"wall_linearise_s\": %.3f, "
                "\"wall_stepper_start_s\": %.3f, \"linear_wall_s_per_sim_s\": %.4g, \"shell_wall_s_per_sim_s\": %.4g, "
                "\"linear_Fz_swing_N\": %.2f}\n",
-               tyre, in.nx, host_step, duration, w_lin, w_start, per_s, w_shell, fz_hi - fz_lo);
+               tyre, modal ? "modal" : "implicit", in.nx, host_step, duration, w_lin, w_start, per_s, w_shell,
+               fz_hi - fz_lo);
     } else {
         printf("STI linear mode vs shell tyre: %s, %d states, 10 m/s on a 1 mm sine, host steps %g s\n", tyre, in.nx,
                host_step);
         printf("  %-46s %10.2f s\n", "linearise (steady state + matrices), once", w_lin);
-        printf("  %-46s %10.2f s\n", "stepper start (LU of I - cA, equilibrium)", w_start);
+        printf("  %-46s %10.2f s\n", modal ? "stepper start (modes to 350 Hz, residual)" : "stepper start (LU of I - cA, equilibrium)",
+               w_start);
         printf("  %-46s %10.4g s/s  (%g s, Fz swing %.1f N)\n", "linear mode: wall per simulated second", per_s, duration,
                fz_hi - fz_lo);
         if (shell_duration > 0)

@@ -139,6 +139,7 @@ static void describe_json(const rotyre_tyre *t, rt_buf *b)
     rt_buf_json_number(b, p->linear_speed);
     rt_buf_printf(b, ",\n  \"linear_time_step_s\": ");
     rt_buf_json_number(b, p->linear_time_step);
+    rt_buf_printf(b, ",\n  \"linear_integrator\": \"%s\"", p->linear_modal ? "MODAL" : "IMPLICIT");
     rt_buf_printf(b, ",\n");
     rt_buf_printf(b, "  \"parameters\": {\n");
 #define NUM(key, v)                        \

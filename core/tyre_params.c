@@ -234,6 +234,13 @@ static int read_model(rt_teim *t, rt_tyre_params *p, rt_err *e)
             return rt_err_set(e, ROTYRE_E_INPUT, "%s:%d: MODEL_FILE: path too long", t->path,
                               key_line(t, "LINEARISATION", NULL, "MODEL_FILE"));
     }
+    st = rt_teim_string(t, "LINEARISATION", NULL, "INTEGRATOR", OPT, "IMPLICIT", s, sizeof s, e);
+    if (st) return st;
+    if (!strcasecmp(s, "IMPLICIT")) p->linear_modal = 0;
+    else if (!strcasecmp(s, "MODAL")) p->linear_modal = 1;
+    else
+        return rt_err_set(e, ROTYRE_E_INPUT, "%s:%d: INTEGRATOR: '%s' is not IMPLICIT or MODAL", t->path,
+                          key_line(t, "LINEARISATION", NULL, "INTEGRATOR"), s);
     /* informative keys the STI hosts read themselves; accepted so they raise no warning */
     static const char *const host_keys[] = {"PROPERTY_FILE_FORMAT", "FUNCTION_NAME", "TYRESIDE", NULL};
     for (const char *const *k = host_keys; *k; ++k) {

@@ -135,6 +135,7 @@ typedef struct rt_tyre_params {
     double linear_load;           /* LOAD: the operating point's load [N] (0: FNOMIN) */
     double linear_speed;          /* SPEED: its speed [m/s] (< 0: the host's at the start) */
     double linear_time_step;      /* TIME_STEP: the linear integrator's internal step [s] */
+    int linear_modal;             /* INTEGRATOR: 'IMPLICIT' (0, the default) or 'MODAL' (1) */
 } rt_tyre_params;
 
 /**

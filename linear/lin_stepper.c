@@ -72,7 +72,8 @@ int rt_lin_stepper_start(rt_lin_stepper *ls, rt_linsim *sim, double t0, const do
     if (!st && !(ls->ug = calloc((size_t)(ls->nu ? ls->nu : 1), sizeof *ls->ug)))
         st = rt_err_set(e, ROTYRE_E_NOMEM, "linear stepper: out of memory");
     rt_lin_point *a = &ls->pt[0];
-    if (!st) st = rt_linsim_state_set(sim, &a->S, x0, NULL, u0, NULL, e);
+    ls->modal = in.modal;
+    if (!st) st = ls->modal ? rt_linsim_state_rest_modal(sim, &a->S, u0, e) : rt_linsim_state_set(sim, &a->S, x0, NULL, u0, NULL, e);
     if (st) {
         rt_lin_stepper_free(ls);
         return st;
@@ -107,6 +108,13 @@ static double hermite(double th, double h, double a, double ad, double b, double
 
 static void output_at(const rt_lin_stepper *ls, const rt_lin_point *p, const double *u, double *y)
 {
+    if (ls->modal) { /* no grid: the state is at the point's time, with its own input */
+        rt_linsim_state_output(ls->sim, &p->S, y);
+        double *du = ls->ug;
+        for (int j = 0; j < ls->nu; ++j) du[j] = u[j] - p->S.u[j];
+        rt_linsim_direct(ls->sim, du, NULL, y);
+        return;
+    }
     const double th = p->theta;
     for (int i = 0; i < ls->ny; ++i) y[i] = hermite(th, ls->h, p->cz0[i], p->czd0[i], p->cz1[i], p->czd1[i]);
     double *v = ls->ug; /* scratch: the interpolated du/dt (evaluate is const to the caller) */
@@ -127,6 +135,20 @@ int rt_lin_stepper_advance(rt_lin_stepper *ls, double t, const double *u, double
     rt_linsim_state_copy(&p->S, &a->S);
     p->k = a->k;
     int st = ROTYRE_OK;
+    if (ls->modal) { /* exact for the host's input linear over its step, any length */
+        if (t > a->t) st = rt_linsim_modal_step(ls->sim, &p->S, t - a->t, u, NULL, e), ++ls->steps;
+        if (st) return rt_err_prefix(e, st, "linear stepper: t = %.9g s", t);
+        p->t = t, p->theta = 0;
+        memcpy(p->u, u, (size_t)ls->nu * sizeof *p->u);
+        ls->pending = 1;
+        if (y) {
+            output_at(ls, p, u, y);
+            for (int i = 0; i < ls->ny; ++i)
+                if (!isfinite(y[i]))
+                    return rt_err_set(e, ROTYRE_E_SOLVER, "linear stepper: output %d is not finite at t = %.9g s", i, t);
+        }
+        return ROTYRE_OK;
+    }
     /* grid points up to t (within ON_GRID): inputs on the host step's line */
     while (!st && grid_time(ls, p->k + 1) <= t + ON_GRID * ls->h) {
         host_input(ls, a->t, a->u, t, u, grid_time(ls, p->k + 1), ls->ug);
@@ -188,8 +210,3 @@ double rt_lin_stepper_current_time(const rt_lin_stepper *ls)
     return ls->pt[ls->pending ? 1 - ls->acc : ls->acc].t;
 }
 
-double rt_lin_stepper_z(const rt_lin_stepper *ls, int i)
-{
-    const rt_lin_point *p = &ls->pt[ls->pending ? 1 - ls->acc : ls->acc];
-    return hermite(p->theta, ls->h, p->S.z[i], p->S.zd[i], p->z1[i], p->zd1[i]);
-}

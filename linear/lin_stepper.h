@@ -13,6 +13,9 @@
  *
  * Accepted: the state at the last grid point not after the accepted host time, and that host
  * sample. advance integrates from it every time (a rejected step costs nothing to undo).
+ *
+ * A modal simulation (rt_linsim_create_modal) needs no grid: each host step is integrated
+ * exactly for its input linear over the step, whatever its length.
  */
 #ifndef RT_LIN_STEPPER_H
 #define RT_LIN_STEPPER_H
@@ -38,6 +41,7 @@ typedef struct rt_lin_stepper {
     double h, t0;
     rt_lin_point pt[2];        /* accepted and pending (swapped on accept) */
     int acc, pending;          /* index of the accepted point; a pending result exists */
+    int modal;                 /* a modal simulation: no grid, each host step integrated exactly */
     rt_linsim_state work;      /* the tentative step */
     double *ug;                /* nu */
     int64_t steps;             /* grid steps taken (tentative ones too) */
@@ -67,7 +71,5 @@ void rt_lin_stepper_accept(rt_lin_stepper *ls);
 double rt_lin_stepper_time(const rt_lin_stepper *ls);
 double rt_lin_stepper_current_time(const rt_lin_stepper *ls);
 
-/** z_i = (x - Bp u)_i interpolated at the current point (as the outputs are). */
-double rt_lin_stepper_z(const rt_lin_stepper *ls, int i);
 
 #endif

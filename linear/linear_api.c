@@ -375,6 +375,36 @@ int rotyre_linear_tf(rotyre_linear *m, const rotyre_tf_opts *opts, int nf, const
     return st ? rt_err_prefix(e, st, "rotyre_linear_tf") : ROTYRE_OK;
 }
 
+int rt_linear_modal_linsim(rotyre_linear *m, const rt_lti *sys, const rotyre_linsim_opts *opts, rt_linsim **sim,
+                           rotyre_tf_stats *ts, rt_err *e)
+{
+    const double band = opts->modal_fmax_hz > 0 ? opts->modal_fmax_hz : 350.0;
+    double complex *lam = NULL, *V = NULL, *W = NULL;
+    int nm = 0;
+    double t1 = wall();
+    /* a wide strip (damping ratios to 0.5 at the top of the band): the heavily damped
+     * modes near the band (tread and bristles) are not quasi-static there, and a first-order
+     * residual cannot stand in for them (theory §17.3; 0.15 gave 28 % too much Fx rms) */
+    int st = modes_of(m, band, 0.5 * 2 * M_PI * band, opts->max_modes > 0 ? opts->max_modes : 800, &nm, &lam, &V, e);
+    if (ts) ts->wall_modes_s = wall() - t1, ts->modes = nm;
+    rt_tf_modal md;
+    memset(&md, 0, sizeof md);
+    t1 = wall();
+    /* left eigenvectors once, then the residual of the modes left out to first order,
+     * R0 + s R1 matched at 0.7 of the band (a D and a D' correction: time-domain ready) */
+    rt_tf_modal_opts mo = {.residual_points = 1, .residual_fmax_hz = 0.7 * band};
+    if (!st && !(W = malloc((size_t)nm * sys->nx * sizeof *W)))
+        st = rt_err_set(e, ROTYRE_E_NOMEM, "modal linear simulation: out of memory");
+    if (!st) st = rt_tf_left_vectors(sys, nm, lam, V, W, NULL, NULL, e);
+    if (!st) st = rt_tf_modal_build(&md, sys, nm, lam, V, W, &mo, e);
+    rt_linsim_modes mb = {nm, lam, V, W, md.nres ? md.pres : md.r, md.nres ? md.qres : NULL};
+    if (!st) st = rt_linsim_create_modal(sim, sys, &mb, opts->dt, NULL, e);
+    if (ts) ts->wall_build_s = wall() - t1;
+    rt_tf_modal_free(&md);
+    free(lam), free(V), free(W);
+    return st;
+}
+
 int rotyre_linear_sim(rotyre_linear *m, const rotyre_linsim_opts *opts, long nsteps, int nin, const int *inputs,
                       const double *u, double *y, rotyre_tf_stats *stats)
 {
@@ -397,34 +427,10 @@ int rotyre_linear_sim(rotyre_linear *m, const rotyre_linsim_opts *opts, long nst
     const double t0 = wall();
     rt_linsim *sim = NULL;
     int st;
-    if (opts->method == ROTYRE_TF_MODAL) {
-        const double band = opts->modal_fmax_hz > 0 ? opts->modal_fmax_hz : 350.0;
-        double complex *lam = NULL, *V = NULL, *W = NULL;
-        int nm = 0;
-        double t1 = wall();
-        /* a wide strip (damping ratios to 0.5 at the top of the band): the heavily damped
-         * modes near the band (tread and bristles) are not quasi-static there, and a first-order
-         * residual cannot stand in for them (theory §17.3; 0.15 gave 28 % too much Fx rms) */
-        st = modes_of(m, band, 0.5 * 2 * M_PI * band, opts->max_modes > 0 ? opts->max_modes : 800, &nm, &lam, &V, e);
-        ts.wall_modes_s = wall() - t1, ts.modes = nm;
-        rt_tf_modal md;
-        memset(&md, 0, sizeof md);
-        t1 = wall();
-        /* left eigenvectors once, then the residual of the modes left out to first order,
-         * R0 + s R1 matched at 0.7 of the band (a D and a D' correction: time-domain ready) */
-        rt_tf_modal_opts mo = {.residual_points = 1, .residual_fmax_hz = 0.7 * band};
-        if (!st && !(W = malloc((size_t)nm * m->sys.nx * sizeof *W)))
-            st = rt_err_set(e, ROTYRE_E_NOMEM, "rotyre_linear_sim: out of memory");
-        if (!st) st = rt_tf_left_vectors(&m->sys, nm, lam, V, W, NULL, NULL, e);
-        if (!st) st = rt_tf_modal_build(&md, &m->sys, nm, lam, V, W, &mo, e);
-        rt_linsim_modes mb = {nm, lam, V, W, md.nres ? md.pres : md.r, md.nres ? md.qres : NULL};
-        if (!st) st = rt_linsim_create_modal(&sim, &m->sys, &mb, opts->dt, NULL, e);
-        ts.wall_build_s = wall() - t1;
-        rt_tf_modal_free(&md);
-        free(lam), free(V), free(W);
-    } else {
+    if (opts->method == ROTYRE_TF_MODAL)
+        st = rt_linear_modal_linsim(m, &m->sys, opts, &sim, &ts, e);
+    else
         st = rt_linsim_create(&sim, &m->sys, opts->dt, NULL, e);
-    }
     double *yy = st ? NULL : malloc((size_t)nsteps * ny * sizeof *yy);
     if (!st && !yy) st = rt_err_set(e, ROTYRE_E_NOMEM, "rotyre_linear_sim: out of memory");
     const double t2 = wall();

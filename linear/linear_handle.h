@@ -5,6 +5,7 @@
 #ifndef RT_LINEAR_HANDLE_H
 #define RT_LINEAR_HANDLE_H
 
+#include "linsim.h"
 #include "lti.h"
 #include "rotyre/rotyre.h"
 #include "rt_object.h"
@@ -23,5 +24,13 @@ struct rotyre_linear {
     char *tyre_file;
     rotyre_linear_info info;
 };
+
+/**
+ * The modal linear simulation of sys (m's A, possibly with more outputs) at step opts->dt:
+ * the modes of A to opts->modal_fmax_hz (0: 350 Hz; damping ratios to 0.5 there), their left
+ * vectors and the first-order residual of the rest (theory §17.3). ts optional (modes, walls).
+ */
+int rt_linear_modal_linsim(rotyre_linear *m, const rt_lti *sys, const rotyre_linsim_opts *opts, rt_linsim **sim,
+                           rotyre_tf_stats *ts, rt_err *e);
 
 #endif

@@ -30,7 +30,7 @@ struct rotyre_linear_stepper {
     const rt_road *road;
     rt_lin_stepper ls;
     int started;
-    int nu, ny, driven, spin_state; /* spin_state: the free rim's spin (-1: driven) */
+    int nu, ny, driven, spin_state; /* ny: the model's outputs; spin_state: the free rim's spin (-1: driven) */
     int in_rim[6], in_ground[6], np, *in_patch;
     double t0, V, omega0, axle_height, patch_x, patch_y, patch_dx, patch_dy;
     int patch_nx, patch_ny;
@@ -39,7 +39,7 @@ struct rotyre_linear_stepper {
     int ground_given, ground_new;
     lin_track acc, pend;
     double psi0;                     /* driven: the rim angle at the start (unwrapped origin) */
-    double *u, *dv, *y, *bp_spin;    /* nu, nu, ny; Bp's row of the spin state (nu) */
+    double *u, *dv, *y;              /* nu, nu, ny + 1 (a free rim's spin deviation last) */
     rt_road_hint *hint;              /* per patch point */
 };
 
@@ -53,8 +53,8 @@ rotyre_linear_stepper *rotyre_linear_stepper_new(void)
 static void reset(rotyre_linear_stepper *s)
 {
     rt_lin_stepper_free(&s->ls);
-    free(s->in_patch), free(s->u), free(s->dv), free(s->y), free(s->bp_spin), free(s->hint);
-    s->in_patch = NULL, s->u = s->dv = s->y = s->bp_spin = NULL, s->hint = NULL;
+    free(s->in_patch), free(s->u), free(s->dv), free(s->y), free(s->hint);
+    s->in_patch = NULL, s->u = s->dv = s->y = NULL, s->hint = NULL;
     s->started = 0;
 }
 
@@ -230,13 +230,45 @@ static void wheel_output(const rotyre_linear_stepper *s, double t, const rotyre_
     out->contact_elements = 0;
 }
 
-/* the spin deviation of a free rim now: x = z + Bp u */
-static double spin_now(const rotyre_linear_stepper *s, const double *u)
+/* the spin deviation of a free rim: the extra output row of the stepper's model */
+static double spin_of(const rotyre_linear_stepper *s, const double *y)
 {
-    if (s->spin_state < 0) return 0.0;
-    double v = rt_lin_stepper_z(&s->ls, s->spin_state);
-    for (int j = 0; j < s->nu; ++j) v += s->bp_spin[j] * u[j];
-    return v;
+    return s->spin_state < 0 ? 0.0 : y[s->ny];
+}
+
+/*
+ * The model the stepper runs: m's, with a free rim's spin state as one more output row
+ * (y_ny = x_spin: C row e_spin, no direct part), so that both integrators give it as they give
+ * the loads. C, D, Dp are new (freed with rt_csc_free); A, B, Bp are m's.
+ */
+static int stepper_system(const rotyre_linear_stepper *s, rt_lti *out)
+{
+    rt_err *e = (rt_err *)&s->obj.err;
+    const rt_lti *sys = &s->m->sys;
+    *out = *sys;
+    memset(&out->C, 0, sizeof out->C), memset(&out->D, 0, sizeof out->D), memset(&out->Dp, 0, sizeof out->Dp);
+    const int extra = s->spin_state >= 0;
+    const int ny = sys->ny + extra;
+    out->ny = ny;
+    const rt_csc *src[3] = {&sys->C, &sys->D, &sys->Dp};
+    rt_csc *dst[3] = {&out->C, &out->D, &out->Dp};
+    for (int q = 0; q < 3; ++q) {
+        const rt_csc *a = src[q];
+        const int64_t nnz = a->p[a->ncols] + (q == 0 && extra);
+        int st = rt_csc_alloc(dst[q], ny, a->ncols, nnz, e);
+        if (st) {
+            for (int r = 0; r < q; ++r) rt_csc_free(dst[r]);
+            return st;
+        }
+        int64_t w = 0;
+        for (int j = 0; j < a->ncols; ++j) {
+            dst[q]->p[j] = w;
+            for (int64_t t = a->p[j]; t < a->p[j + 1]; ++t) dst[q]->i[w] = a->i[t], dst[q]->x[w++] = a->x[t];
+            if (q == 0 && extra && j == s->spin_state) dst[q]->i[w] = ny - 1, dst[q]->x[w++] = 1.0;
+        }
+        dst[q]->p[a->ncols] = w;
+    }
+    return ROTYRE_OK;
 }
 
 /* A x0 = -B u0: the linear tyre at rest at the start's inputs; 1 when A is singular (x0 = 0) */
@@ -306,18 +338,12 @@ static int find_inputs(rotyre_linear_stepper *s)
         for (int i = 0; i < m->sys.nx && s->spin_state < 0; ++i)
             if (m->state_names && m->state_names[i] && !strcmp(m->state_names[i], "rim_spin")) s->spin_state = i;
         if (s->spin_state < 0) return rt_err_set(e, ROTYRE_E_INPUT, "linear stepper: a free-rim model without the rim_spin state");
-        if (!(s->bp_spin = calloc((size_t)s->nu, sizeof *s->bp_spin)))
-            return rt_err_set(e, ROTYRE_E_NOMEM, "linear stepper: out of memory");
-        const rt_csc *Bp = &m->sys.Bp;
-        for (int j = 0; j < Bp->ncols; ++j)
-            for (int64_t q = Bp->p[j]; q < Bp->p[j + 1]; ++q)
-                if (Bp->i[q] == s->spin_state) s->bp_spin[j] = Bp->x[q];
     }
     return ROTYRE_OK;
 }
 
 int rotyre_linear_stepper_start(rotyre_linear_stepper *s, rotyre_linear *m, const rotyre_road *road, double t0,
-                                const rotyre_wheel_state *k0, double step, rotyre_wheel_output *out)
+                                const rotyre_wheel_state *k0, const rotyre_linsim_opts *opts, rotyre_wheel_output *out)
 {
     if (!s) return ROTYRE_E_ARG;
     rt_err *e = &s->obj.err;
@@ -326,9 +352,12 @@ int rotyre_linear_stepper_start(rotyre_linear_stepper *s, rotyre_linear *m, cons
     if (!m || !m->have) return rt_err_set(e, ROTYRE_E_ARG, "rotyre_linear_stepper_start: no linear model");
     int st = check_wheel(e, k0, t0);
     if (st) return rt_err_prefix(e, st, "rotyre_linear_stepper_start");
-    const double h = step > 0 ? step : DEFAULT_STEP;
-    if (!isfinite(h) || h > 0.01)
-        return rt_err_set(e, ROTYRE_E_ARG, "rotyre_linear_stepper_start: internal step %g s (0 < step <= 0.01)", h);
+    rotyre_linsim_opts o = {ROTYRE_TF_EXACT, DEFAULT_STEP, 0, 0};
+    if (opts) o = *opts;
+    if (!(o.dt > 0)) o.dt = DEFAULT_STEP;
+    if (!isfinite(o.dt) || o.dt > 0.01 || (o.method != ROTYRE_TF_EXACT && o.method != ROTYRE_TF_MODAL))
+        return rt_err_set(e, ROTYRE_E_ARG, "rotyre_linear_stepper_start: internal step %g s (0 < step <= 0.01), method %d",
+                          o.dt, o.method);
     s->m = m, s->road = road;
     const rotyre_linear_info *in = &m->info;
     s->nu = m->sys.nu, s->ny = m->sys.ny, s->driven = in->rim_driven;
@@ -338,7 +367,7 @@ int rotyre_linear_stepper_start(rotyre_linear_stepper *s, rotyre_linear *m, cons
     if (s->ny < 6) return rt_err_set(e, ROTYRE_E_INPUT, "rotyre_linear_stepper_start: the model has %d outputs (6 needed)", s->ny);
     st = find_inputs(s);
     if (!st && (!(s->u = calloc((size_t)s->nu, sizeof *s->u)) || !(s->dv = calloc((size_t)s->nu, sizeof *s->dv)) ||
-                !(s->y = calloc((size_t)s->ny, sizeof *s->y))))
+                !(s->y = calloc((size_t)s->ny + 1, sizeof *s->y))))
         st = rt_err_set(e, ROTYRE_E_NOMEM, "linear stepper: out of memory");
     if (st) {
         reset(s);
@@ -370,12 +399,18 @@ int rotyre_linear_stepper_start(rotyre_linear_stepper *s, rotyre_linear *m, cons
     double *x0 = st ? NULL : calloc((size_t)(m->sys.nx ? m->sys.nx : 1), sizeof *x0);
     if (!st && !x0) st = rt_err_set(e, ROTYRE_E_NOMEM, "linear stepper: out of memory");
     int warn = 0;
-    if (!st) {
+    if (!st && o.method == ROTYRE_TF_EXACT) { /* modal: each mode at rest by itself */
         st = equilibrium(s, s->u, x0);
         if (st > 0) warn = 1, st = 0;
     }
     rt_linsim *sim = NULL;
-    if (!st) st = rt_linsim_create(&sim, &m->sys, h, NULL, e);
+    rt_lti sys;
+    const int have_sys = !st && !stepper_system(s, &sys);
+    if (!st && !have_sys) st = ROTYRE_E_NOMEM;
+    if (!st)
+        st = o.method == ROTYRE_TF_MODAL ? rt_linear_modal_linsim(m, &sys, &o, &sim, NULL, e)
+                                         : rt_linsim_create(&sim, &sys, o.dt, NULL, e);
+    if (have_sys) rt_csc_free(&sys.C), rt_csc_free(&sys.D), rt_csc_free(&sys.Dp);
     if (!st) st = rt_lin_stepper_start(&s->ls, sim, t0, s->u, x0, e);
     free(x0);
     if (st) {
@@ -383,7 +418,8 @@ int rotyre_linear_stepper_start(rotyre_linear_stepper *s, rotyre_linear *m, cons
         return rt_err_prefix(e, st, "rotyre_linear_stepper_start");
     }
     s->started = 1;
-    s->acc.dspin = spin_now(s, s->u);
+    rt_lin_stepper_evaluate(&s->ls, s->u, NULL, s->y);
+    s->acc.dspin = spin_of(s, s->y);
     s->pend = s->acc;
     /* far from the operating point: the linear model is not the tyre there */
     double vr[3];
@@ -427,7 +463,7 @@ int rotyre_linear_stepper_advance(rotyre_linear_stepper *s, double t, const roty
     if (!st) st = rt_lin_stepper_advance(&s->ls, t, s->u, s->y, e);
     if (st) return rt_err_prefix(e, st, "rotyre_linear_stepper_advance");
     if (!s->driven) { /* the rim angle beyond Omega0 t: the spin deviation integrated (trapezoid) */
-        tr.dspin = spin_now(s, s->u);
+        tr.dspin = spin_of(s, s->y);
         tr.dphi = s->acc.dphi + 0.5 * (s->acc.dspin + tr.dspin) * (t - ta);
     }
     s->pend = tr;

@@ -32,6 +32,7 @@ struct rt_linsim {
     double complex *P, *Pp;      /* nm x nu: W^H B, W^H Bp (column-major) */
     double complex *Cv;          /* ny x nm: C V */
     double *wt;                  /* nm: 2 (pair) or 1 (real eigenvalue) */
+    double complex *lambda_of;   /* nm: the eigenvalues (steps of any length) */
     double complex *q, *beta, *beta1;
 };
 
@@ -172,7 +173,7 @@ void rt_linsim_free(rt_linsim *sim)
     free(sim->Lx), free(sim->Ux), free(sim->rs);
     free(sim->z), free(sim->zd), free(sim->m), free(sim->rhs), free(sim->w);
     free(sim->Dt), free(sim->Dp), free(sim->D), free(sim->ua), free(sim->d), free(sim->v);
-    free(sim->E), free(sim->p1), free(sim->p2), free(sim->P), free(sim->Pp), free(sim->Cv), free(sim->wt);
+    free(sim->E), free(sim->p1), free(sim->p2), free(sim->P), free(sim->Pp), free(sim->Cv), free(sim->wt), free(sim->lambda_of);
     free(sim->q), free(sim->beta), free(sim->beta1);
     free(sim);
 }
@@ -410,6 +411,7 @@ int rt_linsim_create_modal(rt_linsim **out, const rt_lti *s, const rt_linsim_mod
     sim->p1 = zalloc((size_t)nm, sizeof *sim->p1, &fail);
     sim->p2 = zalloc((size_t)nm, sizeof *sim->p2, &fail);
     sim->wt = zalloc((size_t)nm, sizeof *sim->wt, &fail);
+    sim->lambda_of = zalloc((size_t)nm, sizeof *sim->lambda_of, &fail);
     sim->P = zalloc((size_t)nm * (size_t)nu, sizeof *sim->P, &fail);
     sim->Pp = zalloc((size_t)nm * (size_t)nu, sizeof *sim->Pp, &fail);
     sim->Cv = zalloc((size_t)ny * (size_t)nm, sizeof *sim->Cv, &fail);
@@ -440,6 +442,7 @@ int rt_linsim_create_modal(rt_linsim **out, const rt_lti *s, const rt_linsim_mod
             break;
         }
         sim->wt[k] = cimag(lam) > 0 ? 2.0 : 1.0;
+        sim->lambda_of[k] = lam;
         sim->E[k] = cexp(lam * h);
         phi12(lam * h, h, &sim->p1[k], &sim->p2[k]);
         /* C v */
@@ -464,6 +467,7 @@ int rt_linsim_create_modal(rt_linsim **out, const rt_lti *s, const rt_linsim_mod
     }
     free(re), free(im), free(cr), free(ci);
     if (!st && md->R) st = add_finite(sim->Dt, md->R, (size_t)ny * (size_t)nu, "R", e);
+    if (!st && md->R) st = add_finite(sim->D, md->R, (size_t)ny * (size_t)nu, "R", e); /* the left-out modes: quasi-static */
     if (!st && md->R1) st = add_finite(sim->Dp, md->R1, (size_t)ny * (size_t)nu, "R1", e);
     if (st) {
         rt_linsim_free(sim);
@@ -666,6 +670,10 @@ int rt_linsim_state_alloc(rt_linsim_state *s, const rt_linsim *sim, rt_err *e)
     s->z = zalloc((size_t)sim->nx, sizeof *s->z, &fail), s->zd = zalloc((size_t)sim->nx, sizeof *s->zd, &fail);
     s->u = zalloc((size_t)sim->nu, sizeof *s->u, &fail), s->d = zalloc((size_t)sim->nu, sizeof *s->d, &fail);
     s->v = zalloc((size_t)sim->nu, sizeof *s->v, &fail);
+    if (sim->modal) {
+        s->nm = sim->nm;
+        s->q = zalloc((size_t)sim->nm, sizeof *s->q, &fail), s->beta = zalloc((size_t)sim->nm, sizeof *s->beta, &fail);
+    }
     if (fail) {
         rt_linsim_state_free(s);
         return rt_err_set(e, ROTYRE_E_NOMEM, "linear simulation state: out of memory (n = %d)", sim->nx);
@@ -676,7 +684,7 @@ int rt_linsim_state_alloc(rt_linsim_state *s, const rt_linsim *sim, rt_err *e)
 void rt_linsim_state_free(rt_linsim_state *s)
 {
     if (!s) return;
-    free(s->z), free(s->zd), free(s->u), free(s->d), free(s->v);
+    free(s->z), free(s->zd), free(s->u), free(s->d), free(s->v), free(s->q), free(s->beta);
     memset(s, 0, sizeof *s);
 }
 
@@ -687,6 +695,8 @@ void rt_linsim_state_copy(rt_linsim_state *dst, const rt_linsim_state *src)
     memcpy(dst->u, src->u, (size_t)src->nu * sizeof *dst->u);
     memcpy(dst->d, src->d, (size_t)src->nu * sizeof *dst->d);
     memcpy(dst->v, src->v, (size_t)src->nu * sizeof *dst->v);
+    if (src->nm) memcpy(dst->q, src->q, (size_t)src->nm * sizeof *dst->q);
+    if (src->nm) memcpy(dst->beta, src->beta, (size_t)src->nm * sizeof *dst->beta);
 }
 
 static int stepping_handle(const rt_linsim *sim, const rt_linsim_state *s, rt_err *e)
@@ -760,4 +770,74 @@ void rt_linsim_direct(const rt_linsim *sim, const double *du, const double *dv, 
         if (a != 0.0 || b != 0.0)
             for (int i = 0; i < ny; ++i) y[i] += d[i] * a + dp[i] * b;
     }
+}
+
+/* ---- modal, step by step (any step length: exact for an input linear over the step) ---- */
+
+static int modal_handle(const rt_linsim *sim, const rt_linsim_state *s, rt_err *e)
+{
+    if (!sim || !s || !s->u) return rt_err_set(e, ROTYRE_E_ARG, "modal linear step: no handle or state");
+    if (!sim->modal || s->nm != sim->nm || s->nu != sim->nu)
+        return rt_err_set(e, ROTYRE_E_ARG, "modal linear step: not a modal handle, or a state of another one");
+    return ROTYRE_OK;
+}
+
+int rt_linsim_state_rest_modal(const rt_linsim *sim, rt_linsim_state *s, const double *u0, rt_err *e)
+{
+    int st = modal_handle(sim, s, e);
+    if (st) return st;
+    for (int j = 0; j < sim->nu; ++j) s->u[j] = u0 ? u0[j] : 0.0, s->d[j] = s->v[j] = 0.0;
+    project(sim, s->u, s->beta);
+    /* each mode at rest: lambda q + w^H B u0 = 0 */
+    for (int k = 0; k < sim->nm; ++k) {
+        const double complex lam = sim->lambda_of[k];
+        if (cabs(lam) < 1e-12 && cabs(s->beta[k]) > 0)
+            return rt_err_set(e, ROTYRE_E_SOLVER, "modal linear step: mode %d has lambda = 0 and is driven at rest", k);
+        s->q[k] = cabs(lam) < 1e-12 ? 0.0 : -s->beta[k] / lam;
+    }
+    return ROTYRE_OK;
+}
+
+int rt_linsim_modal_step(rt_linsim *sim, rt_linsim_state *s, double dt, const double *u1, double *y1, rt_err *e)
+{
+    int st = modal_handle(sim, s, e);
+    if (st) return st;
+    if (!(dt > 0) || !isfinite(dt)) return rt_err_set(e, ROTYRE_E_ARG, "modal linear step: step %g s", dt);
+    const int nm = sim->nm, nu = sim->nu;
+    for (int j = 0; j < nu; ++j)
+        if (!isfinite(u1[j])) return rt_err_set(e, ROTYRE_E_ARG, "modal linear step: input %d is not finite", j);
+    double complex *b1 = sim->beta1;
+    project(sim, u1, b1);
+    for (int j = 0; j < nu; ++j) s->v[j] = (u1[j] - s->u[j]) / dt;
+    for (int k = 0; k < nm; ++k) {
+        double complex p1, p2;
+        const double complex z = sim->lambda_of[k] * dt;
+        phi12(z, dt, &p1, &p2);
+        double complex g = 0; /* W^H Bp du/dt */
+        for (int j = 0; j < nu; ++j)
+            if (s->v[j] != 0.0) g += sim->Pp[(int64_t)j * nm + k] * s->v[j];
+        s->q[k] = cexp(z) * s->q[k] + p1 * (s->beta[k] + g) + p2 * (b1[k] - s->beta[k]);
+    }
+    memcpy(s->beta, b1, (size_t)nm * sizeof *b1);
+    memcpy(s->u, u1, (size_t)nu * sizeof *u1);
+    if (y1) {
+        rt_linsim_state_output(sim, s, y1);
+        if (!finite_row(y1, sim->ny)) return rt_err_set(e, ROTYRE_E_SOLVER, "modal linear step: the response is not finite");
+    }
+    return ROTYRE_OK;
+}
+
+void rt_linsim_state_output(const rt_linsim *sim, const rt_linsim_state *s, double *y)
+{
+    const int ny = sim->ny;
+    memset(y, 0, (size_t)ny * sizeof *y);
+    if (sim->modal) {
+        for (int k = 0; k < sim->nm; ++k) {
+            const double complex *cv = sim->Cv + (int64_t)k * ny;
+            for (int i = 0; i < ny; ++i) y[i] += sim->wt[k] * creal(cv[i] * s->q[k]);
+        }
+    } else {
+        rt_csc_gemv(&sim->C, 1.0, s->z, y);
+    }
+    rt_linsim_feedthrough(sim, s->u, s->v, y);
 }

@@ -105,16 +105,17 @@ int rt_linsim_run(rt_linsim *sim, int64_t nsteps, const double *u, double *y, rt
 void rt_linsim_free(rt_linsim *sim);
 
 /*
- * Step by step (full implicit handles with RT_LINSIM_DU_SCHEME only): a host that gives the
+ * Step by step (full implicit handles with RT_LINSIM_DU_SCHEME; modal handles below): a host that gives the
  * inputs one step at a time (the STI plugin, linear/linear_stepper.c) keeps the integrator's
  * state itself, so that it can go back to an accepted state. rt_linsim_step is exactly one
  * step of rt_linsim_run: from the same start, the same inputs give the same outputs.
  */
 typedef struct rt_linsim_state {
-    int nx, nu;
-    double *z, *zd; /* nx: z = x - Bp u and its rate */
+    int nx, nu, nm;
+    double *z, *zd; /* nx: z = x - Bp u and its rate (full implicit) */
     double *u;      /* nu: the input at the state's time */
-    double *d, *v;  /* nu: the derivative recursion (v: du/dt there) */
+    double *d, *v;  /* nu: the derivative recursion (v: du/dt there; modal: the last step's slope) */
+    double complex *q, *beta; /* nm (modal handles): the modal coordinates, W^H B u */
 } rt_linsim_state;
 
 /** Room for a state of sim (all 0); ROTYRE_E_NOMEM. */
@@ -141,6 +142,18 @@ void rt_linsim_feedthrough(const rt_linsim *sim, const double *u, const double *
 
 /** y += D du + Dp dv (either may be NULL): the outputs' change with the inputs at a fixed state x. */
 void rt_linsim_direct(const rt_linsim *sim, const double *du, const double *dv, double *y);
+
+/** Modal handles: each mode at rest at the input u0 (lambda q + w^H B u0 = 0), du/dt = 0. */
+int rt_linsim_state_rest_modal(const rt_linsim *sim, rt_linsim_state *s, const double *u0, rt_err *e);
+
+/**
+ * Modal handles: a step of any length dt > 0 from s, the input linear from s's to u1 (exact
+ * for that input: exponential integrator, as rt_linsim_run's modal steps); y1 (NULL: none).
+ */
+int rt_linsim_modal_step(rt_linsim *sim, rt_linsim_state *s, double dt, const double *u1, double *y1, rt_err *e);
+
+/** The outputs of a state: C z (implicit) or sum 2 Re(C v q) (modal), + (D + ..) u + Dp v. */
+void rt_linsim_state_output(const rt_linsim *sim, const rt_linsim_state *s, double *y);
 
 typedef struct rt_linsim_info {
     int modal; /* 1: the modal integrator */

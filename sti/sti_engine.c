@@ -110,7 +110,8 @@ int sti_engine_start(sti_instance *inst, double t, const rotyre_wheel_state *k, 
     int st = linearise_model(inst, k);
     if (st < 0) return st;
     const rotyre_road *road = inst->road_path[0] || inst->host_road ? inst->road : NULL;
-    return rotyre_linear_stepper_start(inst->lstep, inst->lin, road, t, k, inst->lin_step, out);
+    const rotyre_linsim_opts o = {inst->lin_modal ? ROTYRE_TF_MODAL : ROTYRE_TF_EXACT, inst->lin_step, 0, 0};
+    return rotyre_linear_stepper_start(inst->lstep, inst->lin, road, t, k, &o, out);
 }
 
 int sti_engine_advance(sti_instance *inst, double t, const rotyre_wheel_state *k, rotyre_wheel_output *out)

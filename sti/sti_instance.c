@@ -380,6 +380,7 @@ static void do_init(sti_instance *inst, const sti_call *c, sti_result *r)
     inst->lin_load = json_number(json, "linear_load_N", 0.0);
     inst->lin_speed = json_number(json, "linear_speed_mps", -1.0);
     inst->lin_step = json_number(json, "linear_time_step_s", 0.0);
+    inst->lin_modal = json_string_is(json, "linear_integrator", "MODAL");
     tyre = NULL, road = NULL;
     if (sti_engine_renew(inst)) {
         set_msg(r, ROTYRE_STI_FATAL, "out of memory");

@@ -37,6 +37,7 @@ typedef struct sti_instance {
     rotyre_linear_stepper *lstep; /* its stepping (NULL in SHELL mode) */
     char lin_file[STI_PATH_MAX]; /* [LINEARISATION] MODEL_FILE ("" = linearise) */
     double lin_load, lin_speed, lin_step; /* LOAD [N], SPEED [m/s] (< 0: the host's), TIME_STEP [s] */
+    int lin_modal;              /* INTEGRATOR = 'MODAL' */
     char engine_msg[STI_MSG_MAX]; /* why building the linear model failed */
     char tir_path[STI_PATH_MAX];
     char road_path[STI_PATH_MAX]; /* "" = flat road; the host road's CHRDST when host_road */

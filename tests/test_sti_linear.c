@@ -17,6 +17,8 @@
  *      mesh's node passing does to the dynamic part).
  *   4. a start 1 mm below the model's axle height on a flat road: the linear tyre starts in
  *      equilibrium there (constant forces, Fz above the steady load).
+ *   5. INTEGRATOR = 'MODAL': 1 ms host steps integrated exactly in modal coordinates, against
+ *      the library's modal simulation within 1 % of the swing.
  *
  *   test_sti_linear LIB SRC SCRATCH [TYRE.tir dynamic]
  *
@@ -42,7 +44,7 @@
 #define AMP 1e-3
 #define WAVELENGTH 0.5
 
-static char tir_coarse[4096], tir_lin[4096], tir_file[4096], road_sine[4096], model_mat[4096];
+static char tir_coarse[4096], tir_lin[4096], tir_file[4096], tir_modal[4096], road_sine[4096], model_mat[4096];
 static double axle_h, rolling_r, last_kz;
 
 typedef struct run {
@@ -89,8 +91,8 @@ static void wheel_at(double t, double dz, wheel *w)
     w->angtwc = w->omegar * t;
 }
 
-/* The library's linear simulation of the case on the 0.1 ms grid, kept at 1 kHz. */
-static int reference(rotyre_linear *m, run *ref)
+/* The library's linear simulation of the case on the 0.1 ms grid (method: implicit or modal), kept at 1 kHz. */
+static int reference(rotyre_linear *m, int method, run *ref)
 {
     rotyre_linear_info in;
     rotyre_linear_get_info(m, &in);
@@ -103,7 +105,7 @@ static int reference(rotyre_linear *m, run *ref)
     for (int j = 0; !st && j < in.patch_ny; ++j)
         for (int i = 0; i < in.patch_nx; ++i) inputs[i + in.patch_nx * j] = rotyre_linear_patch_input(m, i, j);
     if (!st) st = rotyre_linear_patch_road(m, road, in.patch_x, in.patch_y, H_FINE, n, u) < 0;
-    rotyre_linsim_opts so = {ROTYRE_TF_EXACT, H_FINE, 0, 0};
+    rotyre_linsim_opts so = {method, H_FINE, 0, 0};
     if (!st) st = rotyre_linear_sim(m, &so, n, np, inputs, u, y, NULL) < 0;
     if (st) fprintf(stderr, "reference: %s\n", rotyre_last_error(m));
     const int ix = rotyre_linear_output_index(m, "Fx"), iz = rotyre_linear_output_index(m, "Fz");
@@ -199,6 +201,7 @@ int main(int argc, char **argv)
     const char *tag = argc > 4 ? "given" : "coarse"; /* the two variants may run at once */
     snprintf(tir_lin, sizeof tir_lin, "%s/sti_linear_mode_%s.tir", scratch, tag);
     snprintf(tir_file, sizeof tir_file, "%s/sti_linear_mode_file_%s.tir", scratch, tag);
+    snprintf(tir_modal, sizeof tir_modal, "%s/sti_linear_mode_modal_%s.tir", scratch, tag);
     snprintf(road_sine, sizeof road_sine, "%s/sti_linear_sine_%s.rdf", scratch, tag);
     snprintf(model_mat, sizeof model_mat, "%s/sti_linear_model_%s.mat", scratch, tag);
     host H;
@@ -208,6 +211,9 @@ int main(int argc, char **argv)
     char model_line[256];
     snprintf(model_line, sizeof model_line, "MODEL_FILE         = 'sti_linear_model_%s.mat'\n", tag);
     CHECK(write_tyre(tir_file, tir_coarse, "LINEAR", model_line) == 0);
+    char modal_lines[320];
+    snprintf(modal_lines, sizeof modal_lines, "%sINTEGRATOR         = 'MODAL'\n", model_line);
+    CHECK(write_tyre(tir_modal, tir_coarse, "LINEAR", modal_lines) == 0);
 
     /* the reference model: what the plugin linearises at the start, here through the library */
     rotyre_tyre *tyre = rotyre_tyre_new();
@@ -221,8 +227,8 @@ int main(int argc, char **argv)
     axle_h = in.axle_height, rolling_r = in.rolling_radius;
     fprintf(stderr, "model: %d states, patch %d x %d, axle height %.6f m, Omega0 %.4f rad/s\n", in.nx, in.patch_nx,
             in.patch_ny, axle_h, in.omega0);
-    static run ref, a, b, b_clean, c, d;
-    CHECK(reference(m, &ref) == 0);
+    static run ref, ref_modal, a, b, b_clean, c, d, e;
+    CHECK(reference(m, ROTYRE_TF_EXACT, &ref) == 0);
 
     /* 1: linearised by the plugin, 0.1 ms host steps */
     host_opts oa = {102, 10, 0, 0, 0.0, tir_lin, road_sine, N_OUT};
@@ -272,6 +278,19 @@ int main(int argc, char **argv)
     CHECK_MSG(fabs(amp_l / amp_n - 1) <= 0.10, "amplitude ratio %g", amp_l / amp_n);
     CHECK_MSG(amp_n > 100.0, "nonlinear 20 Hz amplitude %g N: the road was not felt", amp_n);
     if (dynamic) CHECK_MSG(rms_dyn <= 0.10, "dynamic part: rms difference %g of the nonlinear swing", rms_dyn);
+
+    /* 5: the modal integrator (INTEGRATOR = 'MODAL'): 1 ms host steps integrated exactly, against the
+     * library's modal simulation on the 0.1 ms grid (inputs linear between 1 ms samples: 0.2 %; its
+     * D' u' central there, backward here) and against the implicit one (the modal truncation) */
+    CHECK(reference(m, ROTYRE_TF_MODAL, &ref_modal) == 0);
+    host_opts oe = {102, 1, 1, 1, 0.0, tir_modal, road_sine, N_OUT};
+    CHECK(host_run(&H, 6, &oe, &e) == 0);
+    const double ee = fmax(max_rel(e.Fz, ref_modal.Fz, fz0, 0, N_OUT), max_rel(e.Fx, ref_modal.Fx, fx0, 0, N_OUT));
+    const double em = fmax(max_rel(e.Fz, ref.Fz, fz0, 0, N_OUT), max_rel(e.Fx, ref.Fx, fx0, 0, N_OUT));
+    const double emz = max_rel(e.Fz, ref.Fz, fz0, 0, N_OUT);
+    fprintf(stderr, "5. modal, 1 ms steps vs the library's modal simulation: max diff %.3g of the swing; vs the implicit: "
+            "%.3g (Fz %.3g)\n", ee, em, emz);
+    CHECK_MSG(ee < 0.01, "%g", ee);
 
     /* 4: 1 mm low on a flat road: an equilibrium start */
     host_opts od = {102, 1, 0, 0, -1e-3, tir_file, "flat", 51};

@@ -579,12 +579,16 @@ void rotyre_linear_stepper_free(rotyre_linear_stepper *s);
 
 /**
  * Start at t0 with the rim at k0 on road (NULL: flat; a rough road needs a model with a road
- * patch), internal step `step` [s] (0: 1e-4): the linear tyre in equilibrium at the inputs of
- * k0 (A x = -B u). ROTYRE_WARNING when the host's speed or axle height is far from the model's
+ * patch), the linear tyre in equilibrium at the inputs of k0. opts (NULL: the defaults):
+ * method ROTYRE_TF_EXACT (default): generalized-alpha on a grid of opts->dt (0: 1e-4 s), one
+ * sparse LU, equilibrium A x = -B u; ROTYRE_TF_MODAL: the modes to opts->modal_fmax_hz (0: 350
+ * Hz) with a first-order residual, each host step integrated exactly (no grid), every mode at
+ * rest. ROTYRE_WARNING when the host's speed or axle height is far from the model's
  * (rotyre_warnings). Errors in rotyre_last_error(s).
  */
 int rotyre_linear_stepper_start(rotyre_linear_stepper *s, rotyre_linear *m, const rotyre_road *road, double t0,
-                                const rotyre_wheel_state *k0, double step, rotyre_wheel_output *out);
+                                const rotyre_wheel_state *k0, const rotyre_linsim_opts *opts,
+                                rotyre_wheel_output *out);
 /** From the accepted state to t with the rim reaching k at t; pending until accepted (rotyre_sim_advance). */
 int rotyre_linear_stepper_advance(rotyre_linear_stepper *s, double t, const rotyre_wheel_state *k,
                                   rotyre_wheel_output *out);
