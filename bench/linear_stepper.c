@@ -34,7 +34,55 @@ static void wheel_at(double t, double v, double h, double spin, rotyre_wheel_sta
     k->spin = spin, k->rim_angle = spin * t;
 }
 
-typedef int (*step_fn)(void *sim, double t, const rotyre_wheel_state *k, rotyre_wheel_output *o);
+/* one stepping API: the linear stepper's or the shell tyre's */
+typedef struct stepper_ops {
+    int (*advance)(void *s, double t, const rotyre_wheel_state *k, rotyre_wheel_output *o);
+    int (*evaluate)(void *s, const rotyre_wheel_state *k, rotyre_wheel_output *o);
+    int (*accept)(void *s);
+} stepper_ops;
+
+static int lin_advance(void *s, double t, const rotyre_wheel_state *k, rotyre_wheel_output *o)
+{
+    return rotyre_linear_stepper_advance(s, t, k, o);
+}
+static int lin_evaluate(void *s, const rotyre_wheel_state *k, rotyre_wheel_output *o)
+{
+    return rotyre_linear_stepper_evaluate(s, k, o);
+}
+static int lin_accept(void *s)
+{
+    return rotyre_linear_stepper_accept(s);
+}
+static int shell_advance(void *s, double t, const rotyre_wheel_state *k, rotyre_wheel_output *o)
+{
+    return rotyre_sim_advance(s, t, k, o);
+}
+static int shell_evaluate(void *s, const rotyre_wheel_state *k, rotyre_wheel_output *o)
+{
+    return rotyre_sim_evaluate(s, k, o);
+}
+static int shell_accept(void *s)
+{
+    return rotyre_sim_accept(s);
+}
+
+/* n host steps as a host makes them: advance, one differencing call (DIS(3) + 1 um), accept;
+ * the Fz range into lo, hi. Returns the wall time, or -1 on a failure. */
+static double drive(const stepper_ops *ops, void *sim, long n, double dt, double V, double h, double spin, double *lo,
+                    double *hi)
+{
+    const double t0 = now();
+    for (long i = 1; i <= n; ++i) {
+        rotyre_wheel_state k, kp;
+        rotyre_wheel_output o, od;
+        wheel_at(i * dt, V, h, spin, &k);
+        kp = k;
+        kp.c[2] += 1e-6;
+        if (ops->advance(sim, i * dt, &k, &o) < 0 || ops->evaluate(sim, &kp, &od) < 0 || ops->accept(sim) < 0) return -1;
+        *lo = fmin(*lo, o.F[2]), *hi = fmax(*hi, o.F[2]);
+    }
+    return now() - t0;
+}
 
 int main(int argc, char **argv)
 {
@@ -99,18 +147,9 @@ int main(int argc, char **argv)
     const double w_start = now() - t0;
     const long n = lround(duration / host_step);
     double fz_lo = INFINITY, fz_hi = -INFINITY;
-    t0 = now();
-    for (long i = 1; i <= n && !st; ++i) {
-        wheel_at(i * host_step, V, h, spin, &k);
-        st = rotyre_linear_stepper_advance(ls, i * host_step, &k, &o) < 0;
-        rotyre_wheel_state kp = k;
-        kp.c[2] += 1e-6;
-        rotyre_wheel_output od;
-        if (!st) st = rotyre_linear_stepper_evaluate(ls, &kp, &od) < 0 || rotyre_linear_stepper_accept(ls) < 0;
-        fz_lo = fmin(fz_lo, o.F[2]), fz_hi = fmax(fz_hi, o.F[2]);
-    }
-    const double w_lin_steps = now() - t0;
-    if (st) {
+    const stepper_ops lin_ops = {lin_advance, lin_evaluate, lin_accept};
+    const double w_lin_steps = drive(&lin_ops, ls, n, host_step, V, h, spin, &fz_lo, &fz_hi);
+    if (w_lin_steps < 0) {
         fprintf(stderr, "linear_stepper: %s\n", rotyre_last_error(ls));
         return 1;
     }
@@ -119,19 +158,13 @@ int main(int argc, char **argv)
     if (shell_duration > 0) {
         rotyre_sim *sim = rotyre_sim_new();
         wheel_at(0, V, h, spin, &k);
-        st = rotyre_sim_start(sim, t, road, 0.0, &k, 1, &o) < 0;
-        const long ns = lround(shell_duration / host_step);
-        t0 = now();
-        for (long i = 1; i <= ns && !st; ++i) {
-            wheel_at(i * host_step, V, h, spin, &k);
-            st = rotyre_sim_advance(sim, i * host_step, &k, &o) < 0;
-            rotyre_wheel_state kp = k;
-            kp.c[2] += 1e-6;
-            rotyre_wheel_output od;
-            if (!st) st = rotyre_sim_evaluate(sim, &kp, &od) < 0 || rotyre_sim_accept(sim) < 0;
-        }
-        w_shell = (now() - t0) / shell_duration;
-        if (st) fprintf(stderr, "linear_stepper (shell): %s\n", rotyre_last_error(sim));
+        const stepper_ops shell_ops = {shell_advance, shell_evaluate, shell_accept};
+        double slo = INFINITY, shi = -INFINITY;
+        const double w = rotyre_sim_start(sim, t, road, 0.0, &k, 1, &o) < 0
+                             ? -1
+                             : drive(&shell_ops, sim, lround(shell_duration / host_step), host_step, V, h, spin, &slo, &shi);
+        if (w < 0) fprintf(stderr, "linear_stepper (shell): %s\n", rotyre_last_error(sim));
+        else w_shell = w / shell_duration;
         rotyre_sim_free(sim);
     }
     const double per_s = w_lin_steps / duration;

@@ -14,7 +14,6 @@ static void point_free(rt_lin_point *p)
 {
     rt_linsim_state_free(&p->S);
     free(p->u), free(p->cz0), free(p->czd0), free(p->cz1), free(p->czd1), free(p->v0), free(p->v1);
-    free(p->z1), free(p->zd1);
     memset(p, 0, sizeof *p);
 }
 
@@ -23,12 +22,11 @@ static int point_alloc(rt_lin_point *p, const rt_linsim *sim, int nx, int nu, in
     memset(p, 0, sizeof *p);
     int st = rt_linsim_state_alloc(&p->S, sim, e);
     if (st) return st;
-    const size_t su = (size_t)(nu ? nu : 1), sy = (size_t)(ny ? ny : 1), sx = (size_t)(nx ? nx : 1);
+    const size_t su = (size_t)(nu ? nu : 1), sy = (size_t)(ny ? ny : 1);
     p->u = calloc(su, sizeof *p->u), p->v0 = calloc(su, sizeof *p->v0), p->v1 = calloc(su, sizeof *p->v1);
     p->cz0 = calloc(sy, sizeof *p->cz0), p->czd0 = calloc(sy, sizeof *p->czd0);
     p->cz1 = calloc(sy, sizeof *p->cz1), p->czd1 = calloc(sy, sizeof *p->czd1);
-    p->z1 = calloc(sx, sizeof *p->z1), p->zd1 = calloc(sx, sizeof *p->zd1);
-    if (!p->u || !p->v0 || !p->v1 || !p->cz0 || !p->czd0 || !p->cz1 || !p->czd1 || !p->z1 || !p->zd1) {
+    if (!p->u || !p->v0 || !p->v1 || !p->cz0 || !p->czd0 || !p->cz1 || !p->czd1) {
         point_free(p);
         return rt_err_set(e, ROTYRE_E_NOMEM, "linear stepper: out of memory (%d states)", nx);
     }
@@ -122,6 +120,42 @@ static void output_at(const rt_lin_stepper *ls, const rt_lin_point *p, const dou
     rt_linsim_feedthrough(ls->sim, u, v, y);
 }
 
+/* modal: the host step integrated exactly for its input linear over it, any length */
+static int advance_modal(rt_lin_stepper *ls, const rt_lin_point *a, rt_lin_point *p, double t, const double *u,
+                         rt_err *e)
+{
+    p->theta = 0;
+    if (!(t > a->t)) return ROTYRE_OK;
+    ++ls->steps;
+    return rt_linsim_modal_step(ls->sim, &p->S, t - a->t, u, NULL, e);
+}
+
+/* the grid points up to t (within ON_GRID), inputs on the host step's line; between grid
+ * points the next one tentatively, on the step's slope continued */
+static int advance_grid(rt_lin_stepper *ls, const rt_lin_point *a, rt_lin_point *p, double t, const double *u,
+                        rt_err *e)
+{
+    int st = ROTYRE_OK;
+    while (!st && grid_time(ls, p->k + 1) <= t + ON_GRID * ls->h) {
+        host_input(ls, a->t, a->u, t, u, grid_time(ls, p->k + 1), ls->ug);
+        st = rt_linsim_step(ls->sim, &p->S, ls->ug, NULL, e);
+        ++p->k, ++ls->steps;
+    }
+    if (st) return st;
+    point_on_grid(ls, p);
+    const double th = (t - grid_time(ls, p->k)) / ls->h;
+    if (!(th > ON_GRID)) return ROTYRE_OK;
+    rt_linsim_state_copy(&ls->work, &p->S);
+    host_input(ls, a->t, a->u, t, u, grid_time(ls, p->k + 1), ls->ug);
+    st = rt_linsim_step(ls->sim, &ls->work, ls->ug, NULL, e);
+    ++ls->steps;
+    if (st) return st;
+    rt_linsim_state_cz(ls->sim, &ls->work, p->cz1, p->czd1);
+    memcpy(p->v1, ls->work.v, (size_t)ls->nu * sizeof *p->v1);
+    p->theta = th;
+    return ROTYRE_OK;
+}
+
 int rt_lin_stepper_advance(rt_lin_stepper *ls, double t, const double *u, double *y, rt_err *e)
 {
     if (!ls->sim) return rt_err_set(e, ROTYRE_E_STATE, "linear stepper: not started");
@@ -134,45 +168,10 @@ int rt_lin_stepper_advance(rt_lin_stepper *ls, double t, const double *u, double
     ls->pending = 0;
     rt_linsim_state_copy(&p->S, &a->S);
     p->k = a->k;
-    int st = ROTYRE_OK;
-    if (ls->modal) { /* exact for the host's input linear over its step, any length */
-        if (t > a->t) st = rt_linsim_modal_step(ls->sim, &p->S, t - a->t, u, NULL, e), ++ls->steps;
-        if (st) return rt_err_prefix(e, st, "linear stepper: t = %.9g s", t);
-        p->t = t, p->theta = 0;
-        memcpy(p->u, u, (size_t)ls->nu * sizeof *p->u);
-        ls->pending = 1;
-        if (y) {
-            output_at(ls, p, u, y);
-            for (int i = 0; i < ls->ny; ++i)
-                if (!isfinite(y[i]))
-                    return rt_err_set(e, ROTYRE_E_SOLVER, "linear stepper: output %d is not finite at t = %.9g s", i, t);
-        }
-        return ROTYRE_OK;
-    }
-    /* grid points up to t (within ON_GRID): inputs on the host step's line */
-    while (!st && grid_time(ls, p->k + 1) <= t + ON_GRID * ls->h) {
-        host_input(ls, a->t, a->u, t, u, grid_time(ls, p->k + 1), ls->ug);
-        st = rt_linsim_step(ls->sim, &p->S, ls->ug, NULL, e);
-        ++p->k, ++ls->steps;
-    }
+    const int st = ls->modal ? advance_modal(ls, a, p, t, u, e) : advance_grid(ls, a, p, t, u, e);
     if (st) return rt_err_prefix(e, st, "linear stepper: t = %.9g s", t);
     p->t = t;
     memcpy(p->u, u, (size_t)ls->nu * sizeof *p->u);
-    point_on_grid(ls, p);
-    const double th = (t - grid_time(ls, p->k)) / ls->h;
-    if (th > ON_GRID) {
-        /* between grid points: the next one tentatively, on the step's slope continued */
-        rt_linsim_state_copy(&ls->work, &p->S);
-        host_input(ls, a->t, a->u, t, u, grid_time(ls, p->k + 1), ls->ug);
-        st = rt_linsim_step(ls->sim, &ls->work, ls->ug, NULL, e);
-        ++ls->steps;
-        if (st) return rt_err_prefix(e, st, "linear stepper: t = %.9g s", t);
-        rt_linsim_state_cz(ls->sim, &ls->work, p->cz1, p->czd1);
-        memcpy(p->v1, ls->work.v, (size_t)ls->nu * sizeof *p->v1);
-        memcpy(p->z1, ls->work.z, (size_t)ls->nx * sizeof *p->z1);
-        memcpy(p->zd1, ls->work.zd, (size_t)ls->nx * sizeof *p->zd1);
-        p->theta = th;
-    }
     ls->pending = 1;
     if (y) {
         output_at(ls, p, u, y);

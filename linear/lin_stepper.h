@@ -32,7 +32,6 @@ typedef struct rt_lin_point {
     double *u;                 /* nu: the host's input at t */
     double *cz0, *czd0, *cz1, *czd1; /* ny: C z, C z' at k and (tentatively) k + 1 */
     double *v0, *v1;           /* nu: du/dt of the derivative recursion at k and k + 1 */
-    double *z1, *zd1;          /* nx: z, z' at k + 1 (those at k are in S) */
 } rt_lin_point;
 
 typedef struct rt_lin_stepper {
