@@ -19,11 +19,11 @@ endforeach()
 # linear mode (ISWTCH 1x2 / MODEL = 'LINEAR'): against the library's linear simulation and SHELL mode
 rotyre_add_test(test_sti_linear SOURCES test_sti_linear.c sti_host_abi.c
                 LIBS rotyre_linear rotyre_core rotyre_roads rotyre_base ${CMAKE_DL_LIBS}
-                ARGS $<TARGET_FILE:rotyre_sti> ${ROTYRE_SOURCE_DIR} ${STI_TMP})
-add_dependencies(test_sti_linear rotyre_sti)
+                ARGS $<TARGET_FILE:rotyre_sti> ${ROTYRE_SOURCE_DIR} ${STI_TMP} $<TARGET_FILE:rotyre>)
+add_dependencies(test_sti_linear rotyre_sti rotyre)
 # the same on the shipped tyre, with the dynamic part of Fz too (hours: make validation)
 add_test(NAME test_sti_linear_shipped
-         COMMAND test_sti_linear $<TARGET_FILE:rotyre_sti> ${ROTYRE_SOURCE_DIR} ${STI_TMP}
+         COMMAND test_sti_linear $<TARGET_FILE:rotyre_sti> ${ROTYRE_SOURCE_DIR} ${STI_TMP} $<TARGET_FILE:rotyre>
                  ${ROTYRE_SOURCE_DIR}/data/tyres/205_55R16.tir dynamic
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(test_sti_linear_shipped PROPERTIES LABELS validation TIMEOUT 10800 ENVIRONMENT "${ROTYRE_TEST_ENV}")

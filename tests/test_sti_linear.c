@@ -20,7 +20,10 @@
  *   5. INTEGRATOR = 'MODAL': 1 ms host steps integrated exactly in modal coordinates, against
  *      the library's modal simulation within 1 % of the swing.
  *
- *   test_sti_linear LIB SRC SCRATCH [TYRE.tir dynamic]
+ *   test_sti_linear LIB SRC SCRATCH ROTYRE [TYRE.tir dynamic]
+ *
+ * ROTYRE: the command-line tool; `rotyre linsim --model --road` on the same case gives the
+ * reference of check 1 a second time, through its CSV (7 digits).
  *
  * With a tyre file (make validation: the shipped 205/55 R16) the same on that tyre, and
  * "dynamic" also asks the dynamic part of Fz (each mode's mean taken off) to be within 10 %.
@@ -188,17 +191,17 @@ static double amplitude(const double *y, int k0, int k1)
 
 int main(int argc, char **argv)
 {
-    if (argc < 4) {
-        fprintf(stderr, "usage: %s LIB SRC SCRATCH\n", argv[0]);
+    if (argc < 5) {
+        fprintf(stderr, "usage: %s LIB SRC SCRATCH ROTYRE [TYRE.tir dynamic]\n", argv[0]);
         return 2;
     }
-    const char *src = argv[2], *scratch = argv[3];
-    if (argc > 4)
-        snprintf(tir_coarse, sizeof tir_coarse, "%s", argv[4]);
+    const char *src = argv[2], *scratch = argv[3], *cli = argv[4];
+    if (argc > 5)
+        snprintf(tir_coarse, sizeof tir_coarse, "%s", argv[5]);
     else
         snprintf(tir_coarse, sizeof tir_coarse, "%s/data/tyres/test_coarse.tir", src);
-    const int dynamic = argc > 5 && !strcmp(argv[5], "dynamic");
-    const char *tag = argc > 4 ? "given" : "coarse"; /* the two variants may run at once */
+    const int dynamic = argc > 6 && !strcmp(argv[6], "dynamic");
+    const char *tag = argc > 5 ? "given" : "coarse"; /* the two variants may run at once */
     snprintf(tir_lin, sizeof tir_lin, "%s/sti_linear_mode_%s.tir", scratch, tag);
     snprintf(tir_file, sizeof tir_file, "%s/sti_linear_mode_file_%s.tir", scratch, tag);
     snprintf(tir_modal, sizeof tir_modal, "%s/sti_linear_mode_modal_%s.tir", scratch, tag);
@@ -239,6 +242,34 @@ int main(int argc, char **argv)
     const double ea = fmax(max_rel(a.Fz, ref.Fz, fz0, 0, N_OUT), max_rel(a.Fx, ref.Fx, fx0, 0, N_OUT));
     fprintf(stderr, "1. plugin (0.1 ms steps) vs library linear simulation: max diff %.3g of the swing\n", ea);
     CHECK_MSG(ea < 1e-6, "%g", ea);
+
+    /* 1b: the same against `rotyre linsim --road` on the model file */
+    {
+        char cmd[16384], csv[4200];
+        snprintf(cmd, sizeof cmd, "\"%s\" linsim --model \"%s\" --road \"%s\" --duration %g --rate %g --out \"%s/linsim_%s\"",
+                 cli, model_mat, road_sine, T_END, 1.0 / H_FINE, scratch, tag);
+        CHECK_MSG(system(cmd) == 0, "%s", cmd);
+        snprintf(csv, sizeof csv, "%s/linsim_%s/linsim.csv", scratch, tag);
+        FILE *f = fopen(csv, "r");
+        CHECK_MSG(f != NULL, "%s", csv);
+        static run cl;
+        char line[1024];
+        long row = 0;
+        int kept = 0;
+        if (f && fgets(line, sizeof line, f)) /* header: t, the input, Fx Fy Fz Mx My Mz */
+            while (fgets(line, sizeof line, f)) {
+                double t, zin, fx, fy, fz;
+                if (sscanf(line, "%lf,%lf,%lf,%lf,%lf", &t, &zin, &fx, &fy, &fz) == 5 && row % 10 == 0 && kept < N_OUT)
+                    cl.Fx[kept] = fx, cl.Fz[kept] = fz, ++kept;
+                ++row;
+            }
+        if (f) fclose(f);
+        const double ec = fmax(max_rel(a.Fz, cl.Fz, fz0, 0, kept), max_rel(a.Fx, cl.Fx, fx0, 0, kept));
+        fprintf(stderr, "1b. plugin vs `rotyre linsim --road` (%d samples of its CSV): max diff %.3g of the swing\n", kept,
+                ec);
+        CHECK(kept == N_OUT - 1);
+        CHECK_MSG(ec < 1e-5, "%g (7 digits in the CSV)", ec);
+    }
 
     /* 2: the model file, 1 ms host steps with differencing and rejected steps; a clean run */
     host_opts ob = {102, 1, 1, 1, 0.0, tir_file, road_sine, N_OUT};
