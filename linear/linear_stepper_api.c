@@ -36,7 +36,7 @@ struct rotyre_linear_stepper {
     int patch_nx, patch_ny;
     double c0[3], Rref[9];           /* reference carrier at t0 in the start's road frame */
     rt_ground_state g0, gnext;       /* ground at the start; given for the next advance */
-    int ground_given, ground_new;
+    int ground_given;                /* a ground state came before the start */
     lin_track acc, pend;
     double psi0;                     /* driven: the rim angle at the start (unwrapped origin) */
     double *u, *dv, *y;              /* nu, nu, ny + 1 (a free rim's spin deviation last) */
@@ -376,7 +376,6 @@ int rotyre_linear_stepper_start(rotyre_linear_stepper *s, rotyre_linear *m, cons
     /* the reference: the host's start in the road frame, heading level, the model's axle height */
     ground_at_start(s, t0, &s->g0);
     s->gnext = s->g0;
-    s->ground_new = 0;
     double c[3], R[9];
     to_road0(s, k0, c, R);
     double hx[3] = {R[0], R[1], 0.0};
