@@ -39,46 +39,77 @@ void rt_envelope_add(rt_envelope *E, const double *pts, int n, double fn_min)
     }
 }
 
-/* one row: touched cells their mean, the rest bridged linearly, held at the ends; touched cells */
-static int bridge_row(const rt_envelope *E, int j, double *z)
+/* along row j: the gaps between two known cells no longer than bridge_max, bridged linearly */
+static void bridge_row(const rt_envelope *E, int j, double bridge_max, double *z, unsigned char *known)
 {
     const int nx = E->nx;
-    int last = -1, touched = 0;
+    int last = -1;
     for (int i = 0; i < nx; ++i) {
         const long c = i + (long)nx * j;
-        if (!E->count[c]) continue;
-        z[c] = E->zsum[c] / E->count[c];
-        ++touched;
+        if (!known[c]) continue;
+        if (last >= 0 && i - last > 1 && (!(bridge_max > 0) || (i - last) * E->dx <= bridge_max)) {
+            const long a = last + (long)nx * j;
+            for (int q = last + 1; q < i; ++q) {
+                z[q + (long)nx * j] = z[a] + (z[c] - z[a]) * (q - last) / (double)(i - last);
+                known[q + (long)nx * j] = 1;
+            }
+        }
+        last = i;
+    }
+}
+
+/* column i: unknown cells from the nearest known rows on both sides (linear in y), or the one side */
+static void fill_column(const rt_envelope *E, int i, double *z, unsigned char *known)
+{
+    const int nx = E->nx, ny = E->ny;
+    int below = -1;
+    for (int j = 0; j < ny; ++j) {
+        if (!known[i + (long)nx * j]) continue;
+        const double zj = z[i + (long)nx * j];
+        for (int q = below + 1; q < j; ++q) /* below < 0: held before the first known row */
+            z[i + (long)nx * q] = below < 0 ? zj : z[i + (long)nx * below] + (zj - z[i + (long)nx * below]) * (q - below) / (double)(j - below);
+        below = j;
+    }
+    for (int q = below + 1; below >= 0 && q < ny; ++q) z[i + (long)nx * q] = z[i + (long)nx * below];
+    for (int j = 0; below >= 0 && j < ny; ++j) known[i + (long)nx * j] = 1;
+}
+
+/* row j, after the columns: the columns nothing reached, bridged and held along the row */
+static void hold_row(const rt_envelope *E, int j, double *z, const unsigned char *known)
+{
+    const int nx = E->nx;
+    int last = -1;
+    for (int i = 0; i < nx; ++i) {
+        const long c = i + (long)nx * j;
+        if (!known[c]) continue;
         if (last < 0)
-            for (int q = 0; q < i; ++q) z[q + (long)nx * j] = z[c]; /* held before the first */
+            for (int q = 0; q < i; ++q) z[q + (long)nx * j] = z[c];
         else
-            for (int q = last + 1; q < i; ++q) /* bridged */
+            for (int q = last + 1; q < i; ++q)
                 z[q + (long)nx * j] = z[last + (long)nx * j] + (z[c] - z[last + (long)nx * j]) * (q - last) / (double)(i - last);
         last = i;
     }
     for (int q = last + 1; last >= 0 && q < nx; ++q) z[q + (long)nx * j] = z[last + (long)nx * j];
-    return touched;
 }
 
-long rt_envelope_heights(const rt_envelope *E, double *z, rt_err *e)
+long rt_envelope_heights(const rt_envelope *E, double bridge_max, double *z, rt_err *e)
 {
+    const long n = (long)E->nx * E->ny;
     long touched = 0;
-    int *row_ok = malloc((size_t)E->ny * sizeof *row_ok);
-    if (!row_ok) return rt_err_set(e, ROTYRE_E_NOMEM, "envelope: out of memory");
-    for (int j = 0; j < E->ny; ++j) touched += (row_ok[j] = bridge_row(E, j, z));
+    unsigned char *known = calloc((size_t)n, 1);
+    if (!known) return rt_err_set(e, ROTYRE_E_NOMEM, "envelope: out of memory");
+    for (long c = 0; c < n; ++c)
+        if (E->count[c]) z[c] = E->zsum[c] / E->count[c], known[c] = 1, ++touched;
     if (touched == 0) {
-        free(row_ok);
+        free(known);
         return rt_err_set(e, ROTYRE_E_STATE, "envelope: no tread element touched the grid (%d x %d cells from x = %g m)",
                           E->nx, E->ny, E->x0);
     }
-    for (int j = 0; j < E->ny; ++j) {
-        if (row_ok[j]) continue;
-        int best = -1; /* the nearest touched row */
-        for (int q = 0; q < E->ny; ++q)
-            if (row_ok[q] && (best < 0 || abs(q - j) < abs(best - j))) best = q;
-        for (int i = 0; i < E->nx; ++i) z[i + (long)E->nx * j] = z[i + (long)E->nx * best];
-    }
-    free(row_ok);
+    for (int j = 0; j < E->ny; ++j) bridge_row(E, j, bridge_max, z, known);
+    for (int i = 0; i < E->nx; ++i) fill_column(E, i, z, known);
+    /* every column with a known cell is now complete, so every row has the same known columns */
+    for (int j = 0; j < E->ny; ++j) hold_row(E, j, z, known);
+    free(known);
     return touched;
 }
 

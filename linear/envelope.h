@@ -3,9 +3,11 @@
  * actually touches it. A nonlinear tyre (the 'golden tyre', its own property file) rolls over
  * the road; every tread element in contact marks the road height under its tip in a regular
  * grid. Cells no element touched are gaps the tyre could not reach (a crack, the corners at a
- * cleat's foot, or just between the elements' landing points): each row along the heading is
- * bridged linearly between its touched cells, and held beyond the first and last. The linear
- * model then reads this grid instead of the raw road.
+ * cleat's foot, or just between the elements' landing points): along the heading, a gap between
+ * two touched cells of a row no longer than the golden tyre's footprint is bridged linearly (the
+ * tyre spanned it); what is left comes from the nearest filled rows across (a lane the
+ * elements seldom landed in is not extrapolated from its few touches); columns nothing reached
+ * are held along the rows. The linear model then reads this grid instead of the raw road.
  *
  * The fast geometric alternative: the closing of each lane's profile with a disc (the rigid
  * wheel of radius R; optionally a flat of length L at its bottom, the footprint): the lowest
@@ -30,11 +32,13 @@ void rt_envelope_free(rt_envelope *E);
 void rt_envelope_add(rt_envelope *E, const double *pts, int n, double fn_min);
 
 /**
- * The enveloped heights z[i + nx j]: the mean touched height of touched cells, rows bridged
- * linearly between touched cells and held beyond them; a row no element touched takes the
- * nearest touched row. Returns the number of touched cells (0: ROTYRE_E_STATE in e).
+ * The enveloped heights z[i + nx j]: the mean touched height of touched cells; gaps along a row
+ * between two touched cells at most bridge_max apart (<= 0: any) bridged linearly; then every
+ * column's unknown cells linear in y between the nearest known rows (held beyond them); columns
+ * with nothing known bridged and held along the rows. Returns the number of touched cells (0:
+ * ROTYRE_E_STATE in e).
  */
-long rt_envelope_heights(const rt_envelope *E, double *z, rt_err *e);
+long rt_envelope_heights(const rt_envelope *E, double bridge_max, double *z, rt_err *e);
 
 /**
  * Closing of the profile z[0..n-1] (spacing dx) with a structuring outline b(xi) >= 0, b(0) = 0:

@@ -33,6 +33,7 @@ static int grid_of(rotyre_tyre *t, const rotyre_envelope_opts *o, rotyre_envelop
 typedef struct env_ctx {
     rt_envelope E;
     double fn_min;
+    double footprint; /* the longest stretch along x the elements in contact spanned in a sample */
     long samples;
 } env_ctx;
 
@@ -40,6 +41,12 @@ static int collect(void *user, const rotyre_sample *s)
 {
     env_ctx *c = user;
     rt_envelope_add(&c->E, s->contact_points, s->n_contact_points, c->fn_min);
+    double lo = INFINITY, hi = -INFINITY;
+    for (int k = 0; k < s->n_contact_points; ++k) {
+        const double *p = &s->contact_points[4 * k];
+        if (p[3] >= c->fn_min && isfinite(p[0])) lo = fmin(lo, p[0]), hi = fmax(hi, p[0]);
+    }
+    if (hi > lo) c->footprint = fmax(c->footprint, hi - lo);
     ++c->samples;
     return 0;
 }
@@ -52,7 +59,7 @@ int rotyre_envelope_run(rotyre_tyre *golden, rotyre_road *road, const rotyre_env
     rotyre_envelope_opts o;
     int st = grid_of(golden, opts, &o, res);
     if (st) return st;
-    env_ctx c = {{0}, o.fn_min, 0};
+    env_ctx c = {{0}, o.fn_min, 0.0, 0};
     if ((st = rt_envelope_init(&c.E, res->nx, res->ny, res->x0, res->y0, res->dx, res->dy, e))) return st;
     rotyre_roll_opts ro;
     memset(&ro, 0, sizeof ro);
@@ -69,7 +76,9 @@ int rotyre_envelope_run(rotyre_tyre *golden, rotyre_road *road, const rotyre_env
         if (!z) st = rt_err_set(e, ROTYRE_E_NOMEM, "envelope: out of memory");
     }
     if (!st) {
-        const long touched = rt_envelope_heights(&c.E, z, e);
+        /* a gap longer than the golden tyre's footprint is not one it bridged (it would have
+           dropped into it): such gaps are filled from the lanes beside */
+        const long touched = rt_envelope_heights(&c.E, c.footprint, z, e);
         if (touched < 0) st = (int)touched;
         else res->touched_cells = touched;
     }

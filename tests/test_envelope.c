@@ -58,8 +58,8 @@ int main(void)
     rt_profile_closing(z, n, dx, R, 0.1, c);
     CHECK_MSG(fabs(c[kc]) < 1e-12, "crack under a flat outline at %g m", c[kc]);
 
-    /* 4. the golden-tyre grid: touched cells their mean, bridged between, held at the ends, an
-          untouched row from its nearest touched one */
+    /* 4. the golden-tyre grid: touched cells their mean, bridged between along a row, the rest
+          from the rows across, columns nothing reached held along the rows */
     rt_envelope E;
     CHECK(rt_envelope_init(&E, 11, 3, 0.0, -0.01, 0.01, 0.01, &e) == ROTYRE_OK);
     const double pts[] = {0.02, -0.01, 1e-3, 10, 0.02, -0.01, 3e-3, 10, /* mean 2 mm at (2, 0) */
@@ -67,16 +67,39 @@ int main(void)
                           0.05, 0.01, 1e-3, 10};
     rt_envelope_add(&E, pts, 5, 0.5);
     double zz[33];
-    CHECK(rt_envelope_heights(&E, zz, &e) == 3);
+    CHECK(rt_envelope_heights(&E, 0.1, zz, &e) == 3);
     CHECK_NEAR(zz[2], 2e-3, 1e-15);
     CHECK_NEAR(zz[0], 2e-3, 1e-15);                  /* held before the first */
     CHECK_NEAR(zz[5], 2e-3 + 3e-3 * 3 / 6, 1e-15);   /* bridged between 2 and 8 */
     CHECK_NEAR(zz[10], 5e-3, 1e-15);                 /* held after the last */
-    CHECK_NEAR(zz[11 + 4], zz[4], 1e-15);            /* row 1: nearest touched row (0 and 2 tie: 0) */
-    CHECK_NEAR(zz[22 + 0], 1e-3, 1e-15);             /* row 2: its single touch, held */
+    CHECK_NEAR(zz[22 + 5], 1e-3, 1e-15);             /* row 2: its touch */
+    CHECK_NEAR(zz[11 + 5], 0.5 * (zz[5] + 1e-3), 1e-15); /* row 1: between rows 0 and 2 */
+    CHECK_NEAR(zz[11 + 4], zz[4], 1e-15);            /* only row 0 known in column 4: held across */
+    CHECK_NEAR(zz[22 + 0], 2e-3, 1e-15);             /* row 2 before: from row 0, not its one touch */
+    /* a gap longer than bridge_max is not bridged along the row: 6 cells > 0.05 m */
+    CHECK(rt_envelope_heights(&E, 0.05, zz, &e) == 3);
+    CHECK_NEAR(zz[5], 1e-3, 1e-15);                  /* row 0 at 5: from row 2's touch */
+    rt_envelope_free(&E);
+    /* a lane the elements seldom landed in (touched only on a plank's top) takes the lanes
+       beside before and after the plank, not its top height held to the ends */
+    CHECK(rt_envelope_init(&E, 40, 3, 0.0, -0.01, 0.01, 0.01, &e) == ROTYRE_OK);
+    for (int i = 0; i < 40; ++i)
+        for (int j = 0; j < 3; j += 2) {
+            const double p[4] = {0.01 * i, -0.01 + 0.01 * j, (i >= 15 && i < 25) ? 4e-3 : 0.0, 10};
+            rt_envelope_add(&E, p, 1, 0.5);
+        }
+    for (int i = 18; i < 22; ++i) {
+        const double p[4] = {0.01 * i, 0.0, 4e-3, 10};
+        rt_envelope_add(&E, p, 1, 0.5);
+    }
+    double zp[120];
+    CHECK(rt_envelope_heights(&E, 0.1, zp, &e) == 84);
+    CHECK_MSG(fabs(zp[40 + 2]) < 1e-15 && fabs(zp[40 + 35]) < 1e-15, "sparse lane before/after the plank: %g, %g",
+              zp[40 + 2], zp[40 + 35]);
+    CHECK_NEAR(zp[40 + 16], 4e-3, 1e-15);
     rt_envelope_free(&E);
     CHECK(rt_envelope_init(&E, 11, 1, 0.0, 0.0, 0.01, 0.01, &e) == ROTYRE_OK);
-    CHECK(rt_envelope_heights(&E, zz, &e) == ROTYRE_E_STATE); /* nothing touched: an error */
+    CHECK(rt_envelope_heights(&E, 0.0, zz, &e) == ROTYRE_E_STATE); /* nothing touched: an error */
     rt_envelope_free(&E);
     free(z), free(c);
     return check_failures ? 1 : 0;
