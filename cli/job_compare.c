@@ -780,7 +780,7 @@ static void help_cleat(FILE *f)
     fprintf(f,
             "usage: rotyre compare cleat [--tyre FILE.tir] [--golden FILE.tir] [--load N] [--speed M/S]\n"
             "                            [--height M] [--length M] [--bevel M] [--start M] [--rate HZ]\n"
-            "                            [--settle S] [--out DIR]\n\n"
+            "                            [--settle S] [--split] [--out DIR]\n\n"
             "The paper's Figs 11 and 13: the nonlinear tyre over a plank (default the 4 mm x 200 mm trapeze\n"
             "with 4 mm bevels, leading edge at --start 0.5 m) at --speed (10 m/s), the axle at the steady\n"
             "state's height, against the linear model fed by the phase-delayed patch with the raw road,\n"
@@ -789,7 +789,12 @@ static void help_cleat(FILE *f)
             "edge 0.15 m ahead of the wheel centre to the trailing edge 0.15 m behind it plus 30 ms. Writes\n"
             "DIR (default out/compare-cleat): summary.json (rms_error_raw_Fx_N, rms_error_raw_Fz_N,\n"
             "rms_error_enveloped_Fx_N, rms_error_enveloped_Fz_N, rms_error_geometric_*, over the event),\n"
-            "cleat.csv, cleat.png, the roads (cleat.rdf, enveloped.rgd, geometric.rgd).\n");
+            "cleat.csv, cleat.png, the roads (cleat.rdf, enveloped.rgd, geometric.rgd).\n"
+            "--split: also roll the nonlinear tyre over the golden-tyre envelope (DIR/nonlinear-enveloped/),\n"
+            "which splits the enveloped error into what the envelope changes for the nonlinear tyre\n"
+            "(rms_split_envelope_*: nonlinear on the raw road against nonlinear on the envelope) and the\n"
+            "linearisation on the same road (rms_split_linearisation_*: nonlinear against linear, both on\n"
+            "the envelope).\n");
 }
 
 static double rms_window(const double *a, const double *b, long k0, long k1)
@@ -807,11 +812,12 @@ static int compare_cleat(int argc, char **argv)
     if (slash) snprintf(slash + 1, sizeof golden_default - (size_t)(slash + 1 - golden_default), "golden_245_40R18.tir");
     const char *tyre = cli_default_tyre(), *golden = golden_default, *out = "out/compare-cleat";
     double load = 0, speed = 10, h = 0.004, len = 0.2, bevel = 0.004, start = 0.5, rate = 10000, settle = 0.1;
+    int split = 0;
     const cli_optdef defs[] = {
         {"--tyre", CLI_STR, &tyre},   {"--golden", CLI_STR, &golden}, {"--out", CLI_STR, &out},
         {"--load", CLI_NUM, &load},   {"--speed", CLI_NUM, &speed},   {"--height", CLI_NUM, &h},
         {"--length", CLI_NUM, &len},  {"--bevel", CLI_NUM, &bevel},   {"--start", CLI_NUM, &start},
-        {"--rate", CLI_NUM, &rate},   {"--settle", CLI_NUM, &settle},
+        {"--rate", CLI_NUM, &rate},   {"--settle", CLI_NUM, &settle}, {"--split", CLI_FLAG, &split},
     };
     const int pr = cli_parse("compare cleat", argc, argv, defs, (int)(sizeof defs / sizeof defs[0]), help_cleat);
     if (pr) return pr == 1 ? 0 : 2;
@@ -822,8 +828,9 @@ static int compare_cleat(int argc, char **argv)
     rotyre_tyre *t = cli_open_tyre("compare cleat", tyre, out), *g = t ? cli_open_tyre("compare cleat", golden, NULL) : NULL;
     rotyre_road *raw = rotyre_road_new(), *env = rotyre_road_new(), *geo = rotyre_road_new();
     rotyre_linear *lin = rotyre_linear_new();
-    poster_record rec;
+    poster_record rec, rec_env;
     memset(&rec, 0, sizeof rec);
+    memset(&rec_env, 0, sizeof rec_env);
     double *y[3] = {NULL, NULL, NULL};
     char msg[4600] = "";
     int st = ROTYRE_E_NOMEM;
@@ -881,6 +888,14 @@ static int compare_cleat(int argc, char **argv)
     if ((st = nonlinear_run(t, raw, speed, load, info.axle_height, duration, rate, settle, out, &rec, &w_nl, msg,
                             sizeof msg)) < 0)
         goto done;
+    double w_nl_env = 0;
+    if (split) {
+        char sdir[4300];
+        snprintf(sdir, sizeof sdir, "%s/nonlinear-enveloped", out);
+        if ((st = nonlinear_run(t, env, speed, load, info.axle_height, duration, rate, settle, sdir, &rec_env, &w_nl_env,
+                                msg, sizeof msg)) < 0)
+            goto done;
+    }
     const long n = rec.n;
     const double dt = 1.0 / rate;
     const rotyre_road *roads[3] = {raw, env, geo};
@@ -896,7 +911,7 @@ static int compare_cleat(int argc, char **argv)
     const int iq[2] = {rotyre_linear_output_index(lin, "Fx"), rotyre_linear_output_index(lin, "Fz")};
     double *dn[2] = {malloc((size_t)n * sizeof(double)), malloc((size_t)n * sizeof(double))};
     double *dl[3][2];
-    double err[3][2], base[2] = {0, 0};
+    double err[3][2], base[2] = {0, 0}, split_env[2] = {NAN, NAN}, split_lin[2] = {NAN, NAN};
     for (int r = 0; r < 3; ++r)
         for (int o = 0; o < 2; ++o) dl[r][o] = malloc((size_t)n * sizeof(double));
     for (int o = 0; o < 2; ++o) {
@@ -910,30 +925,47 @@ static int compare_cleat(int argc, char **argv)
     }
     for (int r = 0; r < 3; ++r)
         for (int o = 0; o < 2; ++o) err[r][o] = dn[o] && dl[r][o] ? rms_window(dn[o], dl[r][o], k0, k1) : NAN;
+    for (int o = 0; split && rec_env.n >= n && o < 2; ++o) { /* the nonlinear tyre on the envelope, less its own level */
+        const double *ye = o == 0 ? rec_env.fx : rec_env.fz;
+        double be = 0;
+        for (long k = 0; k < k0; ++k) be += ye[k];
+        be = k0 > 0 ? be / k0 : 0.0;
+        double se = 0, sl = 0;
+        for (long k = k0; dn[o] && dl[1][o] && k < k1; ++k) {
+            se += (dn[o][k] - (ye[k] - be)) * (dn[o][k] - (ye[k] - be));
+            sl += ((ye[k] - be) - dl[1][o][k]) * ((ye[k] - be) - dl[1][o][k]);
+        }
+        if (k1 > k0 && dn[o] && dl[1][o]) split_env[o] = sqrt(se / (k1 - k0)), split_lin[o] = sqrt(sl / (k1 - k0));
+    }
+    const int split_rows = split && rec_env.n >= n;
     FILE *cf = cli_open_out(out, "cleat.csv");
     if (cf) {
         fprintf(cf, "t_s,x_m,Fx_nonlinear_N,Fz_nonlinear_N,Fx_linear_raw_N,Fz_linear_raw_N,Fx_linear_enveloped_N,"
-                    "Fz_linear_enveloped_N,Fx_linear_geometric_N,Fz_linear_geometric_N\n");
+                    "Fz_linear_enveloped_N,Fx_linear_geometric_N,Fz_linear_geometric_N%s\n",
+                split_rows ? ",Fx_nonlinear_enveloped_N,Fz_nonlinear_enveloped_N" : "");
         for (long k = 0; k < n; ++k) {
             fprintf(cf, "%.6g,%.6g,%.7g,%.7g", k * dt, speed * k * dt, rec.fx[k], rec.fz[k]);
             for (int r = 0; r < 3; ++r)
                 for (int o = 0; o < 2; ++o) fprintf(cf, ",%.7g", base[o] + y[r][(size_t)k * info.ny + iq[o]]);
+            if (split_rows) fprintf(cf, ",%.7g,%.7g", rec_env.fx[k], rec_env.fz[k]);
             fprintf(cf, "\n");
         }
         fclose(cf);
-        char script[2400];
+        char script[2800];
+        const char *extra[2] = {split_rows ? ", '' every ::1 using 1:11 with lines dt 3 title 'nonlinear, on the envelope'" : "",
+                                split_rows ? ", '' every ::1 using 1:12 with lines dt 3 title 'nonlinear, on the envelope'" : ""};
         snprintf(script, sizeof script,
                  "set terminal pngcairo size 1000,800\nset output 'cleat.png'\nset datafile separator ','\n"
                  "set multiplot layout 2,1 title 'cleat %.3g x %.3g m at %.3g m/s: nonlinear vs linear'\nset grid\n"
                  "set xrange [%g:%g]\nset ylabel 'Fx [N]'\n"
                  "plot 'cleat.csv' every ::1 using 1:3 with lines lw 2 title 'nonlinear', '' every ::1 using 1:5 with lines "
                  "title 'linear, raw road', '' every ::1 using 1:7 with lines lw 2 title 'linear, golden-tyre envelope', "
-                 "'' every ::1 using 1:9 with lines dt 2 title 'linear, geometric closing'\n"
+                 "'' every ::1 using 1:9 with lines dt 2 title 'linear, geometric closing'%s\n"
                  "set ylabel 'Fz [N]'\nset xlabel 't [s]'\n"
                  "plot 'cleat.csv' every ::1 using 1:4 with lines lw 2 title 'nonlinear', '' every ::1 using 1:6 with lines "
                  "title 'linear, raw road', '' every ::1 using 1:8 with lines lw 2 title 'linear, golden-tyre envelope', "
-                 "'' every ::1 using 1:10 with lines dt 2 title 'linear, geometric closing'\nunset multiplot\n",
-                 h, len, speed, k0 * dt, (k1 - 1) * dt);
+                 "'' every ::1 using 1:10 with lines dt 2 title 'linear, geometric closing'%s\nunset multiplot\n",
+                 h, len, speed, k0 * dt, (k1 - 1) * dt, extra[0], extra[1]);
         cli_gnuplot(out, "cleat.gp", script);
     }
     for (int o = 0; o < 2; ++o) free(dn[o]);
@@ -951,6 +983,13 @@ static int compare_cleat(int argc, char **argv)
         cli_json_num(js, "rms_error_enveloped_Fz_N", err[1][1], 0);
         cli_json_num(js, "rms_error_geometric_Fx_N", err[2][0], 0);
         cli_json_num(js, "rms_error_geometric_Fz_N", err[2][1], 0);
+        if (split) {
+            cli_json_num(js, "rms_split_envelope_Fx_N", split_env[0], 0);
+            cli_json_num(js, "rms_split_envelope_Fz_N", split_env[1], 0);
+            cli_json_num(js, "rms_split_linearisation_Fx_N", split_lin[0], 0);
+            cli_json_num(js, "rms_split_linearisation_Fz_N", split_lin[1], 0);
+            cli_json_num(js, "wall_nonlinear_enveloped_s", w_nl_env, 0);
+        }
         cli_json_num(js, "golden_touched_cells", (double)er.touched_cells, 0);
         cli_json_num(js, "geometric_radius_m", R, 0), cli_json_num(js, "geometric_flat_m", L, 0);
         cli_json_num(js, "wall_envelope_s", w_env, 0), cli_json_num(js, "wall_nonlinear_s", w_nl, 1);
@@ -960,6 +999,10 @@ static int compare_cleat(int argc, char **argv)
     printf("compare cleat: rms error over the event, Fx / Fz [N]: raw %.1f / %.1f, enveloped %.1f / %.1f, "
            "geometric %.1f / %.1f; results in %s/\n",
            err[0][0], err[0][1], err[1][0], err[1][1], err[2][0], err[2][1], out);
+    if (split)
+        printf("compare cleat: the enveloped error split, Fx / Fz [N]: the envelope for the nonlinear tyre %.1f / %.1f, "
+               "the linearisation on the envelope %.1f / %.1f\n",
+               split_env[0], split_env[1], split_lin[0], split_lin[1]);
     st = 0;
 done:
     if (st < 0) {
@@ -969,6 +1012,7 @@ done:
     }
     for (int r = 0; r < 3; ++r) free(y[r]);
     free(rec.z), free(rec.fz), free(rec.fx);
+    free(rec_env.z), free(rec_env.fz), free(rec_env.fx);
     rotyre_linear_free(lin);
     rotyre_road_free(raw), rotyre_road_free(env), rotyre_road_free(geo);
     rotyre_tyre_free(g), rotyre_tyre_free(t);
