@@ -19,6 +19,8 @@
  *      equilibrium there (constant forces, Fz above the steady load).
  *   5. INTEGRATOR = 'MODAL': 1 ms host steps integrated exactly in modal coordinates, against
  *      the library's modal simulation within 1 % of the swing.
+ *   6. the road from the host's TYDEX ROAD routine (ISWTCH 2xx), answering with the sine road
+ *      file's heights: the same results as the plugin reading the file, bit for bit.
  *
  *   test_sti_linear LIB SRC SCRATCH ROTYRE [TYRE.tir dynamic]
  *
@@ -49,6 +51,24 @@
 
 static char tir_coarse[4096], tir_lin[4096], tir_file[4096], tir_modal[4096], road_sine[4096], model_mat[4096];
 static double axle_h, rolling_r, last_kz;
+
+/* the host's road for check 6: the TYDEX ROAD prototype answering with a road file's heights
+ * and gradients, read through rotyre's public API; calls and failures counted */
+static struct {
+    rotyre_road *road;
+    long calls, failed;
+} host_road_state;
+
+static void host_road(ROTYRE_STI_TYDEX_ROAD_ARGS)
+{
+    (void)time, (void)iflag, (void)jflag, (void)idtyre, (void)idroad, (void)nropar, (void)ropar, (void)nchrds;
+    (void)chrdst, (void)len_chrdst, (void)nprsur, (void)ddz;
+    double g[2], mu;
+    ++host_road_state.calls;
+    *ierr = rotyre_road_eval(host_road_state.road, xy[0], xy[1], z, g, &mu) ? 2 : 0;
+    if (*ierr) ++host_road_state.failed;
+    *nroad = 3, *dflag = 1, dz[0] = g[0], dz[1] = g[1], prsurf[0] = mu;
+}
 
 typedef struct run {
     double t[N_OUT], Fx[N_OUT], Fz[N_OUT];
@@ -322,6 +342,23 @@ int main(int argc, char **argv)
     fprintf(stderr, "5. modal, 1 ms steps vs the library's modal simulation: max diff %.3g of the swing; vs the implicit: "
             "%.3g (Fz %.3g)\n", ee, em, emz);
     CHECK_MSG(ee < 0.01, "%g", ee);
+
+    /* 6: the host's ROAD routine instead of the file (ISWTCH hundreds digit 2) */
+    {
+        static run hr;
+        host_road_state.road = rotyre_road_new();
+        CHECK(host_road_state.road && rotyre_road_load(host_road_state.road, road_sine) == 0);
+        H.road = (void (*)(void))host_road;
+        H.chrdst = "host sine";
+        host_opts oh = {202, 1, 0, 0, 0.0, tir_file, "host sine", N_OUT};
+        CHECK(host_run(&H, 7, &oh, &hr) == 0);
+        H.road = NULL, H.chrdst = NULL;
+        const int same = !memcmp(hr.Fz, b_clean.Fz, sizeof hr.Fz) && !memcmp(hr.Fx, b_clean.Fx, sizeof hr.Fx);
+        fprintf(stderr, "6. host ROAD routine (ISWTCH 202): %ld calls, %ld failed; against the file road: %s\n",
+                host_road_state.calls, host_road_state.failed, same ? "bit-identical" : "DIFFERENT");
+        CHECK(same && host_road_state.calls > N_OUT && host_road_state.failed == 0);
+        rotyre_road_free(host_road_state.road);
+    }
 
     /* 4: 1 mm low on a flat road: an equilibrium start */
     host_opts od = {102, 1, 0, 0, -1e-3, tir_file, "flat", 51};
