@@ -19,8 +19,9 @@ static void help(FILE *f)
             "data/tyres/golden_245_40R18.tir) rolls over the road with the wheel centre from --x0 to --x1\n"
             "(default 0 .. 1 m) at --speed (5 m/s) and --load (its FNOMIN); the road heights under its tread\n"
             "elements in contact fill a grid of --dx x --dy (2 x 10 mm) over --width (0.2 m) about --y0, and\n"
-            "the cells no element touched are bridged along x. geometric: each lane closed with the golden\n"
-            "tyre's rigid outline (its static footprint length as a flat, its loaded radius), no tyre run.\n"
+            "the cells no element touched are bridged along x (gaps up to its footprint), the rest filled\n"
+            "from the lanes beside. geometric: each lane closed with the golden tyre's rigid outline (its\n"
+            "static footprint length as a flat, its loaded radius), no tyre run.\n"
             "Writes -o (default DIR/enveloped.rgd; geometric: DIR/geometric.rgd, both: the two) and in DIR\n"
             "(default out/envelope) summary.json, profile.csv and profile.png (the centre lane: raw road and\n"
             "the envelopes).\n");

@@ -430,7 +430,8 @@ typedef struct rotyre_envelope_result {
 /**
  * Golden-tyre enveloping: roll `golden` (any property file) over `road` from x_start to x_end,
  * collect the road height under every tread element in contact, bridge the cells no element
- * touched (linearly along x per row) and write the enveloped height grid as a .rgd file (a road
+ * touched (linearly along x per row over gaps up to the golden tyre's footprint, the rest from
+ * the rows beside) and write the enveloped height grid as a .rgd file (a road
  * the linear model can read). Errors in rotyre_last_error(golden).
  */
 int rotyre_envelope_run(rotyre_tyre *golden, rotyre_road *road, const rotyre_envelope_opts *opts,
