@@ -952,8 +952,9 @@ static int compare_cleat(int argc, char **argv)
         }
         fclose(cf);
         char script[2800];
-        const char *extra[2] = {split_rows ? ", '' every ::1 using 1:11 with lines dt 3 title 'nonlinear, on the envelope'" : "",
-                                split_rows ? ", '' every ::1 using 1:12 with lines dt 3 title 'nonlinear, on the envelope'" : ""};
+        const char *extra[2] = {
+            split_rows ? ", '' every ::1 using 1:11 with lines dt 3 lw 2 lc rgb 'black' title 'nonlinear, on the envelope'" : "",
+            split_rows ? ", '' every ::1 using 1:12 with lines dt 3 lw 2 lc rgb 'black' title 'nonlinear, on the envelope'" : ""};
         snprintf(script, sizeof script,
                  "set terminal pngcairo size 1000,800\nset output 'cleat.png'\nset datafile separator ','\n"
                  "set multiplot layout 2,1 title 'cleat %.3g x %.3g m at %.3g m/s: nonlinear vs linear'\nset grid\n"
