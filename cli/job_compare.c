@@ -797,6 +797,14 @@ static void help_cleat(FILE *f)
             "the envelope).\n");
 }
 
+/* the mean of y over [0, k0): a nonlinear run's steady level before the event */
+static double mean_before(const double *y, long k0)
+{
+    double s = 0;
+    for (long k = 0; k < k0; ++k) s += y[k];
+    return k0 > 0 ? s / k0 : 0.0;
+}
+
 static double rms_window(const double *a, const double *b, long k0, long k1)
 {
     double s = 0;
@@ -916,9 +924,7 @@ static int compare_cleat(int argc, char **argv)
         for (int o = 0; o < 2; ++o) dl[r][o] = malloc((size_t)n * sizeof(double));
     for (int o = 0; o < 2; ++o) {
         const double *ynl = o == 0 ? rec.fx : rec.fz;
-        long nb = 0;
-        for (long k = 0; k < k0; ++k) base[o] += ynl[k], ++nb; /* before the event: steady rolling */
-        base[o] = nb ? base[o] / nb : 0.0;
+        base[o] = mean_before(ynl, k0); /* before the event: steady rolling */
         for (long k = 0; dn[o] && k < n; ++k) dn[o][k] = ynl[k] - base[o];
         for (int r = 0; r < 3; ++r)
             for (long k = 0; dl[r][o] && k < n; ++k) dl[r][o][k] = y[r][(size_t)k * info.ny + iq[o]];
@@ -927,9 +933,7 @@ static int compare_cleat(int argc, char **argv)
         for (int o = 0; o < 2; ++o) err[r][o] = dn[o] && dl[r][o] ? rms_window(dn[o], dl[r][o], k0, k1) : NAN;
     for (int o = 0; split && rec_env.n >= n && o < 2; ++o) { /* the nonlinear tyre on the envelope, less its own level */
         const double *ye = o == 0 ? rec_env.fx : rec_env.fz;
-        double be = 0;
-        for (long k = 0; k < k0; ++k) be += ye[k];
-        be = k0 > 0 ? be / k0 : 0.0;
+        const double be = mean_before(ye, k0);
         double se = 0, sl = 0;
         for (long k = k0; dn[o] && dl[1][o] && k < k1; ++k) {
             se += (dn[o][k] - (ye[k] - be)) * (dn[o][k] - (ye[k] - be));

@@ -39,57 +39,30 @@ void rt_envelope_add(rt_envelope *E, const double *pts, int n, double fn_min)
     }
 }
 
-/* along row j: the gaps between two known cells no longer than bridge_max, bridged linearly */
-static void bridge_row(const rt_envelope *E, int j, double bridge_max, double *z, unsigned char *known)
+/*
+ * One line of the grid (n cells from `first`, `stride` apart): the unknown cells between two
+ * known ones at most max_gap cells apart (0: any) interpolated linearly; with hold_ends, those
+ * before the first and after the last known cell take its value. Filled cells become known.
+ */
+static void fill_line(double *z, unsigned char *known, long first, long stride, int n, int max_gap, int hold_ends)
 {
-    const int nx = E->nx;
     int last = -1;
-    for (int i = 0; i < nx; ++i) {
-        const long c = i + (long)nx * j;
+    for (int k = 0; k < n; ++k) {
+        const long c = first + k * stride;
         if (!known[c]) continue;
-        if (last >= 0 && i - last > 1 && (!(bridge_max > 0) || (i - last) * E->dx <= bridge_max)) {
-            const long a = last + (long)nx * j;
-            for (int q = last + 1; q < i; ++q) {
-                z[q + (long)nx * j] = z[a] + (z[c] - z[a]) * (q - last) / (double)(i - last);
-                known[q + (long)nx * j] = 1;
-            }
+        const long a = first + last * stride;
+        const int fill = last < 0 ? hold_ends : (k - last > 1 && (max_gap <= 0 || k - last <= max_gap));
+        for (int q = last + 1; fill && q < k; ++q) {
+            const long d = first + q * stride;
+            z[d] = last < 0 ? z[c] : z[a] + (z[c] - z[a]) * (q - last) / (double)(k - last);
+            known[d] = 1;
         }
-        last = i;
+        last = k;
     }
-}
-
-/* column i: unknown cells from the nearest known rows on both sides (linear in y), or the one side */
-static void fill_column(const rt_envelope *E, int i, double *z, unsigned char *known)
-{
-    const int nx = E->nx, ny = E->ny;
-    int below = -1;
-    for (int j = 0; j < ny; ++j) {
-        if (!known[i + (long)nx * j]) continue;
-        const double zj = z[i + (long)nx * j];
-        for (int q = below + 1; q < j; ++q) /* below < 0: held before the first known row */
-            z[i + (long)nx * q] = below < 0 ? zj : z[i + (long)nx * below] + (zj - z[i + (long)nx * below]) * (q - below) / (double)(j - below);
-        below = j;
+    for (int q = last + 1; hold_ends && last >= 0 && q < n; ++q) {
+        z[first + q * stride] = z[first + last * stride];
+        known[first + q * stride] = 1;
     }
-    for (int q = below + 1; below >= 0 && q < ny; ++q) z[i + (long)nx * q] = z[i + (long)nx * below];
-    for (int j = 0; below >= 0 && j < ny; ++j) known[i + (long)nx * j] = 1;
-}
-
-/* row j, after the columns: the columns nothing reached, bridged and held along the row */
-static void hold_row(const rt_envelope *E, int j, double *z, const unsigned char *known)
-{
-    const int nx = E->nx;
-    int last = -1;
-    for (int i = 0; i < nx; ++i) {
-        const long c = i + (long)nx * j;
-        if (!known[c]) continue;
-        if (last < 0)
-            for (int q = 0; q < i; ++q) z[q + (long)nx * j] = z[c];
-        else
-            for (int q = last + 1; q < i; ++q)
-                z[q + (long)nx * j] = z[last + (long)nx * j] + (z[c] - z[last + (long)nx * j]) * (q - last) / (double)(i - last);
-        last = i;
-    }
-    for (int q = last + 1; last >= 0 && q < nx; ++q) z[q + (long)nx * j] = z[last + (long)nx * j];
 }
 
 long rt_envelope_heights(const rt_envelope *E, double bridge_max, double *z, rt_err *e)
@@ -105,10 +78,12 @@ long rt_envelope_heights(const rt_envelope *E, double bridge_max, double *z, rt_
         return rt_err_set(e, ROTYRE_E_STATE, "envelope: no tread element touched the grid (%d x %d cells from x = %g m)",
                           E->nx, E->ny, E->x0);
     }
-    for (int j = 0; j < E->ny; ++j) bridge_row(E, j, bridge_max, z, known);
-    for (int i = 0; i < E->nx; ++i) fill_column(E, i, z, known);
+    const long nx = E->nx;
+    const int max_gap = bridge_max > 0 ? (int)fmax(1.0, fmin(floor(bridge_max / E->dx * (1 + 1e-12)), (double)E->nx)) : 0;
+    for (int j = 0; j < E->ny; ++j) fill_line(z, known, nx * j, 1, E->nx, max_gap, 0); /* bridged along x */
+    for (int i = 0; i < E->nx; ++i) fill_line(z, known, i, nx, E->ny, 0, 1);          /* then across */
     /* every column with a known cell is now complete, so every row has the same known columns */
-    for (int j = 0; j < E->ny; ++j) hold_row(E, j, z, known);
+    for (int j = 0; j < E->ny; ++j) fill_line(z, known, nx * j, 1, E->nx, 0, 1);
     free(known);
     return touched;
 }
