@@ -37,9 +37,10 @@ asan:
 # the validation tests, then docs/validation.md from the comparisons on the shipped mesh (hours);
 # the report is written even when a test fails, and the target fails after it
 validation: build
-	status=0; OPENBLAS_NUM_THREADS=1 ctest --test-dir $(BUILD) --output-on-failure --no-tests=error -L validation || status=1; \
-	OPENBLAS_NUM_THREADS=1 $(BUILD)/cli/rotyre demo --coarse data/tyres/205_55R16.tir --out docs/validation \
-	    --report docs/validation.md || status=1; exit $$status
+	status=0; OPENBLAS_NUM_THREADS=1 $(BUILD)/cli/rotyre demo --validation --resume --coarse data/tyres/205_55R16.tir \
+	    --out docs/validation --report docs/validation.md || status=1; \
+	OPENBLAS_NUM_THREADS=1 ctest --test-dir $(BUILD) --output-on-failure --no-tests=error -L validation || status=1; \
+	exit $$status
 
 clean:
 	rm -rf $(BUILD) $(BUILD_FUZZ) build-asan

@@ -11,6 +11,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -23,7 +24,8 @@
 
 static void help(FILE *f)
 {
-    fprintf(f, "usage: rotyre demo [--tyre FILE.tir] [--coarse FILE.tir] [--out DIR] [--serial] [--report FILE.md]\n\n"
+    fprintf(f, "usage: rotyre demo [--tyre FILE.tir] [--coarse FILE.tir] [--out DIR] [--serial] [--report FILE.md]\n"
+               "                   [--validation] [--resume]\n\n"
                "The whole chain on the default tyre (or --tyre) into DIR (default out/demo), with report.md:\n"
                "static load (on --tyre), then on the coarse mesh of the same tyre (--coarse; give the tyre\n"
                "itself for the full mesh, as make validation does): steady rolling at 20 m/s, the modes\n"
@@ -32,30 +34,77 @@ static void help(FILE *f)
                "and over the 4 x 200 mm cleat at 10 m/s (raw and enveloped road). Two worker processes unless --serial;\n"
                "their output goes to DIR/demo_a.log and DIR/demo_b.log. A few minutes on 2 cores.\n"
                "--report: write the report there instead of DIR/report.md (make validation: docs/validation.md,\n"
-               "with --coarse the shipped tyre itself).\n");
+               "with --coarse the shipped tyre itself).\n"
+               "--validation: also the acceptance cases of issue 7 (the poster and the sine road at 20 m/s, the\n"
+               "cleat with --split) and a table of the acceptance lines in the report (make validation).\n"
+               "--resume: keep every step whose summary.json is there, newer than the tyre files and names no\n"
+               "failure; run the rest (a validation on the shipped mesh takes longer than a working session).\n");
 }
+
+enum { BOTH, DEMO_ONLY, VALIDATION_ONLY };
 
 typedef struct step {
     const char *title;
     int (*fn)(int, char **);
+    int only; /* BOTH, DEMO_ONLY or VALIDATION_ONLY (--validation: the acceptance cases of issue 7) */
     const char *argv[MAXARG];
 } step;
 
-/* run one job with its argument list; {T} stands for the tyre, {C} the coarse tyre, {O} the out folder */
-static int run_step(const step *s, const char *tyre, const char *coarse, const char *out)
+/* a step's argument list with {T} the tyre, {C} the coarse tyre and {O} the out folder filled in */
+static int expand_args(const step *s, const char *tyre, const char *coarse, const char *out, char buf[][4400],
+                       char **argv)
 {
-    char buf[MAXARG][4400];
-    char *argv[MAXARG + 1];
     int argc = 0;
     for (; argc < MAXARG && s->argv[argc]; ++argc) {
         const char *a = s->argv[argc];
-        if (!strcmp(a, "{T}")) snprintf(buf[argc], sizeof buf[argc], "%s", tyre);
-        else if (!strcmp(a, "{C}")) snprintf(buf[argc], sizeof buf[argc], "%s", coarse);
-        else if (!strncmp(a, "{O}", 3)) snprintf(buf[argc], sizeof buf[argc], "%s%s", out, a + 3);
-        else snprintf(buf[argc], sizeof buf[argc], "%s", a);
+        if (!strcmp(a, "{T}")) snprintf(buf[argc], 4400, "%s", tyre);
+        else if (!strcmp(a, "{C}")) snprintf(buf[argc], 4400, "%s", coarse);
+        else if (!strncmp(a, "{O}", 3)) snprintf(buf[argc], 4400, "%s%s", out, a + 3);
+        else snprintf(buf[argc], 4400, "%s", a);
         argv[argc] = buf[argc];
     }
     argv[argc] = NULL;
+    return argc;
+}
+
+static double mtime(const char *path)
+{
+    struct stat st;
+    return stat(path, &st) ? NAN : (double)st.st_mtime;
+}
+
+/* --resume: the step's summary.json is there, names no failure, and is newer than both tyre files
+   (a run cut short leaves no summary.json, or one with an E_ status) */
+static int step_done(int argc, char **argv, const char *tyre, const char *coarse)
+{
+    const char *dir = NULL;
+    for (int k = 0; k + 1 < argc; ++k)
+        if (!strcmp(argv[k], "--out")) dir = argv[k + 1];
+    if (!dir) return 0;
+    char path[4500];
+    snprintf(path, sizeof path, "%s/summary.json", dir);
+    const double t = mtime(path);
+    if (!(t >= mtime(tyre) && t >= mtime(coarse))) return 0;
+    FILE *f = fopen(path, "rb");
+    if (!f) return 0;
+    char line[4096];
+    int failed = 0;
+    while (!failed && fgets(line, sizeof line, f)) failed = strstr(line, "\"status\": \"E_") != NULL;
+    fclose(f);
+    return !failed;
+}
+
+/* run one job with its argument list (or, with --resume, keep the result it left) */
+static int run_step(const step *s, const char *tyre, const char *coarse, const char *out, int resume)
+{
+    char buf[MAXARG][4400];
+    char *argv[MAXARG + 1];
+    const int argc = expand_args(s, tyre, coarse, out, buf, argv);
+    if (resume && step_done(argc, argv, tyre, coarse)) {
+        printf("== %s: kept from an earlier run (--resume)\n", s->title);
+        fflush(stdout);
+        return 0;
+    }
     printf("== %s\n", s->title);
     fflush(stdout);
     const double w0 = cli_wall();
@@ -65,33 +114,48 @@ static int run_step(const step *s, const char *tyre, const char *coarse, const c
     return rc;
 }
 
+/* two workers of about equal wall time; --validation adds the acceptance cases of issue 7 (poster
+   and road at 20 m/s, the split cleat) and puts the 20 m/s poster, the longest run, on worker A */
 static const step CHAIN_A[] = {
-    {"static load", job_static, {"static", "--tyre", "{T}", "--load", "4000", "--out", "{O}/static", NULL}},
-    {"steady rolling at 20 m/s", job_steady,
+    {"static load", job_static, BOTH, {"static", "--tyre", "{T}", "--load", "4000", "--out", "{O}/static", NULL}},
+    {"steady rolling at 20 m/s", job_steady, BOTH,
      {"steady", "--tyre", "{C}", "--load", "4000", "--speed", "20", "--out", "{O}/steady", NULL}},
-    {"modes at 20 m/s", job_modes,
+    {"modes at 20 m/s", job_modes, BOTH,
      {"modes", "--tyre", "{C}", "--load", "4000", "--speed", "20", "--fmax", "250", "--out", "{O}/modes", NULL}},
-    {"Campbell table", job_campbell,
+    {"Campbell table", job_campbell, BOTH,
      {"campbell", "--tyre", "{C}", "--load", "4000", "--speeds", "0,20", "--out", "{O}/campbell", NULL}},
-    {"road: nonlinear roll against the linear patch model (coarse mesh)", job_compare,
+    {"road at 10 m/s: nonlinear roll against the linear patch model", job_compare, BOTH,
      {"compare", "road", "--tyre", "{C}", "--speeds", "10", "--duration", "0.3", "--out", "{O}/compare-road", NULL}},
+    {"road at 20 m/s: nonlinear roll against the linear patch model", job_compare, VALIDATION_ONLY,
+     {"compare", "road", "--tyre", "{C}", "--speeds", "20", "--duration", "0.3", "--out", "{O}/compare-road-20", NULL}},
+    {"poster at 20 m/s: nonlinear H1 against linear G", job_compare, VALIDATION_ONLY,
+     {"compare", "poster", "--tyre", "{C}", "--speeds", "20", "--duration", "2", "--out", "{O}/compare-poster-20", NULL}},
 };
 static const step CHAIN_B[] = {
-    {"linear model at 20 m/s", job_linearise,
+    {"linear model at 20 m/s", job_linearise, BOTH,
      {"linearise", "--tyre", "{C}", "--load", "4000", "--speed", "20", "--out", "{O}/linear", NULL}},
-    {"transfer functions", job_tf,
+    {"transfer functions", job_tf, BOTH,
      {"tf", "--model", "{O}/linear/model.mat", "--inputs", "ground_z,patch_10_2", "--outputs", "Fx,Fz", "--fmin", "1",
       "--fmax", "250", "--nf", "250", "--method", "modal", "--out", "{O}/tf", NULL}},
-    {"poster: nonlinear H1 against linear G (coarse mesh)", job_compare,
+    {"poster standing: nonlinear H1 against linear G", job_compare, BOTH,
      {"compare", "poster", "--tyre", "{C}", "--speeds", "0", "--duration", "2", "--out", "{O}/compare-poster", NULL}},
-    {"cleat: nonlinear against linear, raw and enveloped (coarse mesh)", job_compare,
+    {"cleat: nonlinear against linear, raw and enveloped", job_compare, DEMO_ONLY,
      {"compare", "cleat", "--tyre", "{C}", "--out", "{O}/compare-cleat", NULL}},
+    {"cleat: nonlinear against linear, raw and enveloped, with the split of the enveloped error", job_compare,
+     VALIDATION_ONLY, {"compare", "cleat", "--tyre", "{C}", "--split", "--out", "{O}/compare-cleat", NULL}},
 };
 
-static int run_chain(const step *s, int n, const char *tyre, const char *coarse, const char *out)
+typedef struct chain_opts {
+    const char *tyre, *coarse, *out;
+    int validation, resume, serial;
+} chain_opts;
+
+static int run_chain(const step *s, int n, const chain_opts *o)
 {
     int failed = 0;
-    for (int k = 0; k < n; ++k) failed |= run_step(&s[k], tyre, coarse, out) != 0;
+    for (int k = 0; k < n; ++k)
+        if (s[k].only != (o->validation ? DEMO_ONLY : VALIDATION_ONLY))
+            failed |= run_step(&s[k], o->tyre, o->coarse, o->out, o->resume) != 0;
     return failed;
 }
 
@@ -119,7 +183,10 @@ static double num(const char *p, const char *key)
     char pat[96];
     snprintf(pat, sizeof pat, "\"%s\":", key);
     const char *q = strstr(p, pat);
-    return q ? strtod(q + strlen(pat), NULL) : NAN;
+    if (!q) return NAN;
+    char *end;
+    const double v = strtod(q + strlen(pat), &end);
+    return end == q + strlen(pat) ? NAN : v; /* null */
 }
 
 static int have(const char *dir, const char *name)
@@ -137,16 +204,147 @@ static void image(FILE *r, const char *out, const char *name, const char *captio
     else fprintf(r, "\n(%s: no figure, gnuplot missing or the step failed)\n", caption);
 }
 
-static void write_report(const char *out, const char *report, const char *tyre, const char *coarse, double wall)
+/* the object of one poster peak from p (its text up to the closing brace, at most n - 1 characters) */
+static const char *peak_object(const char *p, char *obj, size_t n)
 {
+    const char *end = strchr(p, '}');
+    const size_t len = end ? (size_t)(end - p) : strlen(p);
+    snprintf(obj, n, "%.*s", (int)(len < n ? len : n - 1), p);
+    return end;
+}
+
+/* the poster peaks of one compare poster summary: every output with the acceptance check of issue 7
+   (checked: coherence above 0.9; within: 2 % in frequency and 1.5 dB in level); counts the checked
+   and the holding peaks */
+static void poster_table(FILE *r, const char *s, int *checked, int *within)
+{
+    if (r)
+        fprintf(r, "| output | G peak [Hz] | H1 peak [Hz] | frequency | level vs G [dB] | coherence | "
+                   "level vs linear H1 [dB] | within 2 %% and 1.5 dB |\n|---|---|---|---|---|---|---|---|\n");
+    *checked = *within = 0;
+    for (const char *p = s ? strstr(s, "{\"output\"") : NULL; p; p = strstr(p + 1, "{\"output\"")) {
+        char obj[2048];
+        if (!peak_object(p, obj, sizeof obj)) break;
+        const int c = strstr(obj, "\"checked\": true") != NULL, w = strstr(obj, "\"within_2pct_1p5db\": true") != NULL;
+        *checked += c, *within += c && w;
+        const double fl = num(obj, "f_linear_hz"), fn = num(obj, "f_nonlinear_hz");
+        if (!r) continue;
+        if (strstr(obj, "G_max_over_Fz"))
+            fprintf(r, "| %.2s | no resonance: max of G %.1e of Fz's | | | | | | skipped |\n", obj + 12,
+                    num(obj, "G_max_over_Fz"));
+        else if (isnan(fn))
+            fprintf(r, "| %.2s | %.2f | no peak | | | | | not checked |\n", obj + 12, fl);
+        else
+            fprintf(r, "| %.2s | %.2f | %.2f | %+.1f %% | %+.2f | %.3f | %+.2f | %s |\n", obj + 12, fl, fn,
+                    100 * (fn / fl - 1), num(obj, "level_diff_db"), num(obj, "coherence"),
+                    num(obj, "level_diff_h1_db"), c ? (w ? "yes" : "**no**") : "not checked (coherence)");
+    }
+}
+
+static void poster_section(FILE *r, const char *out, const char *dir, const char *label, const char *mesh)
+{
+    char path[160]; /* relative to the output folder */
+    snprintf(path, sizeof path, "%s/summary.json", dir);
+    char *s = slurp(out, path);
+    fprintf(r, "\n## Poster %s: nonlinear H1 against the linear G (+-1 mm pink noise, %s)\n\n", label, mesh);
+    if (!s) fprintf(r, "(not run, or the step failed: `%s/`)\n", dir);
+    int checked, within;
+    if (s) poster_table(r, s, &checked, &within);
+    free(s);
+    const char *v = strstr(dir, "-20") ? "v20" : "v0";
+    snprintf(path, sizeof path, "%s/%s/poster.png", dir, v);
+    image(r, out, path, "poster overlay");
+}
+
+static void road_section(FILE *r, const char *out, const char *dir, const char *mesh)
+{
+    char path[160]; /* relative to the output folder */
+    snprintf(path, sizeof path, "%s/summary.json", dir);
+    char *s = slurp(out, path);
+    const double v = num(s, "speed_mps");
+    fprintf(r, "\n## Road: 1 mm sine (0.5 m) at %.0f m/s, nonlinear roll against the linear patch model (%s)\n\n"
+               "| road frequency | Fz amplitude nonlinear | linear / nonlinear | phase difference |\n|---|---|---|---|\n"
+               "| %.1f Hz | %.1f N | %.3f | %+.1f deg |\n",
+            v, mesh, num(s, "road_frequency_hz"), num(s, "Fz_amplitude_nonlinear_N"), num(s, "Fz_amplitude_ratio"),
+            num(s, "Fz_phase_diff_deg"));
+    free(s);
+    snprintf(path, sizeof path, "%s/v%.0f/road.png", dir, v);
+    image(r, out, path, "road forces");
+}
+
+static void cleat_section(FILE *r, const char *out, const char *mesh, int coarse_mesh)
+{
+    char *s = slurp(out, "compare-cleat/summary.json");
+    fprintf(r, "\n## Cleat 4 x 200 mm at 10 m/s: nonlinear against linear (%s)\n\n| road fed to the linear "
+               "model | rms error Fx [N] | rms error Fz [N] |\n|---|---|---|\n| raw | %.1f | %.1f |\n"
+               "| golden-tyre envelope | %.1f | %.1f |\n| geometric closing | %.1f | %.1f |\n",
+            mesh, num(s, "rms_error_raw_Fx_N"), num(s, "rms_error_raw_Fz_N"), num(s, "rms_error_enveloped_Fx_N"),
+            num(s, "rms_error_enveloped_Fz_N"), num(s, "rms_error_geometric_Fx_N"), num(s, "rms_error_geometric_Fz_N"));
+    if (s && strstr(s, "rms_split_envelope_Fx_N"))
+        fprintf(r, "\nSplit of the enveloped error (`--split`, theory §18.7): nonlinear on the raw road against "
+                   "nonlinear on the envelope %.1f / %.1f N (Fx / Fz); nonlinear against linear, both on the envelope "
+                   "%.1f / %.1f N.\n",
+                num(s, "rms_split_envelope_Fx_N"), num(s, "rms_split_envelope_Fz_N"),
+                num(s, "rms_split_linearisation_Fx_N"), num(s, "rms_split_linearisation_Fz_N"));
+    free(s);
+    if (coarse_mesh)
+        fprintf(r, "\nOn the coarse mesh the nonlinear tyre's 24-node polygon adds a node-passing oscillation (127 Hz "
+                   "at 10 m/s) that no linear model has; on the shipped mesh the enveloped road halves the Fz error "
+                   "(`docs/theory.md` §18.7).\n");
+    image(r, out, "compare-cleat/cleat.png", "cleat forces");
+}
+
+static const char *verdict(int holds) { return holds ? "holds" : "**fails**"; }
+
+/* issue 7's acceptance lines as measured by this run (the STI and bench lines are tests and bench/) */
+static void acceptance_table(FILE *r, const char *out)
+{
+    fprintf(r, "\n## Acceptance (issue 7), as measured by this run\n\n| line | measured | |\n|---|---|---|\n");
+    const char *posters[] = {"compare-poster", "compare-poster-20"}, *roads[] = {"compare-road", "compare-road-20"};
+    char path[160];
+    for (int k = 0; k < 2; ++k) {
+        snprintf(path, sizeof path, "%s/summary.json", posters[k]);
+        char *s = slurp(out, path);
+        int checked, within;
+        poster_table(NULL, s, &checked, &within);
+        if (s)
+            fprintf(r, "| poster %s: peaks with coherence above 0.9 within 2 %% and 1.5 dB | %d of %d | %s |\n",
+                    k ? "20 m/s" : "standing", within, checked,
+                    checked ? verdict(within == checked) : "no peak with coherence above 0.9");
+        else fprintf(r, "| poster %s | not run | |\n", k ? "20 m/s" : "standing");
+        free(s);
+    }
+    for (int k = 0; k < 2; ++k) {
+        snprintf(path, sizeof path, "%s/summary.json", roads[k]);
+        char *s = slurp(out, path);
+        const double q = num(s, "Fz_amplitude_ratio");
+        fprintf(r, "| road %s m/s: linear / nonlinear Fz amplitude within 10 %% | %.3f | %s |\n", k ? "20" : "10", q,
+                s ? verdict(fabs(q - 1) <= 0.1) : "not run");
+        free(s);
+    }
+    char *s = slurp(out, "compare-cleat/summary.json");
+    const double qx = num(s, "rms_error_enveloped_Fx_N") / num(s, "rms_error_raw_Fx_N"),
+                 qz = num(s, "rms_error_enveloped_Fz_N") / num(s, "rms_error_raw_Fz_N");
+    fprintf(r, "| cleat: enveloped rms error at most half the raw one (Fx, Fz) | %.2f, %.2f | %s |\n", qx, qz,
+            s ? verdict(qx <= 0.5 && qz <= 0.5) : "not run");
+    free(s);
+}
+
+static void write_report(const chain_opts *o, const char *report, double wall)
+{
+    const char *out = o->out, *tyre = o->tyre, *coarse = o->coarse;
+    const char *mesh = strcmp(tyre, coarse) ? "coarse mesh" : "the tyre's own mesh";
     char path[4400];
     snprintf(path, sizeof path, "%s/report.md", out);
     if (report) snprintf(path, sizeof path, "%s", report);
     FILE *r = fopen(path, "w");
     if (!r) return;
     fprintf(r, "# rotyre %s: the default tyre end to end\n\nTyre `%s` for the static load; everything after it on "
-               "`%s`. rotyre %s, %.0f s wall on two worker processes (`rotyre demo`). Method: `docs/theory.md`.\n",
-            report ? "validation" : "demo", tyre, coarse, rotyre_version(), wall);
+               "`%s`. rotyre %s, %.0f s wall on %s (`rotyre demo%s%s`)%s. Method: `docs/theory.md`.\n",
+            o->validation ? "validation" : "demo", tyre, coarse, rotyre_version(), wall,
+            o->serial ? "one process" : "two worker processes", o->validation ? " --validation" : "",
+            o->resume ? " --resume" : "", o->resume ? ", not counting the steps kept from earlier runs" : "");
+    if (o->validation) acceptance_table(r, out);
     char *s = slurp(out, "static/summary.json");
     fprintf(r, "\n## Static load (4000 N, 2.5 bar)\n\n| vertical stiffness | deflection | footprint length x width |\n"
                "|---|---|---|\n| %.1f N/mm | %.2f mm | %.0f x %.0f mm |\n",
@@ -184,38 +382,11 @@ static void write_report(const char *out, const char *report, const char *tyre, 
     fprintf(r, "\n## Transfer functions of the linear model at 20 m/s\n\nGround (poster) and one road-patch point "
                "to the spindle forces, modal with the dynamic residual.\n");
     image(r, out, "tf/bode.png", "Bode diagram");
-    s = slurp(out, "compare-poster/summary.json");
-    fprintf(r, "\n## Poster: nonlinear H1 against the linear G (standing, +-1 mm pink noise, coarse mesh)\n\n"
-               "| G peak [Hz] | H1 peak [Hz] | level vs G [dB] | coherence | level vs linear H1 [dB] |\n|---|---|---|---|---|\n");
-    for (const char *p = s ? strstr(s, "{\"output\"") : NULL; p; p = strstr(p + 1, "{\"output\"")) {
-        const char *end = strchr(p, '}');
-        if (!end) break;
-        if (strncmp(p, "{\"output\": \"Fz\"", 15)) continue;
-        fprintf(r, "| %.2f | %.2f | %+.2f | %.3f | %+.2f |\n", num(p, "f_linear_hz"), num(p, "f_nonlinear_hz"),
-                num(p, "level_diff_db"), num(p, "coherence"), num(p, "level_diff_h1_db"));
-    }
-    free(s);
-    image(r, out, "compare-poster/v0/poster.png", "poster overlay");
-    s = slurp(out, "compare-road/summary.json");
-    fprintf(r, "\n## Road: 1 mm sine (0.5 m) at 10 m/s, nonlinear roll against the linear patch model (coarse mesh)\n\n"
-               "| road frequency | Fz amplitude nonlinear | linear / nonlinear | phase difference |\n|---|---|---|---|\n"
-               "| %.1f Hz | %.1f N | %.3f | %+.1f deg |\n",
-            num(s, "road_frequency_hz"), num(s, "Fz_amplitude_nonlinear_N"), num(s, "Fz_amplitude_ratio"),
-            num(s, "Fz_phase_diff_deg"));
-    free(s);
-    image(r, out, "compare-road/v10/road.png", "road forces");
-    s = slurp(out, "compare-cleat/summary.json");
-    fprintf(r, "\n## Cleat 4 x 200 mm at 10 m/s: nonlinear against linear (coarse mesh)\n\n| road fed to the linear "
-               "model | rms error Fx [N] | rms error Fz [N] |\n|---|---|---|\n| raw | %.1f | %.1f |\n"
-               "| golden-tyre envelope | %.1f | %.1f |\n| geometric closing | %.1f | %.1f |\n",
-            num(s, "rms_error_raw_Fx_N"), num(s, "rms_error_raw_Fz_N"), num(s, "rms_error_enveloped_Fx_N"),
-            num(s, "rms_error_enveloped_Fz_N"), num(s, "rms_error_geometric_Fx_N"), num(s, "rms_error_geometric_Fz_N"));
-    free(s);
-    if (strcmp(tyre, coarse))
-        fprintf(r, "\nOn the coarse mesh the nonlinear tyre's 24-node polygon adds a node-passing oscillation (127 Hz "
-                   "at 10 m/s) that no linear model has; on the shipped mesh the enveloped road halves the Fz error "
-                   "(`docs/theory.md` §18.7).\n");
-    image(r, out, "compare-cleat/cleat.png", "cleat forces");
+    poster_section(r, out, "compare-poster", "standing", mesh);
+    if (o->validation) poster_section(r, out, "compare-poster-20", "at 20 m/s", mesh);
+    road_section(r, out, "compare-road", mesh);
+    if (o->validation) road_section(r, out, "compare-road-20", mesh);
+    cleat_section(r, out, mesh, strcmp(tyre, coarse) != 0);
     fclose(r);
 }
 
@@ -227,10 +398,11 @@ int job_demo(int argc, char **argv)
     char *slash = strrchr(coarse_default, '/');
     if (slash) snprintf(slash + 1, sizeof coarse_default - (size_t)(slash + 1 - coarse_default), "test_coarse.tir");
     const char *coarse = coarse_default;
-    int serial = 0;
+    int serial = 0, validation = 0, resume = 0;
     const cli_optdef defs[] = {
-        {"--tyre", CLI_STR, &tyre},     {"--coarse", CLI_STR, &coarse},   {"--out", CLI_STR, &out},
-        {"--serial", CLI_FLAG, &serial}, {"--report", CLI_STR, &report}};
+        {"--tyre", CLI_STR, &tyre},          {"--coarse", CLI_STR, &coarse},   {"--out", CLI_STR, &out},
+        {"--serial", CLI_FLAG, &serial},     {"--report", CLI_STR, &report},   {"--validation", CLI_FLAG, &validation},
+        {"--resume", CLI_FLAG, &resume}};
     const int pr = cli_parse("demo", argc, argv, defs, (int)(sizeof defs / sizeof defs[0]), help);
     if (pr) return pr == 1 ? 0 : 2;
     if (cli_mkdir_p(out)) {
@@ -239,9 +411,10 @@ int job_demo(int argc, char **argv)
     }
     const double w0 = cli_wall();
     const int na = (int)(sizeof CHAIN_A / sizeof CHAIN_A[0]), nb = (int)(sizeof CHAIN_B / sizeof CHAIN_B[0]);
+    const chain_opts o = {tyre, coarse, out, validation, resume, serial};
     int failed = 0;
     if (serial) {
-        failed = run_chain(CHAIN_A, na, tyre, coarse, out) | run_chain(CHAIN_B, nb, tyre, coarse, out);
+        failed = run_chain(CHAIN_A, na, &o) | run_chain(CHAIN_B, nb, &o);
     } else {
         printf("rotyre demo: two workers, logs in %s/demo_a.log and %s/demo_b.log\n", out, out);
         fflush(stdout);
@@ -255,8 +428,8 @@ int job_demo(int argc, char **argv)
             if (pid[w] == 0) {
                 char log[4400];
                 snprintf(log, sizeof log, "%s/demo_%c.log", out, w ? 'b' : 'a');
-                if (!freopen(log, "w", stdout) || !freopen(log, "a", stderr)) _exit(1);
-                const int rc = w ? run_chain(CHAIN_B, nb, tyre, coarse, out) : run_chain(CHAIN_A, na, tyre, coarse, out);
+                if (!freopen(log, resume ? "a" : "w", stdout) || !freopen(log, "a", stderr)) _exit(1);
+                const int rc = w ? run_chain(CHAIN_B, nb, &o) : run_chain(CHAIN_A, na, &o);
                 fflush(stdout);
                 _exit(rc ? 1 : 0);
             }
@@ -274,7 +447,7 @@ int job_demo(int argc, char **argv)
         snprintf(prefix, sizeof prefix, "%s/", strncmp(out, report, rl) ? out : out + rl);
         link_prefix = prefix;
     }
-    write_report(out, report, tyre, coarse, cli_wall() - w0);
+    write_report(&o, report, cli_wall() - w0);
     printf("rotyre demo: %s in %.0f s; report %s%s\n", failed ? "a step FAILED (see the logs)" : "done",
            cli_wall() - w0, report ? report : out, report ? "" : "/report.md");
     return failed ? 1 : 0;

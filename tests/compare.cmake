@@ -10,6 +10,11 @@ if(TARGET rotyre)
   add_test(NAME test_cli_compare_road COMMAND test_cli_compare_poster road $<TARGET_FILE:rotyre>
            ${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir ${COMPARE_TMP}/road)
   set_tests_properties(test_cli_compare_road PROPERTIES TIMEOUT 900 ENVIRONMENT "${ROTYRE_TEST_ENV}")
+  # `rotyre demo --validation --resume`: finished steps kept, a failed one rerun, the acceptance table
+  rotyre_add_test(test_cli_demo_resume SOURCES test_cli_demo_resume.c
+                  ARGS $<TARGET_FILE:rotyre> ${ROTYRE_SOURCE_DIR}/tests/data/demo_resume
+                       ${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir ${COMPARE_TMP}/demo-resume)
+  set_tests_properties(test_cli_demo_resume PROPERTIES TIMEOUT 300 ENVIRONMENT "${ROTYRE_TEST_ENV}")
 endif()
 # the phase-delayed road patch: delays, frequency domain = DFT of the time domain, ISO PSD
 rotyre_add_test(test_patch_road SOURCES test_patch_road.c LIBS rotyre_linear rotyre_core rotyre_roads rotyre_base
