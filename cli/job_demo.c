@@ -47,6 +47,8 @@ typedef struct step {
     const char *title;
     int (*fn)(int, char **);
     int only; /* BOTH, DEMO_ONLY or VALIDATION_ONLY (--validation: the acceptance cases of issue 7) */
+    const char *product; /* a file of the step's folder that later steps read (not committed with the
+                            validation: too large), so --resume keeps the step only if it is there */
     const char *argv[MAXARG];
 } step;
 
@@ -75,7 +77,7 @@ static double mtime(const char *path)
 
 /* --resume: the step's summary.json is there, names no failure, and is newer than both tyre files
    (a run cut short leaves no summary.json, or one with an E_ status) */
-static int step_done(int argc, char **argv, const char *tyre, const char *coarse)
+static int step_done(int argc, char **argv, const char *product, const char *tyre, const char *coarse)
 {
     const char *dir = NULL;
     for (int k = 0; k + 1 < argc; ++k)
@@ -85,6 +87,11 @@ static int step_done(int argc, char **argv, const char *tyre, const char *coarse
     snprintf(path, sizeof path, "%s/summary.json", dir);
     const double t = mtime(path);
     if (!(t >= mtime(tyre) && t >= mtime(coarse))) return 0;
+    if (product) {
+        char pp[4500];
+        snprintf(pp, sizeof pp, "%s/%s", dir, product);
+        if (access(pp, R_OK)) return 0;
+    }
     FILE *f = fopen(path, "rb");
     if (!f) return 0;
     char line[4096];
@@ -100,7 +107,7 @@ static int run_step(const step *s, const char *tyre, const char *coarse, const c
     char buf[MAXARG][4400];
     char *argv[MAXARG + 1];
     const int argc = expand_args(s, tyre, coarse, out, buf, argv);
-    if (resume && step_done(argc, argv, tyre, coarse)) {
+    if (resume && step_done(argc, argv, s->product, tyre, coarse)) {
         printf("== %s: kept from an earlier run (--resume)\n", s->title);
         fflush(stdout);
         return 0;
@@ -117,32 +124,32 @@ static int run_step(const step *s, const char *tyre, const char *coarse, const c
 /* two workers of about equal wall time; --validation adds the acceptance cases of issue 7 (poster
    and road at 20 m/s, the split cleat) and puts the 20 m/s poster, the longest run, on worker A */
 static const step CHAIN_A[] = {
-    {"static load", job_static, BOTH, {"static", "--tyre", "{T}", "--load", "4000", "--out", "{O}/static", NULL}},
-    {"steady rolling at 20 m/s", job_steady, BOTH,
+    {"static load", job_static, BOTH, NULL, {"static", "--tyre", "{T}", "--load", "4000", "--out", "{O}/static", NULL}},
+    {"steady rolling at 20 m/s", job_steady, BOTH, NULL,
      {"steady", "--tyre", "{C}", "--load", "4000", "--speed", "20", "--out", "{O}/steady", NULL}},
-    {"modes at 20 m/s", job_modes, BOTH,
+    {"modes at 20 m/s", job_modes, BOTH, NULL,
      {"modes", "--tyre", "{C}", "--load", "4000", "--speed", "20", "--fmax", "250", "--out", "{O}/modes", NULL}},
-    {"Campbell table", job_campbell, BOTH,
+    {"Campbell table", job_campbell, BOTH, NULL,
      {"campbell", "--tyre", "{C}", "--load", "4000", "--speeds", "0,20", "--out", "{O}/campbell", NULL}},
-    {"road at 10 m/s: nonlinear roll against the linear patch model", job_compare, BOTH,
+    {"road at 10 m/s: nonlinear roll against the linear patch model", job_compare, BOTH, NULL,
      {"compare", "road", "--tyre", "{C}", "--speeds", "10", "--duration", "0.3", "--out", "{O}/compare-road", NULL}},
-    {"road at 20 m/s: nonlinear roll against the linear patch model", job_compare, VALIDATION_ONLY,
+    {"road at 20 m/s: nonlinear roll against the linear patch model", job_compare, VALIDATION_ONLY, NULL,
      {"compare", "road", "--tyre", "{C}", "--speeds", "20", "--duration", "0.3", "--out", "{O}/compare-road-20", NULL}},
-    {"poster at 20 m/s: nonlinear H1 against linear G", job_compare, VALIDATION_ONLY,
+    {"poster at 20 m/s: nonlinear H1 against linear G", job_compare, VALIDATION_ONLY, NULL,
      {"compare", "poster", "--tyre", "{C}", "--speeds", "20", "--duration", "2", "--out", "{O}/compare-poster-20", NULL}},
 };
 static const step CHAIN_B[] = {
-    {"linear model at 20 m/s", job_linearise, BOTH,
+    {"linear model at 20 m/s", job_linearise, BOTH, "model.mat",
      {"linearise", "--tyre", "{C}", "--load", "4000", "--speed", "20", "--out", "{O}/linear", NULL}},
-    {"transfer functions", job_tf, BOTH,
+    {"transfer functions", job_tf, BOTH, NULL,
      {"tf", "--model", "{O}/linear/model.mat", "--inputs", "ground_z,patch_10_2", "--outputs", "Fx,Fz", "--fmin", "1",
       "--fmax", "250", "--nf", "250", "--method", "modal", "--out", "{O}/tf", NULL}},
-    {"poster standing: nonlinear H1 against linear G", job_compare, BOTH,
+    {"poster standing: nonlinear H1 against linear G", job_compare, BOTH, NULL,
      {"compare", "poster", "--tyre", "{C}", "--speeds", "0", "--duration", "2", "--out", "{O}/compare-poster", NULL}},
-    {"cleat: nonlinear against linear, raw and enveloped", job_compare, DEMO_ONLY,
+    {"cleat: nonlinear against linear, raw and enveloped", job_compare, DEMO_ONLY, NULL,
      {"compare", "cleat", "--tyre", "{C}", "--out", "{O}/compare-cleat", NULL}},
     {"cleat: nonlinear against linear, raw and enveloped, with the split of the enveloped error", job_compare,
-     VALIDATION_ONLY, {"compare", "cleat", "--tyre", "{C}", "--split", "--out", "{O}/compare-cleat", NULL}},
+     VALIDATION_ONLY, NULL, {"compare", "cleat", "--tyre", "{C}", "--split", "--out", "{O}/compare-cleat", NULL}},
 };
 
 typedef struct chain_opts {

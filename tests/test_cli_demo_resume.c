@@ -6,9 +6,10 @@
  *
  * FIXTURE_DIR (tests/data/demo_resume) holds the summary.json of every step of a
  * `rotyre demo --validation` on the coarse tyre (2026-12-18, 358 s on two workers). Copied to
- * OUT_DIR they are newer than the tyre file, so all eleven are kept and nothing is computed;
- * then the static step's summary is marked E_SOLVER and only that step (one second on the
- * coarse mesh) runs again.
+ * OUT_DIR they are newer than the tyre file, so ten steps are kept; the linear model's step runs
+ * again (5 s on the coarse mesh) because its model.mat, which the transfer functions read and a
+ * committed validation leaves out, is not there. Then the static step's summary is marked
+ * E_SOLVER and only that step (one second) runs again.
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -58,10 +59,11 @@ int main(int argc, char **argv)
     snprintf(cmd, sizeof cmd, "rm -rf '%s' && cp -R '%s' '%s'", out, fixture, out);
     CHECK(system(cmd) == 0);
 
-    /* 1: everything kept, the report from the fixture's summaries */
+    /* 1: all kept but the linear model (no model.mat); the report from the fixture's summaries */
     char *log = resume(exe, tyre, out);
-    CHECK_MSG(count(log, "kept from an earlier run") == 11, "log:\n%s", log ? log : "(none)");
-    CHECK(count(log, "== ") == 11); /* no step ran */
+    CHECK_MSG(count(log, "kept from an earlier run") == 10 && count(log, "== linear model at 20 m/s: done in") == 1,
+              "log:\n%s", log ? log : "(none)");
+    CHECK(count(log, "== ") == 12); /* 10 kept, the linear model's start and end */
     free(log);
     snprintf(path, sizeof path, "%s/report.md", out);
     char *rep = slurp(path);
