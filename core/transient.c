@@ -158,6 +158,44 @@ static void set_atol(rt_transient *tr)
     }
 }
 
+/* IDA's error weights 1/(rtol |y - y_ref| + atol) (docs/theory.md §9.1). The horizontal node
+ * positions are measured from their mean over the free nodes (the wheel centre, near enough), not
+ * from the world origin: with IDA's own |y| a tyre 10 m down the road had its position error
+ * allowed to grow to rtol * 10 m = 1 mm, and one 5 km along a host's durability road to 0.5 m;
+ * now the footprint nodes, under the centre, get atol fore and aft wherever the tyre is. Heights
+ * and velocities keep the road frame's |y|: the footprint, near the road's datum and nearly at
+ * rest, is where the penetrations and slip velocities need the accuracy (measured from the
+ * wheel centre they would get rtol R and rtol V more, and the contact forces showed it). The rim
+ * angle is weighed on a scale of one radian (the rim nodes move R dphi, as the positions allow
+ * rtol R), not on the angle turned so far. */
+static int error_weights(N_Vector yv, N_Vector ewt, void *user)
+{
+    const rt_transient *tr = user;
+    const rt_model *md = tr->md;
+    const double rtol = md->p->rtol, *y = N_VGetArrayPointer(yv), *a = N_VGetArrayPointer(tr->atol);
+    double *w = N_VGetArrayPointer(ewt);
+    const int nf = (md->off_v - md->off_x) / 3;
+    double mean[3] = {0, 0, 0}; /* x and y only: heights stay from the datum */
+    for (int f = 0; f < nf; ++f)
+        for (int k = 0; k < 2; ++k) mean[k] += y[md->off_x + 3 * f + k] / nf;
+    for (int f = 0; f < nf; ++f)
+        for (int k = 0; k < 3; ++k) {
+            const int i = md->off_x + 3 * f + k;
+            w[i] = 1.0 / (rtol * fabs(y[i] - mean[k]) + a[i]);
+        }
+    for (int k = md->off_v; k < md->n; ++k) w[k] = 1.0 / (rtol * (k == md->off_rim ? 1.0 : fabs(y[k])) + a[k]);
+    return 0;
+}
+
+void rt_transient_error_weights(const rt_transient *tr, const double *y, double *w)
+{
+    const sunindextype n = tr->md->n;
+    N_Vector yv = N_VMake_Serial(n, (double *)y, tr->ctx), wv = N_VMake_Serial(n, w, tr->ctx);
+    if (yv && wv) error_weights(yv, wv, (void *)tr);
+    if (yv) N_VDestroy(yv);
+    if (wv) N_VDestroy(wv);
+}
+
 int rt_transient_init(rt_transient **out, rt_model *md, double t0, const double *y0, rt_err *e)
 {
     *out = NULL;
@@ -192,7 +230,7 @@ int rt_transient_init(rt_transient **out, rt_model *md, double t0, const double 
     tr->ida = IDACreate(tr->ctx);
     if (!tr->ida) goto fail;
     IDASetErrHandlerFn(tr->ida, error_handler, tr);
-    if (IDAInit(tr->ida, residual, t0, tr->y, tr->yp) || IDASVtolerances(tr->ida, md->p->rtol, tr->atol) ||
+    if (IDAInit(tr->ida, residual, t0, tr->y, tr->yp) || IDAWFtolerances(tr->ida, error_weights) ||
         IDASetUserData(tr->ida, tr))
         goto fail;
     if (tr->krylov) {

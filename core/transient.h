@@ -48,6 +48,9 @@ double rt_transient_time(const rt_transient *tr);
 const double *rt_transient_state(const rt_transient *tr);
 void rt_transient_stats(const rt_transient *tr, rt_solver_stats *s);
 
+/** IDA's error weights at state y (n values into w): 1/(rtol |y - y_ref| + atol), theory §9.1. */
+void rt_transient_error_weights(const rt_transient *tr, const double *y, double *w);
+
 /** Largest weighted local error estimate of the last step per block: x, v, ef, zb, rim. */
 void rt_transient_error_blocks(const rt_transient *tr, double out[5]);
 

@@ -793,7 +793,8 @@ static void test_host_road(host *H)
     /* heights only (DFLAG 0): the plugin differences them (step 1 mm; its accuracy on smooth
      * roads is test_road_function's). The cleat's four bevel corners are kinks: within 1 mm of
      * them the difference quotient averages the slopes 0 and 1, so tread elements there get a
-     * tilted normal. Measured 1.6e-3 of the largest force; the check allows 3x that. */
+     * tilted normal. Measured 1.6e-3 of the largest force (1.57e-3 with the error weights of
+     * theory §9.1); the check allows 3x that. */
     HR.idtyre = 13, HR.dflag = 0, HR.calls = 0;
     CHECK(sti_run(H, 13, tir_host, HR.chrdst, &CASE_A, N, &o, &host_run) == 0);
     const double d0 = rel_diff(&host_run, &file_run);
