@@ -66,6 +66,7 @@ int main(void)
     CHECK_MSG(dev < 1e-12, "position weights off by %.3g", dev);
     rt_transient_free(tr);
     rt_model_free(&md);
+    rt_cross_section_free(&cs);
     free(y), free(ym), free(w), free(wm);
     rotyre_tyre_free(t);
     CHECK_DONE();
