@@ -23,19 +23,7 @@
 #include <string.h>
 
 #include "check.h"
-
-static char *slurp(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f) return NULL;
-    fseek(f, 0, SEEK_END);
-    const long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *s = n >= 0 ? malloc((size_t)n + 1) : NULL;
-    if (s) s[fread(s, 1, (size_t)n, f)] = 0;
-    fclose(f);
-    return s;
-}
+#include "slurp.h"
 
 /* the number after "key": within [p, end); NAN if absent or null */
 static double num(const char *p, const char *end, const char *key)
@@ -56,7 +44,7 @@ static char *run_and_read(const char *cmd, const char *dir)
     CHECK_MSG(system(cmd) == 0, "%s failed", cmd);
     char path[4200];
     snprintf(path, sizeof path, "%s/summary.json", dir);
-    char *js = slurp(path);
+    char *js = slurp(path, NULL);
     CHECK_MSG(js != NULL, "no %s", path);
     if (js) CHECK(strstr(js, "\"status\": \"OK\"") != NULL);
     return js;

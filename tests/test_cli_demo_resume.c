@@ -16,19 +16,7 @@
 #include <string.h>
 
 #include "check.h"
-
-static char *slurp(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f) return NULL;
-    fseek(f, 0, SEEK_END);
-    const long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *s = n >= 0 ? malloc((size_t)n + 1) : NULL;
-    if (s) s[fread(s, 1, (size_t)n, f)] = 0;
-    fclose(f);
-    return s;
-}
+#include "slurp.h"
 
 static int count(const char *s, const char *what)
 {
@@ -45,7 +33,7 @@ static char *resume(const char *exe, const char *tyre, const char *out)
              exe, tyre, tyre, out, out);
     CHECK_MSG(system(cmd) == 0, "%s failed", cmd);
     snprintf(cmd, sizeof cmd, "%s.log", out);
-    return slurp(cmd);
+    return slurp(cmd, NULL);
 }
 
 int main(int argc, char **argv)
@@ -66,7 +54,7 @@ int main(int argc, char **argv)
     CHECK(count(log, "== ") == 12); /* 10 kept, the linear model's start and end */
     free(log);
     snprintf(path, sizeof path, "%s/report.md", out);
-    char *rep = slurp(path);
+    char *rep = slurp(path, NULL);
     CHECK(rep != NULL);
     CHECK(strstr(rep, "| poster standing: peaks with coherence above 0.9 within 2 % and 1.5 dB | 5 of 5 | holds |"));
     CHECK(strstr(rep, "| road 10 m/s: linear / nonlinear Fz amplitude within 10 % | 1.030 | holds |"));
@@ -78,7 +66,7 @@ int main(int argc, char **argv)
 
     /* 2: a summary that names a failure: that step runs again, the others stay */
     snprintf(path, sizeof path, "%s/static/summary.json", out);
-    char *st = slurp(path);
+    char *st = slurp(path, NULL);
     char *ok = st ? strstr(st, "\"status\": \"OK\"") : NULL;
     CHECK(ok != NULL);
     if (ok) {
@@ -92,7 +80,7 @@ int main(int argc, char **argv)
     CHECK_MSG(count(log, "kept from an earlier run") == 10 && count(log, "== static load: done in") == 1, "log:\n%s",
               log ? log : "(none)");
     free(log);
-    st = slurp(path);
+    st = slurp(path, NULL);
     CHECK(st && strstr(st, "\"status\": \"OK\""));
     free(st);
     CHECK_DONE();

@@ -21,13 +21,10 @@ int main(void)
 {
     rotyre_tyre *t = rotyre_tyre_new();
     if (rotyre_tyre_load(t, "../data/tyres/test_coarse.tir") < 0) return 1;
-    rt_tyre_params p = t->p;
-    rt_cross_section cs;
-    rt_tyre_derived d;
+    const rt_tyre_params p = t->p;
     rt_err e = {{0}};
-    CHECK(rt_tyre_derive(&p, &cs, &d, &e) == 0);
     rt_model md;
-    CHECK(rt_model_init(&md, &p, &cs, &e) == 0);
+    CHECK(rt_model_init(&md, &t->p, &t->cs, &e) == 0);
     md.use_contact = 0, md.spin = RT_SPIN_FREE;
     rt_model_layout(&md, &e);
     rt_carrier_line line = {{0, 0, 0.3}, {0, 0, 0}, 0, 0, 0, 0};
@@ -66,7 +63,6 @@ int main(void)
     CHECK_MSG(dev < 1e-12, "position weights off by %.3g", dev);
     rt_transient_free(tr);
     rt_model_free(&md);
-    rt_cross_section_free(&cs);
     free(y), free(ym), free(w), free(wm);
     rotyre_tyre_free(t);
     CHECK_DONE();

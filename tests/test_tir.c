@@ -8,28 +8,11 @@
 #include <string.h>
 
 #include "check.h"
+#include "slurp.h"
 #include "rotyre/rotyre.h"
 #include "teim.h"
 #include "tyre_internal.h"
 #include "tyre_params.h"
-
-static char *slurp(const char *path, size_t *len)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f) return NULL;
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *s = malloc((size_t)n + 1);
-    if (s && fread(s, 1, (size_t)n, f) != (size_t)n) {
-        free(s);
-        s = NULL;
-    }
-    if (s) s[n] = '\0';
-    fclose(f);
-    *len = (size_t)n;
-    return s;
-}
 
 /* Replace the first line that starts with `prefix` (after leading blanks) by `repl`
  * (NULL deletes it). Returns the new text and the 1-based line number of the change. */
