@@ -69,6 +69,29 @@ static int expand_args(const step *s, const char *tyre, const char *coarse, cons
     return argc;
 }
 
+/* dir/name read whole (NULL if unreadable): the steps' summaries, for --resume and the report */
+static char *slurp(const char *dir, const char *name)
+{
+    char path[4400];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    FILE *f = fopen(path, "rb");
+    if (!f) return NULL;
+    fseek(f, 0, SEEK_END);
+    const long n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    char *s = n >= 0 ? malloc((size_t)n + 1) : NULL;
+    if (s) s[fread(s, 1, (size_t)n, f)] = 0;
+    fclose(f);
+    return s;
+}
+
+static int have(const char *dir, const char *name)
+{
+    char path[4400];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    return access(path, R_OK) == 0;
+}
+
 static double mtime(const char *path)
 {
     struct stat st;
@@ -87,18 +110,11 @@ static int step_done(int argc, char **argv, const char *product, const char *tyr
     snprintf(path, sizeof path, "%s/summary.json", dir);
     const double t = mtime(path);
     if (!(t >= mtime(tyre) && t >= mtime(coarse))) return 0;
-    if (product) {
-        char pp[4500];
-        snprintf(pp, sizeof pp, "%s/%s", dir, product);
-        if (access(pp, R_OK)) return 0;
-    }
-    FILE *f = fopen(path, "rb");
-    if (!f) return 0;
-    char line[4096];
-    int failed = 0;
-    while (!failed && fgets(line, sizeof line, f)) failed = strstr(line, "\"status\": \"E_") != NULL;
-    fclose(f);
-    return !failed;
+    if (product && !have(dir, product)) return 0;
+    char *js = slurp(dir, "summary.json");
+    const int ok = js && !strstr(js, "\"status\": \"E_");
+    free(js);
+    return ok;
 }
 
 /* run one job with its argument list (or, with --resume, keep the result it left) */
@@ -168,20 +184,6 @@ static int run_chain(const step *s, int n, const chain_opts *o)
 
 /* ---- the report ---- */
 
-static char *slurp(const char *dir, const char *name)
-{
-    char path[4400];
-    snprintf(path, sizeof path, "%s/%s", dir, name);
-    FILE *f = fopen(path, "rb");
-    if (!f) return NULL;
-    fseek(f, 0, SEEK_END);
-    const long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *s = n >= 0 ? malloc((size_t)n + 1) : NULL;
-    if (s) s[fread(s, 1, (size_t)n, f)] = 0;
-    fclose(f);
-    return s;
-}
 
 /* the number after "key": from p on (NAN if absent) */
 static double num(const char *p, const char *key)
@@ -194,13 +196,6 @@ static double num(const char *p, const char *key)
     char *end;
     const double v = strtod(q + strlen(pat), &end);
     return end == q + strlen(pat) ? NAN : v; /* null */
-}
-
-static int have(const char *dir, const char *name)
-{
-    char path[4400];
-    snprintf(path, sizeof path, "%s/%s", dir, name);
-    return access(path, R_OK) == 0;
 }
 
 static const char *link_prefix = ""; /* from the report's folder to the output folder */
