@@ -7,6 +7,7 @@
  * the demo stays in minutes: on the shipped mesh one steady state at 20 m/s alone takes about
  * 400 s with two running. `make validation` runs the chain on the shipped mesh.
  */
+#include <ctype.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -98,8 +99,8 @@ static double mtime(const char *path)
     return stat(path, &st) ? NAN : (double)st.st_mtime;
 }
 
-/* --resume: the step's summary.json is there, names no failure, and is newer than both tyre files
-   (a run cut short leaves no summary.json, or one with an E_ status) */
+/* --resume: the step's summary.json is there and complete, names no failure, and is newer than
+   both tyre files (a run cut short leaves none, an empty or cut one, or one with an E_ status) */
 static int step_done(int argc, char **argv, const char *product, const char *tyre, const char *coarse)
 {
     const char *dir = NULL;
@@ -112,7 +113,11 @@ static int step_done(int argc, char **argv, const char *product, const char *tyr
     if (!(t >= mtime(tyre) && t >= mtime(coarse))) return 0;
     if (product && !have(dir, product)) return 0;
     char *js = slurp(dir, "summary.json");
-    const int ok = js && !strstr(js, "\"status\": \"E_");
+    size_t n = js ? strlen(js) : 0;
+    while (n && isspace((unsigned char)js[n - 1])) --n;
+    /* written to its closing brace (some jobs open it at their start, so a run cut short can
+       leave it empty or cut) and naming no failure */
+    const int ok = n && js[n - 1] == '}' && !strstr(js, "\"status\": \"E_");
     free(js);
     return ok;
 }

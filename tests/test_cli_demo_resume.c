@@ -9,7 +9,8 @@
  * OUT_DIR they are newer than the tyre file, so ten steps are kept; the linear model's step runs
  * again (5 s on the coarse mesh) because its model.mat, which the transfer functions read and a
  * committed validation leaves out, is not there. Then the static step's summary is marked
- * E_SOLVER and only that step (one second) runs again.
+ * E_SOLVER and only that step (one second) runs again; then cut in half, as a job killed while
+ * writing it leaves it, and again only that step runs.
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -82,6 +83,16 @@ int main(int argc, char **argv)
     free(log);
     st = slurp(path, NULL);
     CHECK(st && strstr(st, "\"status\": \"OK\""));
+
+    /* 3: a summary cut short (a job that opens it at its start and was killed): run again */
+    FILE *f = fopen(path, "w");
+    CHECK(f != NULL);
+    if (f && st) fprintf(f, "%.*s", (int)(strlen(st) / 2), st);
+    if (f) fclose(f);
     free(st);
+    log = resume(exe, tyre, out);
+    CHECK_MSG(count(log, "kept from an earlier run") == 10 && count(log, "== static load: done in") == 1, "log:\n%s",
+              log ? log : "(none)");
+    free(log);
     CHECK_DONE();
 }
