@@ -71,7 +71,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "linear: steady state: %s\n", e.msg);
         return 1;
     }
-    rt_lin_opts lo = {RT_LIN_RIM_FREE, 9, 5, 0, 0, 0, 0, 0};
+    rt_lin_opts lo = {.rim = RT_LIN_RIM_FREE, .patch_nx = 9, .patch_ny = 5};
     rt_linear L;
     t0 = now();
     st = rt_linearise(&R.E, R.y, &lo, &L, &e);

@@ -103,12 +103,15 @@ int rotyre_linearise(rotyre_linear *m, rotyre_tyre *t, const rotyre_linearise_op
     w0 = wall();
     /* the patch: from the property file's [LINEARISATION] when patch_nx < 0 */
     const int from_file = o->patch_nx < 0;
-    rt_lin_opts lo = {o->rim_driven ? RT_LIN_RIM_DRIVEN : RT_LIN_RIM_FREE,
-                      from_file ? t->p.patch_nx : o->patch_nx,
-                      from_file ? t->p.patch_ny : o->patch_ny,
-                      o->patch_length > 0 ? o->patch_length : from_file ? t->p.patch_length : 0,
-                      o->patch_width > 0 ? o->patch_width : from_file ? t->p.patch_width : 0,
-                      0, o->inner_friction ? 1 : 0, t->p.fd_rel_step};
+    /* designated: a positional list had put the friction flag into input_step (a 1 m input
+     * step with --inner-friction states) and FD_REL_STEP into the flag */
+    rt_lin_opts lo = {.rim = o->rim_driven ? RT_LIN_RIM_DRIVEN : RT_LIN_RIM_FREE,
+                      .patch_nx = from_file ? t->p.patch_nx : o->patch_nx,
+                      .patch_ny = from_file ? t->p.patch_ny : o->patch_ny,
+                      .patch_length = o->patch_length > 0 ? o->patch_length : from_file ? t->p.patch_length : 0,
+                      .patch_width = o->patch_width > 0 ? o->patch_width : from_file ? t->p.patch_width : 0,
+                      .input_step = t->p.fd_rel_step,
+                      .inner_friction = o->inner_friction ? 1 : 0};
     rt_linear L;
     st = rt_linearise(&R.E, R.y, &lo, &L, e);
     in->wall_linearise_s = wall() - w0;

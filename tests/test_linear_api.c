@@ -23,7 +23,7 @@ int main(int argc, char **argv)
     rotyre_tyre *t = rotyre_tyre_new();
     CHECK_MSG(rotyre_tyre_load(t, argv[1]) >= 0, "%s", rotyre_last_error(t));
     rotyre_linear *m = rotyre_linear_new(), *m2 = rotyre_linear_new();
-    rotyre_linearise_opts o = {4000, 20, 0, 3, 3, 0, 0, 0, 0};
+    rotyre_linearise_opts o = {.load = 4000, .speed = 20, .patch_nx = 3, .patch_ny = 3};
     CHECK_MSG(rotyre_linearise(m, t, &o) == ROTYRE_OK, "%s", rotyre_last_error(m));
     char path[1024];
     snprintf(path, sizeof path, "%s/api-model.mat", argv[2]);
@@ -42,6 +42,35 @@ int main(int argc, char **argv)
     CHECK(rotyre_linear_tf(m2, NULL, 3, f, g2, g2i, NULL) == ROTYRE_OK);
     CHECK(!memcmp(g1, g2, 3 * blk * sizeof *g1) && !memcmp(g1i, g2i, 3 * blk * sizeof *g1i));
     fprintf(stderr, "model.mat round trip: %d states, %d inputs; G identical at 5, 87, 240 Hz\n", b.nx, b.nu);
+
+    /* the inner-friction perturbations as states: more states, and rolling (the steady strain
+     * rates dominate, theory §17.5) G barely moves: measured 0.02 % in Fz and 0.03 % in Fx at
+     * 20 Hz. 1 % bounds that; an option reaching the wrong member (it once set a 1 m input
+     * step) is off by orders of magnitude */
+    rotyre_linear *mf = rotyre_linear_new();
+    rotyre_linearise_opts of = o;
+    of.patch_nx = of.patch_ny = 0;
+    of.inner_friction = 1;
+    CHECK_MSG(rotyre_linearise(mf, t, &of) == ROTYRE_OK, "%s", rotyre_last_error(mf));
+    rotyre_linear_info c;
+    CHECK(rotyre_linear_get_info(mf, &c) == ROTYRE_OK && c.nx > a.nx && c.nu == 12);
+    {
+        const double f20 = 20;
+        const int gf_in = rotyre_linear_input_index(mf, "ground_z"), gd_in = rotyre_linear_input_index(m, "ground_z");
+        double gr[6 * 12], gi[6 * 12], hr[6 * 21], hi[6 * 21];
+        CHECK(gf_in >= 0 && gd_in >= 0 && c.ny == 6 && a.ny == 6);
+        CHECK(rotyre_linear_tf(mf, NULL, 1, &f20, gr, gi, NULL) == ROTYRE_OK);
+        CHECK(rotyre_linear_tf(m, NULL, 1, &f20, hr, hi, NULL) == ROTYRE_OK);
+        for (int q = 0; q < 3; q += 2) { /* Fx, Fz (column-major: output q of input j at j ny + q) */
+            const double gf = hypot(gr[gf_in * c.ny + q], gi[gf_in * c.ny + q]);
+            const double gd = hypot(hr[gd_in * a.ny + q], hi[gd_in * a.ny + q]);
+            fprintf(stderr, "inner friction as states (%d states against %d): |G ground_z -> %s| at 20 Hz %.6g N/m "
+                            "against %.6g frozen (%.3f %%)\n",
+                    c.nx, a.nx, rotyre_linear_output_name(mf, q), gf, gd, 100 * (gf / gd - 1));
+            CHECK(fabs(gf / gd - 1) < 0.01);
+        }
+    }
+    rotyre_linear_free(mf);
 
     /* implicit against modal */
     const long n = 2000;

@@ -142,7 +142,7 @@ int main(int argc, char **argv)
         CHECK_MSG(st == ROTYRE_OK, "steady state at %g m/s: %s", V, e.msg);
         if (st) continue;
         rt_linear L;
-        rt_lin_opts lo = {RT_LIN_RIM_FREE, 0, 0, 0, 0, 0, lin_friction, 0};
+        rt_lin_opts lo = {.rim = RT_LIN_RIM_FREE, .inner_friction = lin_friction};
         st = rt_linearise(&R.E, R.y, &lo, &L, &e);
         CHECK_MSG(st == ROTYRE_OK, "linearise: %s", e.msg);
         const double axle = R.axle_height;
