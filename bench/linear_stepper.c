@@ -126,7 +126,7 @@ int main(int argc, char **argv)
         return 1;
     }
     double t0 = now();
-    rotyre_linearise_opts lo = {load, V, 0, -1, -1, 0, 0, 0, 0};
+    rotyre_linearise_opts lo = {.load = load, .speed = V, .patch_nx = -1, .patch_ny = -1};
     if (rotyre_linearise(m, t, &lo) < 0) {
         fprintf(stderr, "linear_stepper: %s\n", rotyre_last_error(m));
         return 1;

@@ -67,7 +67,7 @@ int main(int argc, char **argv)
     }
     /* G route */
     double t0 = now();
-    rotyre_linearise_opts lo = {load, speed, 0, 0, 0, 0, 0, 0, 0};
+    rotyre_linearise_opts lo = {.load = load, .speed = speed};
     if (rotyre_linearise(m, t, &lo) < 0) {
         fprintf(stderr, "nvh: %s\n", rotyre_last_error(m));
         return 1;

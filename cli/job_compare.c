@@ -199,7 +199,7 @@ static int compare_speed(rotyre_tyre *t, const poster_args *a, double v, const c
     }
     /* 1. the linear model at the steady state (flat road, free rim, no patch) */
     double t0 = cli_wall();
-    rotyre_linearise_opts lo = {a->load, v, 0, 0, 0, 0, 0, 0, 0};
+    rotyre_linearise_opts lo = {.load = a->load, .speed = v};
     st = rotyre_linearise(lin, t, &lo);
     if (st < 0) {
         snprintf(res->message, sizeof res->message, "linearise: %s", rotyre_last_error(lin));
@@ -586,7 +586,7 @@ static int compare_road_speed(rotyre_tyre *t, rotyre_road *road, const road_args
     double *y = NULL;
     if (!lin) return ROTYRE_E_NOMEM;
     double t0 = cli_wall();
-    rotyre_linearise_opts lo = {a->load, v, 0, -1, -1, 0, 0, 0, 0};
+    rotyre_linearise_opts lo = {.load = a->load, .speed = v, .patch_nx = -1, .patch_ny = -1};
     if ((st = rotyre_linearise(lin, t, &lo)) < 0) {
         snprintf(res->message, sizeof res->message, "linearise: %s", rotyre_last_error(lin));
         goto done;
@@ -885,7 +885,7 @@ static int compare_cleat(int argc, char **argv)
         goto done;
     }
     /* the linear model at steady rolling, and the nonlinear roll at its axle height */
-    rotyre_linearise_opts lo = {load, speed, 0, -1, -1, 0, 0, 0, 0};
+    rotyre_linearise_opts lo = {.load = load, .speed = speed, .patch_nx = -1, .patch_ny = -1};
     if ((st = rotyre_linearise(lin, t, &lo)) < 0) {
         snprintf(msg, sizeof msg, "linearise: %s", rotyre_last_error(lin));
         goto done;

@@ -41,7 +41,7 @@ int job_linearise(int argc, char **argv)
 {
     const char *tyre_file = cli_default_tyre(), *out = "out/linearise", *patch = NULL, *size = NULL, *rim = "free",
                *fric = "frozen";
-    rotyre_linearise_opts o = {0, 20.0, 0, 9, 5, 0, 0, 0, 0};
+    rotyre_linearise_opts o = {.speed = 20.0};
     const cli_optdef defs[] = {
         {"--tyre", CLI_STR, &tyre_file}, {"--out", CLI_STR, &out},      {"--load", CLI_NUM, &o.load},
         {"--speed", CLI_NUM, &o.speed},  {"--patch", CLI_STR, &patch},  {"--patch-size", CLI_STR, &size},

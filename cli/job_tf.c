@@ -75,7 +75,7 @@ int job_tf(int argc, char **argv)
             rotyre_linear_free(m);
             return 1;
         }
-        rotyre_linearise_opts lo = {load > 0 ? load : cli_nominal_load(t), speed, 0, 9, 5, 0, 0, 0, 0};
+        rotyre_linearise_opts lo = {.load = load > 0 ? load : cli_nominal_load(t), .speed = speed, .patch_nx = 9, .patch_ny = 5};
         st = rotyre_linearise(m, t, &lo);
         rotyre_tyre_free(t);
     }

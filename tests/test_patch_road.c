@@ -58,7 +58,7 @@ int main(int argc, char **argv)
     rotyre_linear *m = rotyre_linear_new();
     rotyre_road *road = rotyre_road_new();
     CHECK(rotyre_tyre_load(t, argv[1]) >= 0);
-    rotyre_linearise_opts lo = {4000, 20, 0, 13, 3, 0.12, 0.08, 0, 0};
+    rotyre_linearise_opts lo = {.load = 4000, .speed = 20, .patch_nx = 13, .patch_ny = 3, .patch_length = 0.12, .patch_width = 0.08};
     CHECK_MSG(rotyre_linearise(m, t, &lo) == ROTYRE_OK, "%s", rotyre_last_error(m));
     rotyre_linear_info info;
     rotyre_linear_get_info(m, &info);
@@ -198,7 +198,7 @@ int main(int argc, char **argv)
         CHECK(rotyre_linear_road_psd(m, NULL, road, 1, &f, S) == ROTYRE_E_ARG); /* not ISO 8608 */
         CHECK(strstr(rotyre_last_error(m), "not ISO 8608") != NULL);
         rotyre_linear *m0 = rotyre_linear_new();
-        rotyre_linearise_opts l0 = {4000, 20, 0, 0, 0, 0, 0, 0, 0};
+        rotyre_linearise_opts l0 = {.load = 4000, .speed = 20};
         CHECK(rotyre_linearise(m0, t, &l0) == ROTYRE_OK);
         double u[4];
         CHECK(rotyre_linear_patch_road(m0, road, 0, 0, dt, 1, u) == ROTYRE_E_STATE); /* no patch */

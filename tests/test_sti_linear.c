@@ -242,7 +242,7 @@ int main(int argc, char **argv)
     rotyre_tyre *tyre = rotyre_tyre_new();
     rotyre_linear *m = rotyre_linear_new();
     CHECK(rotyre_tyre_load(tyre, tir_lin) >= 0);
-    rotyre_linearise_opts lo = {LOAD, V, 0, -1, -1, 0, 0, 0, 0};
+    rotyre_linearise_opts lo = {.load = LOAD, .speed = V, .patch_nx = -1, .patch_ny = -1};
     CHECK_MSG(rotyre_linearise(m, tyre, &lo) >= 0, "%s", rotyre_last_error(m));
     CHECK(rotyre_linear_save(m, model_mat) >= 0);
     rotyre_linear_info in;
