@@ -13,7 +13,7 @@ static void help(FILE *f)
 {
     fprintf(f, "usage: rotyre linearise [--load N] [--speed M_PER_S] [--tyre FILE.tir] [--patch NXxNY]\n"
                "                        [--patch-size LxW] [--rim free|driven] [--inner-friction frozen|states]\n"
-               "                        [--check] [--out DIR]\n\n"
+               "                        [--grid-phases K] [--check] [--out DIR]\n\n"
                "Steady free rolling on a flat road (rotyre steady), then the linear model of the deviations,\n"
                "dx/dt = A x + B u + B' du/dt, y = C x + D u + D' du/dt, by finite differences (docs/theory.md\n"
                "§17.1). Inputs: rim x, y, z, rx, ry, rz (carrier axes; ry is the carrier pitch with a free rim,\n"
@@ -22,6 +22,9 @@ static void help(FILE *f)
                "or --patch-size; --patch 0x0: none). Outputs: Fx Fy Fz Mx My Mz.\n"
                "--inner-friction states keeps the inner-friction perturbations as states (linearised at the\n"
                "steady strain rates; default frozen, see docs/theory.md §17.5).\n"
+               "--grid-phases K (rolling): the mean of K linearisations with the grid turned k/K of a slot\n"
+               "against the road, one parallel system of K x the states (docs/theory.md §18.3; default the\n"
+               "property file's [LINEARISATION] GRID_PHASES, 1 when absent; standing always 1).\n"
                "--check linearises again with every step halved and reports the change of each matrix.\n"
                "Writes DIR/model.mat (A, B, Bp, C, D, Dp sparse, names, x0, y0, operating_point) and\n"
                "DIR/summary.json (default out/linearise).\n");
@@ -42,10 +45,12 @@ int job_linearise(int argc, char **argv)
     const char *tyre_file = cli_default_tyre(), *out = "out/linearise", *patch = NULL, *size = NULL, *rim = "free",
                *fric = "frozen";
     rotyre_linearise_opts o = {.speed = 20.0};
+    double phases = 0; /* 0: the property file's */
     const cli_optdef defs[] = {
         {"--tyre", CLI_STR, &tyre_file}, {"--out", CLI_STR, &out},      {"--load", CLI_NUM, &o.load},
         {"--speed", CLI_NUM, &o.speed},  {"--patch", CLI_STR, &patch},  {"--patch-size", CLI_STR, &size},
         {"--rim", CLI_STR, &rim},        {"--check", CLI_FLAG, &o.step_check}, {"--inner-friction", CLI_STR, &fric},
+        {"--grid-phases", CLI_NUM, &phases},
     };
     const int pr = cli_parse("linearise", argc, argv, defs, (int)(sizeof defs / sizeof defs[0]), help);
     if (pr) return pr == 1 ? 0 : 2;
@@ -58,6 +63,11 @@ int job_linearise(int argc, char **argv)
         return 2;
     }
     o.patch_nx = a, o.patch_ny = b;
+    if (!(phases >= 0 && phases <= 64 && phases == floor(phases))) {
+        fprintf(stderr, "rotyre linearise: --grid-phases K, a whole number 1 to 64\n");
+        return 2;
+    }
+    o.grid_phases = (int)phases;
     if (size && (parse_pair(size, 'x', &o.patch_length, &o.patch_width) || !(o.patch_length > 0) ||
                  !(o.patch_width > 0))) {
         fprintf(stderr, "rotyre linearise: --patch-size LxW in metres, e.g. 0.2x0.18\n");
@@ -96,6 +106,7 @@ int job_linearise(int argc, char **argv)
         cli_json_num(js, "speed_mps", o.speed, 0);
         cli_json_str(js, "rim", o.rim_driven ? "driven" : "free", 0);
         cli_json_str(js, "inner_friction", o.inner_friction ? "states" : "frozen", 0);
+        cli_json_num(js, "grid_phases", in.grid_phases, 0);
         cli_json_num(js, "states", in.nx, 0);
         cli_json_num(js, "inputs", in.nu, 0);
         cli_json_num(js, "outputs", in.ny, 0);
@@ -126,8 +137,8 @@ int job_linearise(int argc, char **argv)
         return 1;
     }
     printf("linear model at %g m/s, %g N: %d states, %d inputs, %d outputs, %lld entries in A; steady residual %.2g\n"
-           "  steady state %.1f s, linearisation %.1f s\n",
-           o.speed, o.load, in.nx, in.nu, in.ny, in.nnz_A, in.steady_residual, in.wall_steady_s, in.wall_linearise_s);
+           "  grid phases %d; steady state %.1f s, linearisation %.1f s\n",
+           o.speed, o.load, in.nx, in.nu, in.ny, in.nnz_A, in.steady_residual, in.grid_phases, in.wall_steady_s, in.wall_linearise_s);
     if (in.step_checked)
         printf("  step check (steps halved): A %.2g, B %.2g, B' %.2g, C %.2g, D %.2g, D' %.2g of the norm\n",
                in.step_change[0], in.step_change[1], in.step_change[2], in.step_change[3], in.step_change[4],

@@ -93,19 +93,20 @@ int rt_mesh_build(const rt_tyre_params *p, const rt_cross_section *cs, rt_mesh *
         return rt_err_set(e, ROTYRE_E_NOMEM, "mesh: out of memory");
     }
     for (int z = 0; z < RT_NZONES; ++z) rt_laminate_build(p, (rt_zone)z, &m->lam[z]);
+    m->phase = p->grid_phase;
     m->tread_thickness = p->tread_thickness;
     m->bead_radius = p->bead_radius;
 
     /* reference positions: grid rows, then the ghost rows continuing the meridian into the rim */
     for (int j = 0; j < nl; ++j)
         for (int i = 0; i < nc; ++i) {
-            const double th = 2.0 * M_PI * i / nc;
+            const double th = 2.0 * M_PI * (i + m->phase) / nc;
             double *X = &m->X[3 * rt_node_id(m, i, j)];
             X[0] = cs->r[j] * sin(th), X[1] = cs->y[j], X[2] = cs->r[j] * cos(th);
         }
     const double h0 = cs->s[1] - cs->s[0], h1 = cs->s[nl - 1] - cs->s[nl - 2];
     for (int i = 0; i < nc; ++i) {
-        const double th = 2.0 * M_PI * i / nc;
+        const double th = 2.0 * M_PI * (i + m->phase) / nc;
         double *Xg = &m->X[3 * rt_node_id(m, i, -1)];
         double r = cs->r[0] - h0 * cs->tr[0], y = cs->y[0] - h0 * cs->ty[0];
         Xg[0] = r * sin(th), Xg[1] = y, Xg[2] = r * cos(th);

@@ -1,6 +1,7 @@
 /*
  * The structured shell grid on the torus (docs/theory.md §1): nc nodes around (periodic) x
- * nl across, node (i, j) at angle theta_i = 2 pi i / nc of the meridian node j. Rows j = 0 and
+ * nl across, node (i, j) at angle theta_i = 2 pi (i + phi) / nc of the meridian node j (phi:
+ * GRID_PHASE, 0 by default). Rows j = 0 and
  * nl-1 are the beads, fixed to the rim; a ghost row inside the rim beyond each bead (rigid
  * with the rim) clamps the bending of the bead. Reference positions are in the rim frame:
  * X = (r sin theta, y, r cos theta), y along the spin axis, theta = 0 at the top, so a positive
@@ -50,6 +51,7 @@ typedef struct rt_tread_elem {
 
 typedef struct rt_mesh {
     int nc, nl;
+    double phase;      /* grid phase phi in slots: node i at theta = 2 pi (i + phi) / nc */
     int nall;          /* nc * (nl + 2): grid nodes + the two ghost rows */
     int nfree;         /* nc * (nl - 2) */
     double *X;         /* reference positions, rim frame, 3 per node (all nodes) */

@@ -74,6 +74,7 @@ static const real_key REAL_KEYS[] = {
     {"DAMPING", "INNER_FRICTION_STRAIN", RT_DIMLESS, OPT, 1e-3, 1e-7, 0.1, F(inner_friction_strain)},
     {"RIM", "MASS", RT_MASS, REQ, 0, 0.1, 500, F(rim_mass)},
     {"RIM", "IYY", RT_INERTIA, REQ, 0, 1e-4, 500, F(rim_inertia)},
+    {"DISCRETISATION", "GRID_PHASE", RT_DIMLESS, OPT, 0.0, 0.0, 1.0, F(grid_phase)},
     {"SOLVER", "RTOL", RT_DIMLESS, OPT, 1e-4, 1e-12, 0.1, F(rtol)},
     {"SOLVER", "ATOL_POSITION", RT_LENGTH, OPT, 1e-7, 1e-15, 1e-2, F(atol_position)},
     {"SOLVER", "ATOL_VELOCITY", RT_VELOCITY, OPT, 1e-4, 1e-15, 10.0, F(atol_velocity)},
@@ -104,6 +105,7 @@ static const int_key INT_KEYS[] = {
     {"SOLVER", "MAX_STEPS", OPT, 5000000, 100, 2000000000, F(max_steps)},
     {"LINEARISATION", "PATCH_NX", OPT, 21, 2, 1000, F(patch_nx)},
     {"LINEARISATION", "PATCH_NY", OPT, 5, 1, 200, F(patch_ny)},
+    {"LINEARISATION", "GRID_PHASES", OPT, 1, 1, 64, F(grid_phases)},
 };
 
 typedef struct ply_key {

@@ -117,6 +117,8 @@ typedef struct rt_tyre_params {
     int nc;                       /* nodes around */
     int nl_bead, nl_sidewall, nl_shoulder, nl_crown; /* intervals per zone (bead..shoulder per side) */
     int tread_sub_c, tread_sub_l; /* brush elements per shell cell, around and across */
+    double grid_phase;            /* the grid's angular origin, in slots (0..1): node i at
+                                     2 pi (i + grid_phase) / nc (theory §1, §18.3) */
 
     /* [SOLVER] */
     double rtol;
@@ -129,6 +131,7 @@ typedef struct rt_tyre_params {
     double patch_length, patch_width; /* road patch Lcp, Wcp [m] */
     int patch_nx, patch_ny;
     double fd_rel_step;           /* relative finite-difference step [-] */
+    int grid_phases;              /* rolling models: averaged over this many grid phases (§18.3) */
     /* the STI plugin's linear mode (read by sti/; docs/sti.md) */
     char linear_model_file[512];  /* MODEL_FILE: a model.mat of rotyre linearise, resolved
                                      relative to the property file ("": linearise at the start) */

@@ -5,6 +5,7 @@
  */
 #include <complex.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -13,6 +14,7 @@
 #include "linear_handle.h"
 #include "linearise.h"
 #include "linsim.h"
+#include "lti_bank.h"
 #include "mat_file.h"
 #include "rotyre/rotyre.h"
 #include "steady_rolling.h"
@@ -80,6 +82,86 @@ static void adopt(rotyre_linear *m, rt_linear *L)
     m->have = 1;
 }
 
+/*
+ * The K phase models as one (theory §18.3): their parallel bank, the states named
+ * "p<k>:<name>", x0 stacked and y0 the mean. L[0] keeps the input and output names.
+ */
+static int adopt_bank(rotyre_linear *m, rt_linear *L, int K, rt_err *e)
+{
+    const rt_lti **s = malloc((size_t)K * sizeof *s);
+    if (!s) return rt_err_set(e, ROTYRE_E_NOMEM, "grid-phase bank: out of memory");
+    for (int k = 0; k < K; ++k) s[k] = &L[k].sys;
+    rt_lti bank;
+    int st = rt_lti_bank_mean(s, K, &bank, e);
+    free(s);
+    if (st) return st;
+    char **names = calloc((size_t)bank.nx, sizeof *names);
+    double *x0 = malloc((size_t)bank.nx * sizeof *x0);
+    st = names && x0 ? ROTYRE_OK : rt_err_set(e, ROTYRE_E_NOMEM, "grid-phase bank: out of memory");
+    for (int k = 0, r = 0; !st && k < K; ++k)
+        for (int i = 0; !st && i < L[k].sys.nx; ++i, ++r) {
+            const char *nm = L[k].state_names[i];
+            const size_t len = strlen(nm) + 16;
+            if (!(names[r] = malloc(len))) st = rt_err_set(e, ROTYRE_E_NOMEM, "grid-phase bank: out of memory");
+            else snprintf(names[r], len, "p%d:%s", k, nm);
+            x0[r] = L[k].x0[i];
+        }
+    if (st) {
+        free_names(names, bank.nx), free(x0);
+        rt_lti_free(&bank);
+        return st;
+    }
+    m->sys = bank;
+    m->state_names = names, m->x0 = x0;
+    m->input_names = L[0].input_names, m->output_names = L[0].output_names;
+    L[0].input_names = L[0].output_names = NULL;
+    for (int q = 0; q < 6; ++q) {
+        m->y0[q] = 0.0;
+        for (int k = 0; k < K; ++k) m->y0[q] += L[k].y0[q] / K;
+    }
+    m->have = 1;
+    return ROTYRE_OK;
+}
+
+/* the steady state at phase: from prev (the previous phase, solved) when given, the direct
+ * path from the static preload when not or when that fails */
+static int steady_at_phase(rotyre_tyre *t, const rotyre_linearise_opts *o, double phase, const rt_rolling *prev,
+                           rt_rolling *R, rt_err *e)
+{
+    int st = rt_rolling_init_at_phase(R, t, phase, e);
+    if (st) return st;
+    if (prev) {
+        st = rt_rolling_solve_turned(R, t, prev, 3, e);
+        if (!st) return ROTYRE_OK;
+        rt_rolling_free(R);
+        if (st != ROTYRE_E_SOLVER) return rt_err_prefix(e, st, "steady state at grid phase %g", phase);
+        if ((st = rt_rolling_init_at_phase(R, t, phase, e))) return st;
+    }
+    rt_rolling_opts ro = {o->speed, o->load, 0, 0};
+    st = rt_rolling_solve(R, &ro, e);
+    if (st) {
+        rt_rolling_free(R);
+        return rt_err_prefix(e, st, "steady state at grid phase %g", phase);
+    }
+    return ROTYRE_OK;
+}
+
+/* the finite-difference check: all steps halved (§17.1), the change of each matrix into in */
+static int step_check(rt_rolling *R, const rt_lin_opts *lo, const rt_linear *L, rotyre_linear_info *in, rt_err *e)
+{
+    rt_lin_opts l2 = *lo;
+    l2.step_scale = 0.5;
+    rt_linear L2;
+    const int st = rt_linearise(&R->E, R->y, &l2, &L2, e);
+    if (st) return st;
+    const rt_csc *a[6] = {&L->sys.A, &L->sys.B, &L->sys.Bp, &L->sys.C, &L->sys.D, &L->sys.Dp};
+    const rt_csc *b[6] = {&L2.sys.A, &L2.sys.B, &L2.sys.Bp, &L2.sys.C, &L2.sys.D, &L2.sys.Dp};
+    for (int k = 0; k < 6; ++k) in->step_change[k] = rt_csc_relative_difference(a[k], b[k]);
+    in->step_checked = 1;
+    rt_linear_free(&L2);
+    return ROTYRE_OK;
+}
+
 int rotyre_linearise(rotyre_linear *m, rotyre_tyre *t, const rotyre_linearise_opts *o)
 {
     if (!m || !t || !o) return ROTYRE_E_ARG;
@@ -88,19 +170,13 @@ int rotyre_linearise(rotyre_linear *m, rotyre_tyre *t, const rotyre_linearise_op
     if (!t->loaded) return rt_err_set(e, ROTYRE_E_STATE, "rotyre_linearise: no tyre loaded");
     if (!(o->load > 0) || !(o->speed >= 0) || !isfinite(o->load) || !isfinite(o->speed))
         return rt_err_set(e, ROTYRE_E_ARG, "rotyre_linearise: load %g N (> 0) and speed %g m/s (>= 0)", o->load, o->speed);
-    double w0 = wall();
-    rt_rolling R;
-    int st = rt_rolling_init(&R, t, NULL, e);
-    if (st) return rt_err_prefix(e, st, "rotyre_linearise");
-    rt_rolling_opts ro = {o->speed, o->load, 0, 0};
-    st = rt_rolling_solve(&R, &ro, e);
-    if (st) {
-        rt_rolling_free(&R);
-        return rt_err_prefix(e, st, "rotyre_linearise: steady state");
-    }
-    rotyre_linear_info *in = &m->info;
-    in->wall_steady_s = wall() - w0;
-    w0 = wall();
+    if (o->grid_phases < 0 || o->grid_phases > 64)
+        return rt_err_set(e, ROTYRE_E_ARG, "rotyre_linearise: %d grid phases (0: the property file's, 1 to 64)",
+                          o->grid_phases);
+    /* standing, the transient sits at one grid phase: the model does too (§18.3) */
+    const int K = o->speed > 0 ? (o->grid_phases > 0 ? o->grid_phases : t->p.grid_phases) : 1;
+    rt_linear *L = calloc((size_t)K, sizeof *L);
+    if (!L) return rt_err_set(e, ROTYRE_E_NOMEM, "rotyre_linearise: out of memory");
     /* the patch: from the property file's [LINEARISATION] when patch_nx < 0 */
     const int from_file = o->patch_nx < 0;
     /* designated: a positional list had put the friction flag into input_step (a 1 m input
@@ -112,53 +188,82 @@ int rotyre_linearise(rotyre_linear *m, rotyre_tyre *t, const rotyre_linearise_op
                       .patch_width = o->patch_width > 0 ? o->patch_width : from_file ? t->p.patch_width : 0,
                       .input_step = t->p.fd_rel_step,
                       .inner_friction = o->inner_friction ? 1 : 0};
-    rt_linear L;
-    st = rt_linearise(&R.E, R.y, &lo, &L, e);
-    in->wall_linearise_s = wall() - w0;
-    if (!st && o->step_check) {
-        /* the finite-difference check: all steps halved (§17.1) */
-        rt_lin_opts l2 = lo;
-        l2.step_scale = 0.5;
-        rt_linear L2;
-        st = rt_linearise(&R.E, R.y, &l2, &L2, e);
+    rotyre_linear_info *in = &m->info;
+    double axle = 0, omega0 = 0, radius = 0, residual = 0, foot_l = 0, foot_w = 0, pressure = 0, camber = 0, toe = 0;
+    double c0[2] = {0, 0}, speed = 0;
+    /* two rigs in turn: each phase starts from the previous one (the rigs point into themselves,
+     * so they stay where they are) */
+    rt_rolling *rig = calloc(2, sizeof *rig);
+    int st = rig ? ROTYRE_OK : rt_err_set(e, ROTYRE_E_NOMEM, "rotyre_linearise: out of memory"), done = 0;
+    int have_prev = 0;
+    for (; done < K && !st; ++done) {
+        rt_rolling *R = &rig[done % 2], *prev = have_prev ? &rig[(done + 1) % 2] : NULL;
+        const double phase = fmod(t->p.grid_phase + (double)done / K, 1.0);
+        double w0 = wall();
+        st = steady_at_phase(t, o, phase, prev, R, e);
+        if (prev) rt_rolling_free(prev);
+        have_prev = 0;
+        if (st) break;
+        in->wall_steady_s += wall() - w0;
+        w0 = wall();
+        st = rt_linearise(&R->E, R->y, &lo, &L[done], e);
+        if (!st && done == 0 && o->step_check) st = step_check(R, &lo, &L[0], in, e);
+        in->wall_linearise_s += wall() - w0;
+        if (!st && done == 0 && K > 1 && L[0].npatch) {
+            /* the other phases read the same road points */
+            const rt_road_patch *q = &L[0].patch;
+            lo.patch_length = q->nx > 1 ? q->dx * (q->nx - 1) : 0.0;
+            lo.patch_width = q->ny > 1 ? q->dy * (q->ny - 1) : 0.0;
+            lo.fixed_patch_centre = 1, lo.patch_centre[0] = q->c[0], lo.patch_centre[1] = q->c[1];
+        }
         if (!st) {
-            const rt_csc *a[6] = {&L.sys.A, &L.sys.B, &L.sys.Bp, &L.sys.C, &L.sys.D, &L.sys.Dp};
-            const rt_csc *b[6] = {&L2.sys.A, &L2.sys.B, &L2.sys.Bp, &L2.sys.C, &L2.sys.D, &L2.sys.Dp};
-            for (int k = 0; k < 6; ++k) in->step_change[k] = rt_csc_relative_difference(a[k], b[k]);
-            in->step_checked = 1;
-            rt_linear_free(&L2);
+            axle += R->axle_height / K, omega0 += R->omega0 / K, radius += R->effective_radius / K;
+            residual = fmax(residual, R->residual), speed = R->speed;
+            foot_l += L[done].footprint_length / K, foot_w += L[done].footprint_width / K;
+            pressure = R->rig.md.pressure, camber = R->rig.line.camber, toe = R->rig.line.toe;
+            c0[0] = R->rig.line.c0[0], c0[1] = R->rig.line.c0[1];
+            have_prev = 1; /* the next phase starts from this one */
         } else {
-            rt_linear_free(&L);
+            rt_linear_free(&L[done]);
+            rt_rolling_free(R);
         }
     }
+    if (have_prev) rt_rolling_free(&rig[(done + 1) % 2]);
+    free(rig);
+    if (!st) {
+        const rt_linear *L0 = &L[0];
+        in->nx = K * L0->sys.nx, in->nu = L0->sys.nu, in->ny = L0->sys.ny;
+        in->speed = speed, in->load = o->load, in->omega0 = omega0, in->axle_height = axle;
+        in->rolling_radius = radius, in->steady_residual = residual;
+        in->footprint_length = foot_l, in->footprint_width = foot_w;
+        in->patch_nx = L0->patch.nx, in->patch_ny = L0->patch.ny, in->patch_dx = L0->patch.dx, in->patch_dy = L0->patch.dy;
+        /* the patch centre from the wheel centre (the carrier's position in the linearisation) */
+        in->patch_x = L0->patch.c[0] - c0[0], in->patch_y = L0->patch.c[1] - c0[1];
+        in->rim_driven = L0->rim == RT_LIN_RIM_DRIVEN;
+        in->grid_phases = K;
+        op_add(m, "speed_mps", speed), op_add(m, "load_N", o->load), op_add(m, "Omega0_rad_s", omega0);
+        op_add(m, "pressure_Pa", pressure), op_add(m, "camber_rad", camber);
+        op_add(m, "toe_rad", toe), op_add(m, "axle_height_m", axle);
+        op_add(m, "rolling_radius_m", radius), op_add(m, "rim_driven", in->rim_driven);
+        op_add(m, "patch_nx", L0->patch.nx), op_add(m, "patch_ny", L0->patch.ny);
+        op_add(m, "patch_dx_m", L0->patch.dx), op_add(m, "patch_dy_m", L0->patch.dy);
+        op_add(m, "patch_x_m", in->patch_x), op_add(m, "patch_y_m", in->patch_y);
+        op_add(m, "steady_residual", residual), op_add(m, "inner_friction_states", lo.inner_friction);
+        op_add(m, "grid_phases", K);
+        if (t->p.source[0]) {
+            m->tyre_file = malloc(strlen(t->p.source) + 1);
+            if (m->tyre_file) strcpy(m->tyre_file, t->p.source);
+        }
+        if (K == 1) adopt(m, &L[0]);
+        else st = adopt_bank(m, L, K, e);
+        in->nnz_A = st ? 0 : m->sys.A.p[m->sys.nx];
+    }
+    for (int k = 0; k < done; ++k) rt_linear_free(&L[k]);
+    free(L);
     if (st) {
-        rt_rolling_free(&R);
+        clear(m);
         return rt_err_prefix(e, st, "rotyre_linearise");
     }
-    in->nx = L.sys.nx, in->nu = L.sys.nu, in->ny = L.sys.ny;
-    in->nnz_A = L.sys.A.p[L.sys.nx];
-    in->speed = R.speed, in->load = o->load, in->omega0 = R.omega0, in->axle_height = R.axle_height;
-    in->rolling_radius = R.effective_radius, in->steady_residual = R.residual;
-    in->footprint_length = L.footprint_length, in->footprint_width = L.footprint_width;
-    in->patch_nx = L.patch.nx, in->patch_ny = L.patch.ny, in->patch_dx = L.patch.dx, in->patch_dy = L.patch.dy;
-    /* the patch centre from the wheel centre (the carrier's position in the linearisation) */
-    in->patch_x = L.patch.c[0] - R.rig.line.c0[0], in->patch_y = L.patch.c[1] - R.rig.line.c0[1];
-    in->rim_driven = L.rim == RT_LIN_RIM_DRIVEN;
-    op_add(m, "speed_mps", R.speed), op_add(m, "load_N", o->load), op_add(m, "Omega0_rad_s", R.omega0);
-    op_add(m, "pressure_Pa", R.rig.md.pressure), op_add(m, "camber_rad", R.rig.line.camber);
-    op_add(m, "toe_rad", R.rig.line.toe), op_add(m, "axle_height_m", R.axle_height);
-    op_add(m, "rolling_radius_m", R.effective_radius), op_add(m, "rim_driven", in->rim_driven);
-    op_add(m, "patch_nx", L.patch.nx), op_add(m, "patch_ny", L.patch.ny);
-    op_add(m, "patch_dx_m", L.patch.dx), op_add(m, "patch_dy_m", L.patch.dy);
-    op_add(m, "patch_x_m", in->patch_x), op_add(m, "patch_y_m", in->patch_y);
-    op_add(m, "steady_residual", R.residual), op_add(m, "inner_friction_states", lo.inner_friction);
-    if (t->p.source[0]) {
-        m->tyre_file = malloc(strlen(t->p.source) + 1);
-        if (m->tyre_file) strcpy(m->tyre_file, t->p.source);
-    }
-    adopt(m, &L);
-    rt_linear_free(&L);
-    rt_rolling_free(&R);
     return ROTYRE_OK;
 }
 
@@ -257,7 +362,9 @@ int rotyre_linear_load(rotyre_linear *m, const char *path)
         else if (!strcmp(f, "patch_x_m")) in->patch_x = v;
         else if (!strcmp(f, "patch_y_m")) in->patch_y = v;
         else if (!strcmp(f, "steady_residual")) in->steady_residual = v;
+        else if (!strcmp(f, "grid_phases")) in->grid_phases = (int)v;
     }
+    if (in->grid_phases < 1) in->grid_phases = 1; /* models written before the bank */
     return ROTYRE_OK;
 }
 

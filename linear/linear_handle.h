@@ -10,7 +10,7 @@
 #include "rotyre/rotyre.h"
 #include "rt_object.h"
 
-#define RT_LINEAR_NOP 16
+#define RT_LINEAR_NOP 24
 
 struct rotyre_linear {
     rt_object obj;

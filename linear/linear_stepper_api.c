@@ -30,7 +30,8 @@ struct rotyre_linear_stepper {
     const rt_road *road;
     rt_lin_stepper ls;
     int started;
-    int nu, ny, driven, spin_state; /* ny: the model's outputs; spin_state: the free rim's spin (-1: driven) */
+    int nu, ny, driven, nspin;      /* ny: the model's outputs; nspin: the free rim's spin states (one per grid
+                                      * phase, §18.3; 0: driven) */
     int in_rim[6], in_ground[6], np, *in_patch;
     double t0, V, omega0, axle_height, patch_x, patch_y, patch_dx, patch_dy;
     int patch_nx, patch_ny;
@@ -233,13 +234,21 @@ static void wheel_output(const rotyre_linear_stepper *s, double t, const rotyre_
 /* the spin deviation of a free rim: the extra output row of the stepper's model */
 static double spin_of(const rotyre_linear_stepper *s, const double *y)
 {
-    return s->spin_state < 0 ? 0.0 : y[s->ny];
+    return s->nspin ? y[s->ny] : 0.0;
+}
+
+/* the free rim's spin: "rim_spin", or "p<k>:rim_spin" in a grid-phase bank */
+static int is_spin_state(const char *name)
+{
+    if (!name) return 0;
+    const char *c = strchr(name, ':');
+    return !strcmp(c ? c + 1 : name, "rim_spin");
 }
 
 /*
  * The model the stepper runs: m's, with a free rim's spin state as one more output row
- * (y_ny = x_spin: C row e_spin, no direct part), so that both integrators give it as they give
- * the loads. C, D, Dp are new (freed with rt_csc_free); A, B, Bp are m's.
+ * (y_ny = x_spin: C row e_spin, no direct part; a grid-phase bank: the mean of its phases'
+ * spins), so that both integrators give it as they give the loads. C, D, Dp are new (freed with rt_csc_free); A, B, Bp are m's.
  */
 static int stepper_system(const rotyre_linear_stepper *s, rt_lti *out)
 {
@@ -247,14 +256,15 @@ static int stepper_system(const rotyre_linear_stepper *s, rt_lti *out)
     const rt_lti *sys = &s->m->sys;
     *out = *sys;
     memset(&out->C, 0, sizeof out->C), memset(&out->D, 0, sizeof out->D), memset(&out->Dp, 0, sizeof out->Dp);
-    const int extra = s->spin_state >= 0;
+    const int extra = s->nspin > 0;
+    char *const *names = s->m->state_names;
     const int ny = sys->ny + extra;
     out->ny = ny;
     const rt_csc *src[3] = {&sys->C, &sys->D, &sys->Dp};
     rt_csc *dst[3] = {&out->C, &out->D, &out->Dp};
     for (int q = 0; q < 3; ++q) {
         const rt_csc *a = src[q];
-        const int64_t nnz = a->p[a->ncols] + (q == 0 && extra);
+        const int64_t nnz = a->p[a->ncols] + (q == 0 ? s->nspin : 0);
         int st = rt_csc_alloc(dst[q], ny, a->ncols, nnz, e);
         if (st) {
             for (int r = 0; r < q; ++r) rt_csc_free(dst[r]);
@@ -264,7 +274,7 @@ static int stepper_system(const rotyre_linear_stepper *s, rt_lti *out)
         for (int j = 0; j < a->ncols; ++j) {
             dst[q]->p[j] = w;
             for (int64_t t = a->p[j]; t < a->p[j + 1]; ++t) dst[q]->i[w] = a->i[t], dst[q]->x[w++] = a->x[t];
-            if (q == 0 && extra && j == s->spin_state) dst[q]->i[w] = ny - 1, dst[q]->x[w++] = 1.0;
+            if (q == 0 && extra && is_spin_state(names[j])) dst[q]->i[w] = ny - 1, dst[q]->x[w++] = 1.0 / s->nspin;
         }
         dst[q]->p[a->ncols] = w;
     }
@@ -333,11 +343,10 @@ static int find_inputs(rotyre_linear_stepper *s)
                 if ((s->in_patch[i + s->patch_nx * j] = rotyre_linear_patch_input(m, i, j)) < 0)
                     return rt_err_set(e, ROTYRE_E_INPUT, "linear stepper: patch input patch_%d_%d missing", i, j);
     }
-    s->spin_state = -1;
+    s->nspin = 0;
     if (!s->driven) {
-        for (int i = 0; i < m->sys.nx && s->spin_state < 0; ++i)
-            if (m->state_names && m->state_names[i] && !strcmp(m->state_names[i], "rim_spin")) s->spin_state = i;
-        if (s->spin_state < 0) return rt_err_set(e, ROTYRE_E_INPUT, "linear stepper: a free-rim model without the rim_spin state");
+        for (int i = 0; i < m->sys.nx && m->state_names; ++i) s->nspin += is_spin_state(m->state_names[i]);
+        if (!s->nspin) return rt_err_set(e, ROTYRE_E_INPUT, "linear stepper: a free-rim model without the rim_spin state");
     }
     return ROTYRE_OK;
 }

@@ -294,6 +294,7 @@ int rt_linearise(rt_euler *E, const double *y, const rt_lin_opts *opts, rt_linea
     if (o.patch_nx > 0) {
         if (o.patch_length <= 0) o.patch_length = 1.25 * L->footprint_length;
         if (o.patch_width <= 0) o.patch_width = 1.25 * L->footprint_width;
+        if (o.fixed_patch_centre) ctr[0] = o.patch_centre[0], ctr[1] = o.patch_centre[1];
         st = rt_road_patch_init(&L->patch, o.patch_nx, o.patch_ny, o.patch_length, o.patch_width, ctr, E->line->toe, e);
         if (st) goto done;
         L->npatch = o.patch_nx * o.patch_ny;

@@ -53,6 +53,9 @@ typedef struct rt_lin_opts {
     int inner_friction;                /* 0: the inner-friction fields stay frozen (§15.5); 1: their
                                         * perturbations are states too (linearised at the steady
                                         * strain rates: stuck where the material is at rest) */
+    int fixed_patch_centre;            /* 1: the patch centred on patch_centre, not on the footprint
+                                        * (the phases of a grid-phase bank share one patch, §18.3) */
+    double patch_centre[2];            /* world x, y [m] */
 } rt_lin_opts;
 
 typedef struct rt_linear {

@@ -52,7 +52,7 @@ void rt_mode_classify(const rt_mesh *m, const double R[9], double phi, const dou
                 node_rty(m, R, phi, u, idm, dm);
                 const double sym[3] = {0.5 * (d[0] + dm[0]), 0.5 * (d[1] + dm[1]), 0.5 * (d[2] - dm[2])};
                 const double anti[3] = {0.5 * (d[0] - dm[0]), 0.5 * (d[1] - dm[1]), 0.5 * (d[2] + dm[2])};
-                const double th = 2.0 * M_PI * n * i / nc, cs = cos(th), sn = sin(th);
+                const double th = 2.0 * M_PI * n * (i + m->phase) / nc, cs = cos(th), sn = sin(th);
                 for (int q = 0; q < 3; ++q) {
                     a[2 * q] += sym[q] * cs, a[2 * q + 1] += sym[q] * sn;
                     b[2 * q] += anti[q] * cs, b[2 * q + 1] += anti[q] * sn;
@@ -99,7 +99,7 @@ void rt_mode_classify(const rt_mesh *m, const double R[9], double phi, const dou
             for (int i = 0; i < nc; ++i) {
                 double d[3];
                 node_rty(m, R, phi, u, rt_node_id(m, i, j), d);
-                const double th = 2.0 * M_PI * n * i / nc;
+                const double th = 2.0 * M_PI * n * (i + m->phase) / nc;
                 pc += d[comp] * cos(th), ps += d[comp] * sin(th);
             }
         prof[2 * j] = pc, prof[2 * j + 1] = ps;

@@ -30,7 +30,7 @@ static int travel_direction(const rt_model *md, const double complex *u, int n, 
             }
             double complex ur = 0, ut = 0;
             for (int a = 0; a < 3; ++a) ur += er[a] * u[3 * f + a], ut += et[a] * u[3 * f + a];
-            const double th = 2.0 * M_PI * i / m->nc;
+            const double th = 2.0 * M_PI * (i + m->phase) / m->nc;
             const double complex ep = cexp(-I * n * th), em = cexp(I * n * th);
             const double w = m->mass[id];
             /* radial and tangential together: the in-plane wave; lateral parts travel alike */

@@ -66,4 +66,21 @@ void rt_rolling_results(rt_rolling *R, double speed, double h);
  */
 int rt_rolling_solve_transient(rt_rolling *R, const rt_rolling_opts *o, double settle, double *map_residual, rt_err *e);
 
+/**
+ * The steady state of R0 (solved, free rim) on R's grid, which is R0's turned by another grid
+ * phase (GRID_PHASE, §18.3): R0's fields moved to R's slots, then Newton with the secant on
+ * the axle height at R0's speed and load (linear/steady_phase.c). R fresh from rt_rolling_init.
+ */
+int rt_rolling_solve_from(rt_rolling *R, const rt_rolling *R0, rt_err *e);
+
+/** rt_rolling_init with the tyre's grid turned to phase (in slots, §18.3); the tyre unchanged. */
+int rt_rolling_init_at_phase(rt_rolling *R, rotyre_tyre *t, double phase, rt_err *e);
+
+/**
+ * rt_rolling_solve_from, where Newton stalls by way of the phase half-way (at most `halvings`
+ * times deep). R fresh from rt_rolling_init_at_phase; on failure the caller frees R
+ * (rt_rolling_free, also when it was freed here).
+ */
+int rt_rolling_solve_turned(rt_rolling *R, rotyre_tyre *t, const rt_rolling *R0, int halvings, rt_err *e);
+
 #endif

@@ -78,3 +78,7 @@ if(TARGET rotyre)
   set_tests_properties(test_cli_steady_transient PROPERTIES ENVIRONMENT "${ROTYRE_TEST_ENV}" TIMEOUT 600
                        PASS_REGULAR_EXPRESSION "residual [0-9.]+e-(09|1[0-9]), spin 64.4[0-9]* rad/s")
 endif()
+# the grid phase (theory §18.3): the grid turned, the steady state moved to it, the bank of phases
+rotyre_add_test(test_grid_phase SOURCES test_grid_phase.c LIBS rotyre_linear rotyre_core rotyre_roads rotyre_base
+                ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir)
+set_tests_properties(test_grid_phase PROPERTIES TIMEOUT 900)

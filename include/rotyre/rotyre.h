@@ -298,6 +298,10 @@ typedef struct rotyre_linearise_opts {
     int step_check;       /**< 1: linearise again with every step halved and report the change */
     int inner_friction;   /**< 0: the inner-friction fields stay frozen at their steady values; 1: their
                                perturbations are states too (linearised at the steady strain rates) */
+    int grid_phases;      /**< rolling (speed > 0): the mean of this many linearisations with the grid
+                               turned k / grid_phases of a slot against the road (theory §18.3), one
+                               parallel system; 0: the property file's [LINEARISATION] GRID_PHASES
+                               (default 1). Standing: always 1 (the transient sits at one phase) */
 } rotyre_linearise_opts;
 
 typedef struct rotyre_linear_info {
@@ -306,6 +310,7 @@ typedef struct rotyre_linear_info {
     double speed, load, omega0, axle_height, rolling_radius, steady_residual;
     double footprint_length, footprint_width;  /**< [m] */
     int patch_nx, patch_ny, rim_driven;
+    int grid_phases;                           /**< linearisations in the model (§18.3; 1: one) */
     double patch_dx, patch_dy;                 /**< [m] */
     double patch_x, patch_y;                   /**< patch centre relative to the wheel centre, carrier axes [m] */
     int step_checked;
