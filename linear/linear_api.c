@@ -403,10 +403,10 @@ int rotyre_linear_output_index(const rotyre_linear *m, const char *name)
 }
 
 /* every mode of A in 0-band Hz (lam, V malloc'd) */
-static int modes_of(rotyre_linear *m, double band, double decay, int cap, int *nm, double complex **lam,
+static int modes_of(const rt_lti *sys, double band, double decay, int cap, int *nm, double complex **lam,
                     double complex **V, rt_err *e)
 {
-    const int n = m->sys.nx;
+    const int n = sys->nx;
     *nm = 0;
     *lam = malloc((size_t)cap * sizeof **lam), *V = malloc((size_t)cap * n * sizeof **V);
     if (!*lam || !*V) {
@@ -414,7 +414,7 @@ static int modes_of(rotyre_linear *m, double band, double decay, int cap, int *n
         *lam = *V = NULL;
         return rt_err_set(e, ROTYRE_E_NOMEM, "modes: out of memory for %d modes of %d states", cap, n);
     }
-    rt_sparse As = {n, m->sys.A.p, m->sys.A.i, m->sys.A.x};
+    rt_sparse As = {n, sys->A.p, sys->A.i, sys->A.x};
     rt_eig_opts eo = {.fmin_hz = 0, .fmax_hz = band, .max_modes = cap, .max_decay = decay};
     rt_eig_stats es;
     const int st = rt_eig_band(&As, &eo, nm, *lam, *V, &es, e);
@@ -424,7 +424,7 @@ static int modes_of(rotyre_linear *m, double band, double decay, int cap, int *n
 
 /* modal: every mode of A up to modal_fmax_hz (default 1.4 x the top frequency, at least 350
  * Hz), dynamic residual (8 points) up to the top frequency */
-static int tf_modal(rotyre_linear *m, const rotyre_tf_opts *o, int nf, const double *f, double complex *G,
+static int tf_modal(const rt_lti *sys, const rotyre_tf_opts *o, int nf, const double *f, double complex *G,
                     rotyre_tf_stats *ts, rt_err *e)
 {
     double ftop = 0;
@@ -433,14 +433,14 @@ static int tf_modal(rotyre_linear *m, const rotyre_tf_opts *o, int nf, const dou
     double complex *lam, *V;
     int nm = 0;
     double t0 = wall();
-    int st = modes_of(m, band, 0.15 * 2 * M_PI * band, o->max_modes > 0 ? o->max_modes : 800, &nm, &lam, &V, e);
+    int st = modes_of(sys, band, 0.15 * 2 * M_PI * band, o->max_modes > 0 ? o->max_modes : 800, &nm, &lam, &V, e);
     ts->wall_modes_s = wall() - t0;
     ts->modes = nm;
     if (!st) {
         rt_tf_modal md;
         rt_tf_modal_opts mo = {.residual_points = 8, .residual_fmax_hz = ftop > 0 ? ftop : band};
         t0 = wall();
-        st = rt_tf_modal_build(&md, &m->sys, nm, lam, V, NULL, &mo, e);
+        st = rt_tf_modal_build(&md, sys, nm, lam, V, NULL, &mo, e);
         ts->wall_build_s = wall() - t0;
         if (!st) {
             t0 = wall();
@@ -468,15 +468,38 @@ int rotyre_linear_tf(rotyre_linear *m, const rotyre_tf_opts *opts, int nf, const
     const size_t blk = (size_t)m->sys.ny * m->sys.nu;
     double complex *G = malloc((size_t)nf * blk * sizeof *G);
     if (!G) return rt_err_set(e, ROTYRE_E_NOMEM, "rotyre_linear_tf: out of memory");
-    int st;
     const double t0 = wall();
-    if (o.method == ROTYRE_TF_MODAL) {
-        st = tf_modal(m, &o, nf, f_hz, G, &ts, e);
-    } else {
-        rt_tf_stats xs;
-        st = rt_tf_exact_run(&m->sys, nf, f_hz, RT_TF_SIDE_AUTO, G, &xs, e);
-        ts.wall_eval_s = wall() - t0;
+    /* a grid-phase bank (§18.3): the mean of its members' G, member by member (K solves of
+     * 1/K the size; K members' modes, not K times as many modes of K times the size) */
+    const int K = m->info.grid_phases > 1 ? m->info.grid_phases : 1;
+    double complex *Gk = K > 1 ? malloc((size_t)nf * blk * sizeof *Gk) : G;
+    int st = Gk ? ROTYRE_OK : rt_err_set(e, ROTYRE_E_NOMEM, "rotyre_linear_tf: out of memory");
+    if (K > 1) memset(G, 0, (size_t)nf * blk * sizeof *G);
+    for (int k = 0; k < K && !st; ++k) {
+        rt_lti member;
+        const rt_lti *sys = &m->sys;
+        if (K > 1) {
+            if ((st = rt_lti_bank_member(&m->sys, K, k, &member, e))) break;
+            sys = &member;
+        }
+        rotyre_tf_stats tk;
+        memset(&tk, 0, sizeof tk);
+        const double t1 = wall();
+        if (o.method == ROTYRE_TF_MODAL) {
+            st = tf_modal(sys, &o, nf, f_hz, Gk, &tk, e);
+        } else {
+            rt_tf_stats xs;
+            st = rt_tf_exact_run(sys, nf, f_hz, RT_TF_SIDE_AUTO, Gk, &xs, e);
+            tk.wall_eval_s = wall() - t1;
+        }
+        ts.modes += tk.modes, ts.wall_modes_s += tk.wall_modes_s, ts.wall_build_s += tk.wall_build_s;
+        ts.wall_eval_s += tk.wall_eval_s;
+        if (K > 1) {
+            for (size_t q = 0; !st && q < (size_t)nf * blk; ++q) G[q] += Gk[q] / K;
+            rt_lti_free(&member);
+        }
     }
+    if (K > 1) free(Gk);
     ts.wall_s = wall() - t0;
     if (!st)
         for (size_t q = 0; q < (size_t)nf * blk; ++q) G_re[q] = creal(G[q]), G_im[q] = cimag(G[q]);
@@ -485,7 +508,7 @@ int rotyre_linear_tf(rotyre_linear *m, const rotyre_tf_opts *opts, int nf, const
     return st ? rt_err_prefix(e, st, "rotyre_linear_tf") : ROTYRE_OK;
 }
 
-int rt_linear_modal_linsim(rotyre_linear *m, const rt_lti *sys, const rotyre_linsim_opts *opts, rt_linsim **sim,
+int rt_linear_modal_linsim(const rt_lti *sys, const rotyre_linsim_opts *opts, rt_linsim **sim,
                            rotyre_tf_stats *ts, rt_err *e)
 {
     const double band = opts->modal_fmax_hz > 0 ? opts->modal_fmax_hz : 350.0;
@@ -495,7 +518,7 @@ int rt_linear_modal_linsim(rotyre_linear *m, const rt_lti *sys, const rotyre_lin
     /* a wide strip (damping ratios to 0.5 at the top of the band): the heavily damped
      * modes near the band (tread and bristles) are not quasi-static there, and a first-order
      * residual cannot stand in for them (theory §17.3; 0.15 gave 28 % too much Fx rms) */
-    int st = modes_of(m, band, 0.5 * 2 * M_PI * band, opts->max_modes > 0 ? opts->max_modes : 800, &nm, &lam, &V, e);
+    int st = modes_of(sys, band, 0.5 * 2 * M_PI * band, opts->max_modes > 0 ? opts->max_modes : 800, &nm, &lam, &V, e);
     if (ts) ts->wall_modes_s = wall() - t1, ts->modes = nm;
     rt_tf_modal md;
     memset(&md, 0, sizeof md);
@@ -538,7 +561,7 @@ int rotyre_linear_sim(rotyre_linear *m, const rotyre_linsim_opts *opts, long nst
     rt_linsim *sim = NULL;
     int st;
     if (opts->method == ROTYRE_TF_MODAL)
-        st = rt_linear_modal_linsim(m, &m->sys, opts, &sim, &ts, e);
+        st = rt_linear_modal_linsim(&m->sys, opts, &sim, &ts, e);
     else
         st = rt_linsim_create(&sim, &m->sys, opts->dt, NULL, e);
     double *yy = st ? NULL : malloc((size_t)nsteps * ny * sizeof *yy);

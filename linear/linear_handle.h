@@ -26,11 +26,11 @@ struct rotyre_linear {
 };
 
 /**
- * The modal linear simulation of sys (m's A, possibly with more outputs) at step opts->dt:
+ * The modal linear simulation of sys (a model's system, possibly with more outputs) at step opts->dt:
  * the modes of A to opts->modal_fmax_hz (0: 350 Hz; damping ratios to 0.5 there), their left
  * vectors and the first-order residual of the rest (theory §17.3). ts optional (modes, walls).
  */
-int rt_linear_modal_linsim(rotyre_linear *m, const rt_lti *sys, const rotyre_linsim_opts *opts, rt_linsim **sim,
+int rt_linear_modal_linsim(const rt_lti *sys, const rotyre_linsim_opts *opts, rt_linsim **sim,
                            rotyre_tf_stats *ts, rt_err *e);
 
 #endif

@@ -416,7 +416,7 @@ int rotyre_linear_stepper_start(rotyre_linear_stepper *s, rotyre_linear *m, cons
     const int have_sys = !st && !stepper_system(s, &sys);
     if (!st && !have_sys) st = ROTYRE_E_NOMEM;
     if (!st)
-        st = o.method == ROTYRE_TF_MODAL ? rt_linear_modal_linsim(m, &sys, &o, &sim, NULL, e)
+        st = o.method == ROTYRE_TF_MODAL ? rt_linear_modal_linsim(&sys, &o, &sim, NULL, e)
                                          : rt_linsim_create(&sim, &sys, o.dt, NULL, e);
     if (have_sys) rt_csc_free(&sys.C), rt_csc_free(&sys.D), rt_csc_free(&sys.Dp);
     if (!st) st = rt_lin_stepper_start(&s->ls, sim, t0, s->u, x0, e);

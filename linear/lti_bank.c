@@ -79,3 +79,46 @@ int rt_lti_bank_mean(const rt_lti *const *s, int K, rt_lti *out, rt_err *e)
     free(off), free(zero), free(b);
     return st;
 }
+
+/* rows [r0, r0 + nr) and columns [c0, c0 + nc) of X, scaled; -1 when rows outside the range
+ * hold entries in those columns and strict is set */
+static int csc_block(const rt_csc *X, int r0, int nr, int c0, int nc, double scale, int strict, rt_csc *out, rt_err *e)
+{
+    int64_t nnz = 0;
+    for (int c = c0; c < c0 + nc; ++c)
+        for (int64_t q = X->p[c]; q < X->p[c + 1]; ++q) {
+            const int r = (int)X->i[q];
+            if (r >= r0 && r < r0 + nr) ++nnz;
+            else if (strict) return -1;
+        }
+    int st = rt_csc_alloc(out, nr, nc, nnz, e);
+    if (st) return st;
+    int64_t w = 0;
+    for (int c = 0; c < nc; ++c) {
+        out->p[c] = w;
+        for (int64_t q = X->p[c0 + c]; q < X->p[c0 + c + 1]; ++q) {
+            const int r = (int)X->i[q];
+            if (r >= r0 && r < r0 + nr) out->i[w] = r - r0, out->x[w++] = scale * X->x[q];
+        }
+    }
+    out->p[nc] = w;
+    return ROTYRE_OK;
+}
+
+int rt_lti_bank_member(const rt_lti *s, int K, int k, rt_lti *out, rt_err *e)
+{
+    memset(out, 0, sizeof *out);
+    if (K < 1 || k < 0 || k >= K || s->nx % K)
+        return rt_err_set(e, ROTYRE_E_ARG, "system bank: system %d of %d from %d states", k, K, s->nx);
+    const int nb = s->nx / K, r0 = k * nb;
+    out->nx = nb, out->nu = s->nu, out->ny = s->ny;
+    int st = csc_block(&s->A, r0, nb, r0, nb, 1.0, 1, &out->A, e);
+    if (st < 0) return rt_err_set(e, ROTYRE_E_ARG, "system bank: A is not block-diagonal in %d blocks", K);
+    if (!st) st = csc_block(&s->B, r0, nb, 0, s->nu, 1.0, 0, &out->B, e);
+    if (!st) st = csc_block(&s->Bp, r0, nb, 0, s->nu, 1.0, 0, &out->Bp, e);
+    if (!st) st = csc_block(&s->C, 0, s->ny, r0, nb, (double)K, 0, &out->C, e);
+    if (!st) st = csc_block(&s->D, 0, s->ny, 0, s->nu, 1.0, 0, &out->D, e);
+    if (!st) st = csc_block(&s->Dp, 0, s->ny, 0, s->nu, 1.0, 0, &out->Dp, e);
+    if (st) rt_lti_free(out);
+    return st;
+}

@@ -13,4 +13,12 @@
 /** out = the mean of the K systems s[0..K-1] (equal nu and ny; ROTYRE_E_ARG otherwise). */
 int rt_lti_bank_mean(const rt_lti *const *s, int K, rt_lti *out, rt_err *e);
 
+/**
+ * System k of a bank of K equal-sized systems made by rt_lti_bank_mean: A's, B's and Bp's
+ * block k, C's block k times K, the bank's (mean) D and Dp; so that the mean of the K
+ * systems' G is the bank's. ROTYRE_E_ARG when s is not such a bank (nx not a multiple of K, an
+ * entry of A outside the diagonal blocks).
+ */
+int rt_lti_bank_member(const rt_lti *s, int K, int k, rt_lti *out, rt_err *e);
+
 #endif

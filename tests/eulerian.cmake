@@ -80,5 +80,5 @@ if(TARGET rotyre)
 endif()
 # the grid phase (theory §18.3): the grid turned, the steady state moved to it, the bank of phases
 rotyre_add_test(test_grid_phase SOURCES test_grid_phase.c LIBS rotyre_linear rotyre_core rotyre_roads rotyre_base
-                ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir)
+                ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(test_grid_phase PROPERTIES TIMEOUT 900)

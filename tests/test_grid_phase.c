@@ -12,20 +12,25 @@
  *    G(ground_z -> Fx, Fz) at 20 and 87 Hz within 1e-5 of |G| (the two steady states agree to
  *    1e-8 in residual; Fx is the sensitive output: the two phases' Fx differ by a factor
  *    of ~3 on this grid), with 2 x the states; with a road patch, every phase reads the
- *    phase-0 patch; standing it stays one model;
+ *    phase-0 patch; standing it stays one model; G of the bank as one system (block-diagonal
+ *    A) is the member-by-member mean rotyre_linear_tf gives, to 1e-9 (round-off of two LUs);
  *  - the linear stepper runs the bank (its spin: the mean of the phases' spins): at the
  *    linearisation point it stays there (Fz within 0.5 N, spin within 1e-9 relative).
- * Usage: test_grid_phase TYRE.tir
+ *    model.mat keeps it (the same G read back);
+ * Usage: test_grid_phase TYRE.tir OUTDIR
  */
 #include <complex.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "check.h"
+#include "linear_handle.h"
 #include "mesh.h"
 #include "rotyre/rotyre.h"
 #include "steady_rolling.h"
+#include "transfer.h"
 #include "tyre_internal.h"
 
 static void mesh_turns(rotyre_tyre *t)
@@ -110,7 +115,7 @@ static void g_ground(rotyre_linear *m, const double f[2], double complex G[2][2]
     free(re), free(im);
 }
 
-static void bank_is_the_mean(rotyre_tyre *t)
+static void bank_is_the_mean(rotyre_tyre *t, const char *outdir)
 {
     rotyre_linear *m0 = rotyre_linear_new(), *m5 = rotyre_linear_new(), *mb = rotyre_linear_new();
     rotyre_linearise_opts o = {.load = 4000, .speed = 20, .grid_phases = 1};
@@ -134,6 +139,38 @@ static void bank_is_the_mean(rotyre_tyre *t)
                     q ? "Fz" : "Fx", f[k], cabs(G0[k][q]), cabs(G5[k][q]), cabs(Gb[k][q]), rel);
             CHECK(rel < 1e-5);
         }
+    /* rotyre_linear_tf evaluates a bank member by member; the bank as one system (what the
+     * time-domain paths run) has the same G */
+    {
+        const size_t blk = (size_t)b.ny * b.nu;
+        double complex *Gs = malloc(2 * blk * sizeof *Gs);
+        rt_tf_stats xs;
+        rt_err e = {{0}};
+        CHECK(Gs && rt_tf_exact_run(&mb->sys, 2, f, RT_TF_SIDE_AUTO, Gs, &xs, &e) == ROTYRE_OK);
+        const int j = rotyre_linear_input_index(mb, "ground_z"), ox = rotyre_linear_output_index(mb, "Fx"),
+                  oz = rotyre_linear_output_index(mb, "Fz");
+        for (int k = 0; k < 2; ++k) {
+            const double complex gx = Gs[k * blk + (size_t)j * b.ny + ox], gz = Gs[k * blk + (size_t)j * b.ny + oz];
+            fprintf(stderr, "the bank as one system at %g Hz: Fx %.1f, Fz %.1f N/m\n", f[k], cabs(gx), cabs(gz));
+            CHECK(cabs(gx - Gb[k][0]) < 1e-9 * cabs(Gb[k][0]) && cabs(gz - Gb[k][1]) < 1e-9 * cabs(Gb[k][1]));
+        }
+        free(Gs);
+    }
+    /* model.mat keeps the bank: read back, the same G */
+    {
+        char path[1024];
+        snprintf(path, sizeof path, "%s/grid-phase-bank.mat", outdir);
+        rotyre_linear *ml = rotyre_linear_new();
+        CHECK_MSG(rotyre_linear_save(mb, path) == ROTYRE_OK, "%s", rotyre_last_error(mb));
+        CHECK_MSG(rotyre_linear_load(ml, path) == ROTYRE_OK, "%s", rotyre_last_error(ml));
+        rotyre_linear_info c;
+        CHECK(rotyre_linear_get_info(ml, &c) == ROTYRE_OK && c.grid_phases == 2 && c.nx == b.nx);
+        double complex Gl[2][2];
+        g_ground(ml, f, Gl);
+        for (int k = 0; k < 2; ++k)
+            for (int q = 0; q < 2; ++q) CHECK(Gl[k][q] == Gb[k][q]);
+        rotyre_linear_free(ml);
+    }
     /* the stepper on the bank: at the linearisation point it stays there */
     rotyre_linear_stepper *s = rotyre_linear_stepper_new();
     rotyre_wheel_state k = {.c = {0, 0, b.axle_height}, .R = {1, 0, 0, 0, 1, 0, 0, 0, 1}, .v = {20, 0, 0},
@@ -174,12 +211,12 @@ static void patch_and_standing(rotyre_tyre *t)
 
 int main(int argc, char **argv)
 {
-    CHECK(argc >= 2);
+    CHECK(argc >= 3);
     rotyre_tyre *t = rotyre_tyre_new();
     CHECK_MSG(rotyre_tyre_load(t, argv[1]) >= 0, "%s", rotyre_last_error(t));
     mesh_turns(t);
     steady_from_another_phase(t);
-    bank_is_the_mean(t);
+    bank_is_the_mean(t, argv[2]);
     patch_and_standing(t);
     rotyre_tyre_free(t);
     CHECK_DONE();
