@@ -29,6 +29,7 @@ static const char *const OUT_NAME[NOUT] = {"Fz", "Fx"};
 typedef struct poster_args {
     const char *tyre, *out, *speeds;
     double load, duration, rate, peak, f0, f1, seed, settle, block, overlap, fmax, prominence;
+    double grid_phases; /* rolling linear models: a bank of this many grid phases (0: the file's) */
 } poster_args;
 
 static void help_poster(FILE *f)
@@ -36,7 +37,8 @@ static void help_poster(FILE *f)
     fprintf(f,
             "usage: rotyre compare poster [--tyre FILE.tir] [--load N] [--speeds V1,V2,..] [--duration S]\n"
             "                             [--rate HZ] [--peak M] [--f0 HZ] [--f1 HZ] [--seed N] [--settle S]\n"
-            "                             [--block N] [--overlap N] [--fmax HZ] [--prominence DB] [--out DIR]\n\n"
+            "                             [--block N] [--overlap N] [--fmax HZ] [--prominence DB]\n"
+            "                             [--grid-phases K] [--out DIR]\n\n"
             "The nonlinear tyre on a poster rig (fixed axle, free rim, the ground moving by pink noise of\n"
             "peak --peak, default 0.001 m, band --f0..--f1, default 2-500 Hz) against the linear model at\n"
             "the same operating point, for each speed (default 0,20 m/s): H1 = Pxy/Pxx and coherence of\n"
@@ -50,7 +52,9 @@ static void help_poster(FILE *f)
             "  v<speed>/      timeseries.csv (nonlinear), h1.csv (f, then per output |H1|, phase, coherence,\n"
             "                 |G|, phase, |H1 linear|, phase), poster.png (overlay, like the paper's Figs 5-8)\n"
             "An output whose |G| stays below 1e-3 of Fz's is listed under skipped (standing, Fx is zero\n"
-            "by symmetry). Simulated time per speed: --settle (0.3 s)\n"
+            "by symmetry). --grid-phases K: the rolling linear models as the mean over K grid phases\n"
+            "(rotyre linearise --grid-phases, docs/theory.md §18.3; default the property file's).\n"
+            "Simulated time per speed: --settle (0.3 s)\n"
             "+ --duration (2 s); the nonlinear run dominates the cost.\n");
 }
 
@@ -138,7 +142,7 @@ static void match_peaks(const rt_peak *lin, int nl, const rt_peak *est, int ne, 
 
 typedef struct speed_result {
     double speed, axle_height, omega0, wall_linear_s, wall_nonlinear_s, wall_h1_s, wall_linsim_s;
-    int status, segments;
+    int status, segments, grid_phases;
     char message[4600];
 } speed_result;
 
@@ -199,7 +203,7 @@ static int compare_speed(rotyre_tyre *t, const poster_args *a, double v, const c
     }
     /* 1. the linear model at the steady state (flat road, free rim, no patch) */
     double t0 = cli_wall();
-    rotyre_linearise_opts lo = {.load = a->load, .speed = v};
+    rotyre_linearise_opts lo = {.load = a->load, .speed = v, .grid_phases = (int)a->grid_phases};
     st = rotyre_linearise(lin, t, &lo);
     if (st < 0) {
         snprintf(res->message, sizeof res->message, "linearise: %s", rotyre_last_error(lin));
@@ -207,7 +211,7 @@ static int compare_speed(rotyre_tyre *t, const poster_args *a, double v, const c
     }
     rotyre_linear_info info;
     rotyre_linear_get_info(lin, &info);
-    res->axle_height = info.axle_height, res->omega0 = info.omega0;
+    res->axle_height = info.axle_height, res->omega0 = info.omega0, res->grid_phases = info.grid_phases;
     res->wall_linear_s = cli_wall() - t0;
     const int iz = rotyre_linear_input_index(lin, "ground_z");
     const int io[NOUT] = {rotyre_linear_output_index(lin, "Fz"), rotyre_linear_output_index(lin, "Fx")};
@@ -390,14 +394,16 @@ done:
 
 static int compare_poster(int argc, char **argv)
 {
-    poster_args a = {cli_default_tyre(), "out/compare-poster", "0,20", 0, 2.0, 10000, 1e-3, 2, 500, 1, 0.3, 4096,
-                     2048, 250, 1.0};
+    poster_args a = {.tyre = cli_default_tyre(), .out = "out/compare-poster", .speeds = "0,20", .load = 0,
+                     .duration = 2.0, .rate = 10000, .peak = 1e-3, .f0 = 2, .f1 = 500, .seed = 1, .settle = 0.3,
+                     .block = 4096, .overlap = 2048, .fmax = 250, .prominence = 1.0, .grid_phases = 0};
     const cli_optdef defs[] = {
         {"--tyre", CLI_STR, &a.tyre},      {"--out", CLI_STR, &a.out},           {"--speeds", CLI_STR, &a.speeds},
         {"--load", CLI_NUM, &a.load},      {"--duration", CLI_NUM, &a.duration}, {"--rate", CLI_NUM, &a.rate},
         {"--peak", CLI_NUM, &a.peak},      {"--f0", CLI_NUM, &a.f0},             {"--f1", CLI_NUM, &a.f1},
         {"--seed", CLI_NUM, &a.seed},      {"--settle", CLI_NUM, &a.settle},     {"--block", CLI_NUM, &a.block},
         {"--overlap", CLI_NUM, &a.overlap}, {"--fmax", CLI_NUM, &a.fmax},        {"--prominence", CLI_NUM, &a.prominence},
+        {"--grid-phases", CLI_NUM, &a.grid_phases},
     };
     const int pr = cli_parse("compare poster", argc, argv, defs, (int)(sizeof defs / sizeof defs[0]), help_poster);
     if (pr) return pr == 1 ? 0 : 2;
@@ -406,9 +412,11 @@ static int compare_poster(int argc, char **argv)
     if (ns < 0) return 2;
     if (ns == 0 || !(a.block >= 64) || a.block != floor(a.block) || !(a.overlap >= 0) || !(a.overlap < a.block) ||
         a.overlap != floor(a.overlap) || !(a.rate > 0) || !(a.duration > 0) || !(a.peak > 0) || !(a.f1 > a.f0) ||
-        !(a.f0 > 0) || !(a.f1 <= 0.5 * a.rate) || !(a.fmax > 0) || !(a.settle >= 0) || !(a.prominence > 0)) {
+        !(a.f0 > 0) || !(a.f1 <= 0.5 * a.rate) || !(a.fmax > 0) || !(a.settle >= 0) || !(a.prominence > 0) ||
+        !(a.grid_phases >= 0 && a.grid_phases <= 64 && a.grid_phases == floor(a.grid_phases))) {
         fprintf(stderr, "rotyre compare poster: need speeds, --block >= 64, 0 <= --overlap < --block (whole numbers),\n"
-                        "--rate, --duration, --peak, --prominence, --fmax > 0, 0 < --f0 < --f1 <= rate / 2\n");
+                        "--rate, --duration, --peak, --prominence, --fmax > 0, 0 < --f0 < --f1 <= rate / 2,\n"
+                        "--grid-phases 0 to 64\n");
         return 2;
     }
     if (a.duration * a.rate < a.block) {
@@ -477,6 +485,7 @@ static int compare_poster(int argc, char **argv)
             if (res[s].status) cli_json_str(sf, "message", res[s].message, 0);
             cli_json_num(sf, "axle_height_m", res[s].axle_height, 0);
             cli_json_num(sf, "omega0_rad_per_s", res[s].omega0, 0);
+            cli_json_num(sf, "grid_phases", res[s].grid_phases, 0);
             cli_json_num(sf, "segments", res[s].segments, 0);
             cli_json_num(sf, "wall_linear_s", res[s].wall_linear_s, 0);
             cli_json_num(sf, "wall_nonlinear_s", res[s].wall_nonlinear_s, 0);

@@ -157,7 +157,8 @@ static const step CHAIN_A[] = {
     {"road at 20 m/s: nonlinear roll against the linear patch model", job_compare, VALIDATION_ONLY, NULL,
      {"compare", "road", "--tyre", "{C}", "--speeds", "20", "--duration", "0.3", "--out", "{O}/compare-road-20", NULL}},
     {"poster at 20 m/s: nonlinear H1 against linear G", job_compare, VALIDATION_ONLY, NULL,
-     {"compare", "poster", "--tyre", "{C}", "--speeds", "20", "--duration", "2", "--out", "{O}/compare-poster-20", NULL}},
+     {"compare", "poster", "--tyre", "{C}", "--speeds", "20", "--duration", "2", "--grid-phases", "4", "--out",
+      "{O}/compare-poster-20", NULL}},
 };
 static const step CHAIN_B[] = {
     {"linear model at 20 m/s", job_linearise, BOTH, "model.mat",
