@@ -513,6 +513,7 @@ static int compare_poster(int argc, char **argv)
 typedef struct road_args {
     const char *tyre, *out, *speeds, *road;
     double load, duration, rate, amplitude, wavelength, start, settle;
+    double grid_phases; /* the linear model: a bank of this many grid phases (0: the file's) */
 } road_args;
 
 static void help_road(FILE *f)
@@ -520,7 +521,7 @@ static void help_road(FILE *f)
     fprintf(f,
             "usage: rotyre compare road [--road FILE | --amplitude M --wavelength M] [--tyre FILE.tir] [--load N]\n"
             "                           [--speeds V1,V2,..] [--duration S] [--rate HZ] [--start M] [--settle S]\n"
-            "                           [--out DIR]\n\n"
+            "                           [--grid-phases K] [--out DIR]\n\n"
             "The nonlinear tyre rolling over a road against its linear model fed by the phase-delayed road\n"
             "patch (the property file's [LINEARISATION] grid), at each speed (default 10,20 m/s): the\n"
             "nonlinear roll (free rim, axle at the steady state's height) and the linear simulation\n"
@@ -528,7 +529,9 @@ static void help_road(FILE *f)
             "0.001 m and --wavelength 0.5 m from --start 0.3 m (written as road.rdf). Writes DIR (default\n"
             "out/compare-road): summary.json (per speed: the road frequency, the Fz and Fx amplitudes at\n"
             "it of both, their ratio and phase difference, the rms difference over the second half),\n"
-            "v<speed>/road.csv (t, Fx, Fz nonlinear and linear), road.png, spectrum.csv/.png (|FFT|).\n");
+            "v<speed>/road.csv (t, Fx, Fz nonlinear and linear), road.png, spectrum.csv/.png (|FFT|).\n"
+            "--grid-phases K: the linear model as the mean over K grid phases (docs/theory.md §18.3;\n"
+            "default the property file's GRID_PHASES).\n");
 }
 
 /* least-squares a cos(w t) + b sin(w t) + c over samples [k0, k1): amplitude and phase of a cos + b sin */
@@ -595,7 +598,8 @@ static int compare_road_speed(rotyre_tyre *t, rotyre_road *road, const road_args
     double *y = NULL;
     if (!lin) return ROTYRE_E_NOMEM;
     double t0 = cli_wall();
-    rotyre_linearise_opts lo = {.load = a->load, .speed = v, .patch_nx = -1, .patch_ny = -1};
+    rotyre_linearise_opts lo = {.load = a->load, .speed = v, .patch_nx = -1, .patch_ny = -1,
+                                .grid_phases = (int)a->grid_phases};
     if ((st = rotyre_linearise(lin, t, &lo)) < 0) {
         snprintf(res->message, sizeof res->message, "linearise: %s", rotyre_last_error(lin));
         goto done;
@@ -675,12 +679,15 @@ done:
 
 static int compare_road(int argc, char **argv)
 {
-    road_args a = {cli_default_tyre(), "out/compare-road", "10,20", NULL, 0, 0.5, 10000, 1e-3, 0.5, 0.3, 0.3};
+    road_args a = {.tyre = cli_default_tyre(), .out = "out/compare-road", .speeds = "10,20", .road = NULL, .load = 0,
+                   .duration = 0.5, .rate = 10000, .amplitude = 1e-3, .wavelength = 0.5, .start = 0.3, .settle = 0.3,
+                   .grid_phases = 0};
     const cli_optdef defs[] = {
         {"--tyre", CLI_STR, &a.tyre},         {"--out", CLI_STR, &a.out},         {"--speeds", CLI_STR, &a.speeds},
         {"--road", CLI_STR, &a.road},         {"--load", CLI_NUM, &a.load},       {"--duration", CLI_NUM, &a.duration},
         {"--rate", CLI_NUM, &a.rate},         {"--amplitude", CLI_NUM, &a.amplitude},
         {"--wavelength", CLI_NUM, &a.wavelength}, {"--start", CLI_NUM, &a.start}, {"--settle", CLI_NUM, &a.settle},
+        {"--grid-phases", CLI_NUM, &a.grid_phases},
     };
     const int pr = cli_parse("compare road", argc, argv, defs, (int)(sizeof defs / sizeof defs[0]), help_road);
     if (pr) return pr == 1 ? 0 : 2;
@@ -693,8 +700,10 @@ static int compare_road(int argc, char **argv)
             return 2;
         }
     if (ns == 0 || !(a.duration > 0) || !(a.rate > 0) || !(a.wavelength > 0) || !(a.settle >= 0) ||
-        !isfinite(a.amplitude) || !isfinite(a.start)) {
-        fprintf(stderr, "rotyre compare road: need speeds, --duration, --rate, --wavelength > 0, --settle >= 0\n");
+        !isfinite(a.amplitude) || !isfinite(a.start) ||
+        !(a.grid_phases >= 0 && a.grid_phases <= 64 && a.grid_phases == floor(a.grid_phases))) {
+        fprintf(stderr, "rotyre compare road: need speeds, --duration, --rate, --wavelength > 0, --settle >= 0,\n"
+                        "--grid-phases 0 to 64\n");
         return 2;
     }
     rotyre_tyre *t = cli_open_tyre("compare road", a.tyre, a.out);
@@ -789,7 +798,7 @@ static void help_cleat(FILE *f)
     fprintf(f,
             "usage: rotyre compare cleat [--tyre FILE.tir] [--golden FILE.tir] [--load N] [--speed M/S]\n"
             "                            [--height M] [--length M] [--bevel M] [--start M] [--rate HZ]\n"
-            "                            [--settle S] [--split] [--out DIR]\n\n"
+            "                            [--settle S] [--split] [--grid-phases K] [--out DIR]\n\n"
             "The paper's Figs 11 and 13: the nonlinear tyre over a plank (default the 4 mm x 200 mm trapeze\n"
             "with 4 mm bevels, leading edge at --start 0.5 m) at --speed (10 m/s), the axle at the steady\n"
             "state's height, against the linear model fed by the phase-delayed patch with the raw road,\n"
@@ -803,7 +812,9 @@ static void help_cleat(FILE *f)
             "which splits the enveloped error into what the envelope changes for the nonlinear tyre\n"
             "(rms_split_envelope_*: nonlinear on the raw road against nonlinear on the envelope) and the\n"
             "linearisation on the same road (rms_split_linearisation_*: nonlinear against linear, both on\n"
-            "the envelope).\n");
+            "the envelope).\n"
+            "--grid-phases K: the linear model as the mean over K grid phases (docs/theory.md §18.3;\n"
+            "default the property file's GRID_PHASES).\n");
 }
 
 /* the mean of y over [0, k0): a nonlinear run's steady level before the event */
@@ -829,17 +840,21 @@ static int compare_cleat(int argc, char **argv)
     if (slash) snprintf(slash + 1, sizeof golden_default - (size_t)(slash + 1 - golden_default), "golden_245_40R18.tir");
     const char *tyre = cli_default_tyre(), *golden = golden_default, *out = "out/compare-cleat";
     double load = 0, speed = 10, h = 0.004, len = 0.2, bevel = 0.004, start = 0.5, rate = 10000, settle = 0.1;
+    double phases = 0; /* the linear model's grid phases (0: the property file's) */
     int split = 0;
     const cli_optdef defs[] = {
         {"--tyre", CLI_STR, &tyre},   {"--golden", CLI_STR, &golden}, {"--out", CLI_STR, &out},
         {"--load", CLI_NUM, &load},   {"--speed", CLI_NUM, &speed},   {"--height", CLI_NUM, &h},
         {"--length", CLI_NUM, &len},  {"--bevel", CLI_NUM, &bevel},   {"--start", CLI_NUM, &start},
         {"--rate", CLI_NUM, &rate},   {"--settle", CLI_NUM, &settle}, {"--split", CLI_FLAG, &split},
+        {"--grid-phases", CLI_NUM, &phases},
     };
     const int pr = cli_parse("compare cleat", argc, argv, defs, (int)(sizeof defs / sizeof defs[0]), help_cleat);
     if (pr) return pr == 1 ? 0 : 2;
-    if (!(speed > 0) || !(len > 0) || !(rate > 0) || !(settle >= 0) || !(start > 0.2) || !isfinite(h)) {
-        fprintf(stderr, "rotyre compare cleat: need --speed, --length, --rate > 0, --settle >= 0, --start > 0.2 m\n");
+    if (!(speed > 0) || !(len > 0) || !(rate > 0) || !(settle >= 0) || !(start > 0.2) || !isfinite(h) ||
+        !(phases >= 0 && phases <= 64 && phases == floor(phases))) {
+        fprintf(stderr, "rotyre compare cleat: need --speed, --length, --rate > 0, --settle >= 0, --start > 0.2 m,\n"
+                        "--grid-phases 0 to 64\n");
         return 2;
     }
     rotyre_tyre *t = cli_open_tyre("compare cleat", tyre, out), *g = t ? cli_open_tyre("compare cleat", golden, NULL) : NULL;
@@ -894,7 +909,7 @@ static int compare_cleat(int argc, char **argv)
         goto done;
     }
     /* the linear model at steady rolling, and the nonlinear roll at its axle height */
-    rotyre_linearise_opts lo = {.load = load, .speed = speed, .patch_nx = -1, .patch_ny = -1};
+    rotyre_linearise_opts lo = {.load = load, .speed = speed, .patch_nx = -1, .patch_ny = -1, .grid_phases = (int)phases};
     if ((st = rotyre_linearise(lin, t, &lo)) < 0) {
         snprintf(msg, sizeof msg, "linearise: %s", rotyre_last_error(lin));
         goto done;

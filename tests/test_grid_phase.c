@@ -17,7 +17,10 @@
  *  - the linear stepper runs the bank (its spin: the mean of the phases' spins): at the
  *    linearisation point it stays there (Fz within 0.5 N, spin within 1e-9 relative).
  *    model.mat keeps it (the same G read back);
- * Usage: test_grid_phase TYRE.tir OUTDIR
+ * With --convergence (make validation, the shipped tyre, about 25 min): the bank converges in K.
+ * At 17.0898 Hz, K = 4 against 8: Fx / ground z within 3 % (measured 1.3 %), Fz within 0.5 %
+ * (0.1 %); one phase is off by more than 10 % in Fx (measured 23 %: the scatter the bank removes).
+ * Usage: test_grid_phase TYRE.tir OUTDIR [--convergence]
  */
 #include <complex.h>
 #include <math.h>
@@ -209,11 +212,36 @@ static void patch_and_standing(rotyre_tyre *t)
     rotyre_linear_free(m1), rotyre_linear_free(mb), rotyre_linear_free(ms);
 }
 
+/* the shipped tyre's bank at 20 m/s converges in the number of phases (theory §18.3) */
+static void converges_in_phases(rotyre_tyre *t)
+{
+    const double f[2] = {17.0898, 17.0898};
+    double complex G[3][2][2];
+    const int K[3] = {1, 4, 8};
+    for (int q = 0; q < 3; ++q) {
+        rotyre_linear *m = rotyre_linear_new();
+        rotyre_linearise_opts o = {.load = 4000, .speed = 20, .grid_phases = K[q]};
+        CHECK_MSG(rotyre_linearise(m, t, &o) == ROTYRE_OK, "%s", rotyre_last_error(m));
+        g_ground(m, f, G[q]);
+        fprintf(stderr, "K = %d: Fx / ground z %.1f N/m, Fz / ground z %.1f N/m at %g Hz\n", K[q], cabs(G[q][0][0]),
+                cabs(G[q][0][1]), f[0]);
+        rotyre_linear_free(m);
+    }
+    CHECK(cabs(G[1][0][0] - G[2][0][0]) < 0.03 * cabs(G[2][0][0]));
+    CHECK(cabs(G[1][0][1] - G[2][0][1]) < 0.005 * cabs(G[2][0][1]));
+    CHECK(cabs(G[0][0][0] - G[2][0][0]) > 0.10 * cabs(G[2][0][0]));
+}
+
 int main(int argc, char **argv)
 {
     CHECK(argc >= 3);
     rotyre_tyre *t = rotyre_tyre_new();
     CHECK_MSG(rotyre_tyre_load(t, argv[1]) >= 0, "%s", rotyre_last_error(t));
+    if (argc >= 4 && !strcmp(argv[3], "--convergence")) {
+        converges_in_phases(t);
+        rotyre_tyre_free(t);
+        CHECK_DONE();
+    }
     mesh_turns(t);
     steady_from_another_phase(t);
     bank_is_the_mean(t, argv[2]);
