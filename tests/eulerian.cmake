@@ -82,7 +82,7 @@ endif()
 rotyre_add_test(test_grid_phase SOURCES test_grid_phase.c LIBS rotyre_linear rotyre_core rotyre_roads rotyre_base
                 ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(test_grid_phase PROPERTIES TIMEOUT 900)
-# the shipped tyre's bank converges in the number of phases (K 1, 4, 8 at 20 m/s; about 25 min)
+# the shipped tyre's bank converges in the number of phases (K 1, 4, 8 at 20 m/s; 30 min)
 add_test(NAME test_grid_phase_shipped COMMAND test_grid_phase ${ROTYRE_SOURCE_DIR}/data/tyres/205_55R16.tir
          ${CMAKE_CURRENT_BINARY_DIR} --convergence)
 set_tests_properties(test_grid_phase_shipped PROPERTIES LABELS validation TIMEOUT 7200 ENVIRONMENT "${ROTYRE_TEST_ENV}")

@@ -17,7 +17,7 @@
  *  - the linear stepper runs the bank (its spin: the mean of the phases' spins): at the
  *    linearisation point it stays there (Fz within 0.5 N, spin within 1e-9 relative).
  *    model.mat keeps it (the same G read back);
- * With --convergence (make validation, the shipped tyre, about 25 min): the bank converges in K.
+ * With --convergence (make validation, the shipped tyre, 30 min): the bank converges in K.
  * At 17.0898 Hz, K = 4 against 8: Fx / ground z within 3 % (measured 1.3 %), Fz within 0.5 %
  * (0.1 %); one phase is off by more than 10 % in Fx (measured 23 %: the scatter the bank removes).
  * Usage: test_grid_phase TYRE.tir OUTDIR [--convergence]
