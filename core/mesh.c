@@ -223,6 +223,12 @@ int rt_mesh_build(const rt_tyre_params *p, const rt_cross_section *cs, rt_mesh *
     return ROTYRE_OK;
 }
 
+void rt_mesh_tread_first(const rt_mesh *m, int *first)
+{
+    for (int c = 0; c <= m->ncells; ++c) first[c] = -1;
+    for (int q = m->ntread - 1; q >= 0; --q) first[m->tread[q].cell] = q;
+}
+
 void rt_mesh_free(rt_mesh *m)
 {
     free(m->X), free(m->mass), free(m->free_of_node), free(m->node_of_free);

@@ -86,6 +86,13 @@ static inline int rt_node_id(const rt_mesh *m, int i, int j)
 int rt_mesh_build(const rt_tyre_params *p, const rt_cross_section *cs, rt_mesh *m, rt_err *e);
 void rt_mesh_free(rt_mesh *m);
 
+/**
+ * first[c] (ncells + 1 entries): the first tread element of cell c, -1 for none. Elements are
+ * listed cell by cell in one order within every cell, so element q of cell c has its twin in
+ * cell c2 at first[c2] + (q - first[c]).
+ */
+void rt_mesh_tread_first(const rt_mesh *m, int *first);
+
 /** Reference curvatures of the grid given positions x (used at build time, and in tests). */
 void rt_mesh_curvatures(const rt_mesh *m, const double *x, int k, double kappa[3]);
 

@@ -80,15 +80,20 @@ static void rim_at(rt_model *md, double t, const double *y, rt_rim_state *s)
     if (md->spin == RT_SPIN_FREE) s->phi = y[md->off_rim], s->phid = y[md->off_rim + 1];
 }
 
+void rt_rim_rotation(const rt_rim_state *s, double Rr[9])
+{
+    const double cp = cos(s->phi), sp = sin(s->phi);
+    /* rim rotation about carrier y: X -> (x cos + z sin, y, -x sin + z cos) */
+    const double Ry[9] = {cp, 0, -sp, 0, 1, 0, sp, 0, cp};
+    for (int c = 0; c < 3; ++c) matv3(s->R, &Ry[3 * c], &Rr[3 * c]);
+}
+
 /* Place every rim-attached node (beads, ghosts) rigidly, and the free nodes from y. */
 static void place_nodes(rt_model *md, const rt_rim_state *s, const double *y)
 {
     const rt_mesh *m = &md->mesh;
-    const double cp = cos(s->phi), sp = sin(s->phi);
-    /* rim rotation about carrier y: X -> (x cos + z sin, y, -x sin + z cos) */
-    const double Ry[9] = {cp, 0, -sp, 0, 1, 0, sp, 0, cp};
     double Rr[9];
-    for (int c = 0; c < 3; ++c) matv3(s->R, &Ry[3 * c], &Rr[3 * c]);
+    rt_rim_rotation(s, Rr);
     double ey[3], wt[3];
     ey[0] = s->R[3], ey[1] = s->R[4], ey[2] = s->R[5];
     for (int k = 0; k < 3; ++k) wt[k] = s->w[k] + s->phid * ey[k];
@@ -119,10 +124,8 @@ void rt_model_initial_state(rt_model *md, double t, double *y)
     if (md->spin == RT_SPIN_FREE) y[md->off_rim] = s.phi, y[md->off_rim + 1] = s.phid;
     /* every node rigid with the rim: evaluate placement with all nodes treated as attached */
     const rt_mesh *m = &md->mesh;
-    const double cp = cos(s.phi), sp = sin(s.phi);
-    const double Ry[9] = {cp, 0, -sp, 0, 1, 0, sp, 0, cp};
     double Rr[9], ey[3] = {s.R[3], s.R[4], s.R[5]}, wt[3];
-    for (int c = 0; c < 3; ++c) matv3(s.R, &Ry[3 * c], &Rr[3 * c]);
+    rt_rim_rotation(&s, Rr);
     for (int k = 0; k < 3; ++k) wt[k] = s.w[k] + s.phid * ey[k];
     for (int f = 0; f < m->nfree; ++f) {
         const int id = m->node_of_free[f];

@@ -82,6 +82,10 @@ int rt_model_layout(rt_model *md, rt_err *e);
 /** Undeformed state at time t (nodes at the reference shape moved rigidly with the rim). */
 void rt_model_initial_state(rt_model *md, double t, double *y);
 
+/** Rim-to-world rotation (column-major): the carrier's R times the rim angle phi about its y
+ *  axis; a rim-attached node sits at c + Rr X. */
+void rt_rim_rotation(const rt_rim_state *s, double Rr[9]);
+
 /**
  * Velocities of steady motion in y: carrier translation vc and rotation w about the centre c
  * plus the rim spin streaming the material along the current shape,

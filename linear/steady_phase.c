@@ -14,19 +14,6 @@
 #include "steady_rolling.h"
 #include "tyre_internal.h"
 
-/* carrier-to-world rotation of the rim at angle phi (as the model places the rim nodes) */
-static void rim_rotation(const rt_rim_state *s, double Rr[9])
-{
-    const double cp = cos(s->phi), sp = sin(s->phi);
-    const double Ry[9] = {cp, 0, -sp, 0, 1, 0, sp, 0, cp};
-    for (int c = 0; c < 3; ++c)
-        for (int r = 0; r < 3; ++r) {
-            double v = 0.0;
-            for (int q = 0; q < 3; ++q) v += s->R[r + 3 * q] * Ry[q + 3 * c];
-            Rr[r + 3 * c] = v;
-        }
-}
-
 /* the fields of y0 (grid m0) at the slots of grid m, turned d slots further (0 <= d < 1):
  * displacements from the rigidly placed reference, inner-friction fields and bristles */
 static int fields_to_phase(const rt_model *md0, const double *y0, const rt_model *md, double d, double *y)
@@ -35,7 +22,7 @@ static int fields_to_phase(const rt_model *md0, const double *y0, const rt_model
     const int nc = m->nc;
     const rt_rim_state *s = &md0->rim;
     double Rr[9];
-    rim_rotation(s, Rr);
+    rt_rim_rotation(s, Rr);
     for (int id = 0; id < nc * m->nl; ++id) {
         const int f = m->free_of_node[id];
         if (f < 0) continue;
@@ -59,12 +46,10 @@ static int fields_to_phase(const rt_model *md0, const double *y0, const rt_model
             for (int a = 0; a < 3; ++a)
                 y[md->off_ef + 3 * c + a] = (1.0 - d) * y0[md0->off_ef + 3 * c + a] + d * y0[md0->off_ef + 3 * c1 + a];
         }
-    /* bristles: with the element at the same place in the next cell (elements are listed cell
-     * by cell, in the same order within every cell) */
+    /* bristles: with the element at the same place in the next cell */
     int *first = malloc(((size_t)m->ncells + 1) * sizeof *first);
     if (!first) return ROTYRE_E_NOMEM;
-    for (int c = 0; c <= m->ncells; ++c) first[c] = -1;
-    for (int q = m->ntread - 1; q >= 0; --q) first[m->tread[q].cell] = q;
+    rt_mesh_tread_first(m, first);
     for (int q = 0; q < m->ntread; ++q) {
         const int c = m->tread[q].cell, i = c % nc, j = c / nc, c1 = j * nc + (i + 1) % nc;
         const int q1 = first[c1] + (q - first[c]);

@@ -36,12 +36,10 @@ static int map_to_slots(const rt_model *md, const double *yl, int k, const doubl
             const int i = c % nc, j = c / nc, c2 = j * nc + ((i + k) % nc + nc) % nc;
             for (int a = 0; a < 3; ++a) ye[md->off_ef + 3 * c2 + a] = yl[md->off_ef + 3 * c + a];
         }
-    /* bristles: the element with the same place in the shifted cell (elements are listed cell
-     * by cell in the same order within every cell) */
+    /* bristles: the element with the same place in the shifted cell */
     int *first = malloc(((size_t)m->ncells + 1) * sizeof *first);
     if (!first) return ROTYRE_E_NOMEM;
-    for (int c = 0; c <= m->ncells; ++c) first[c] = -1;
-    for (int q = m->ntread - 1; q >= 0; --q) first[m->tread[q].cell] = q;
+    rt_mesh_tread_first(m, first);
     for (int q = 0; q < m->ntread; ++q) {
         const int c = m->tread[q].cell, i = c % nc, j = c / nc, c2 = j * nc + ((i + k) % nc + nc) % nc;
         const int q2 = first[c2] + (q - first[c]);

@@ -59,9 +59,7 @@ static void solve_direct(rotyre_tyre *t, double phase, rt_rolling *R)
 {
     const rt_rolling_opts o = {20.0, 4000.0, 0, 1e-6};
     rt_err e = {{0}};
-    t->p.grid_phase = phase;
-    CHECK(rt_rolling_init(R, t, NULL, &e) == ROTYRE_OK);
-    t->p.grid_phase = 0.0;
+    CHECK(rt_rolling_init_at_phase(R, t, phase, &e) == ROTYRE_OK);
     CHECK_MSG(rt_rolling_solve(R, &o, &e) == ROTYRE_OK, "direct at phase %g: %s", phase, e.msg);
 }
 
