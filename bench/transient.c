@@ -4,7 +4,8 @@
  *   poster  pink-noise poster (+-1 mm), standing, output at 10 kHz
  * Prints wall seconds per simulated second of the transient (the inflation and static
  * preload before it are reported apart: they are done once per run, not per simulated
- * second), steps, Jacobian set-ups, rhs evaluations and the peak memory; --json prints one
+ * second), steps, Jacobian set-ups, rhs evaluations, GMRES iterations and failures, the mean
+ * step and the state blocks that set it, and the peak memory; --json prints one
  * JSON object. --poster-duration S shortens the poster
  * run (default 1 s); --tyre FILE selects another property file.
  */
@@ -100,26 +101,36 @@ int main(int argc, char **argv)
             const double tw = st->wall_s - st->preload_wall_s;
             printf("%s\"%s\": {\"status\": %d, \"wall_s\": %.4g, \"preload_wall_s\": %.4g, \"simulated_s\": %.4g, "
                    "\"wall_per_simulated_s\": %.4g, \"steps\": %ld, \"jacobian_setups\": %ld, \"rhs_evals\": %ld, "
-                   "\"newton_iters\": %ld, \"newton_fails\": %ld, \"error_test_fails\": %ld, \"states\": %d}",
+                   "\"newton_iters\": %ld, \"newton_fails\": %ld, \"error_test_fails\": %ld, \"krylov_iters\": %ld, "
+                   "\"krylov_fails\": %ld, \"mean_step_s\": %.4g, \"error_share_velocities\": %.3g, "
+                   "\"error_share_bristles\": %.3g, \"states\": %d}",
                    i ? ", " : "", i ? "poster" : "cleat", res[i].status, st->wall_s, st->preload_wall_s, st->simulated_s,
                    st->simulated_s > 0 ? tw / st->simulated_s : 0.0, st->steps, st->jacobian_evals, st->residual_evals,
-                   st->newton_iters, st->newton_fails, st->error_test_fails, st->states);
+                   st->newton_iters, st->newton_fails, st->error_test_fails, st->krylov_iters, st->krylov_fails,
+                   st->steps ? st->simulated_s / st->steps : 0.0, st->local_error_share[1], st->local_error_share[3],
+                   st->states);
         }
         printf(", \"peak_memory_MB\": %.1f, \"target_wall_per_simulated_s\": 10}\n", mem);
     } else {
         printf("transient speed, one core (target <= 10 wall s per simulated s, goal <= 5)\n");
-        printf("%-20s %8s %8s %10s %11s %7s %7s %9s %7s %7s\n", "run", "status", "sim [s]", "wall/sim", "preload [s]",
-               "steps", "setups", "rhs", "newton", "fails");
+        printf("%-20s %8s %8s %10s %11s %7s %7s %9s %7s %7s %7s %7s %9s %6s %6s\n", "run", "status", "sim [s]",
+               "wall/sim", "preload [s]", "steps", "setups", "rhs", "newton", "fails", "gmres", "gm.fail",
+               "step [us]", "err v", "err z");
         for (int i = 0; i < 2; ++i) {
             const rotyre_run_stats *st = &res[i].st;
             const double tw = st->wall_s - st->preload_wall_s;
-            printf("%-20s %8s %8.4f %10.1f %11.1f %7ld %7ld %9ld %7ld %7ld\n", res[i].name,
+            printf("%-20s %8s %8.4f %10.1f %11.1f %7ld %7ld %9ld %7ld %7ld %7ld %7ld %9.1f %6.2f %6.2f\n", res[i].name,
                    rotyre_status_name(res[i].status), st->simulated_s, st->simulated_s > 0 ? tw / st->simulated_s : 0.0,
                    st->preload_wall_s, st->steps, st->jacobian_evals, st->residual_evals, st->newton_iters,
-                   st->newton_fails);
+                   st->newton_fails, st->krylov_iters, st->krylov_fails,
+                   st->steps ? 1e6 * st->simulated_s / st->steps : 0.0, st->local_error_share[1],
+                   st->local_error_share[3]);
             if (res[i].status < 0) printf("  %s\n", res[i].msg);
         }
-        printf("peak memory %.1f MB; wall/sim is the transient alone (settling included), preload apart\n", mem);
+        printf("peak memory %.1f MB; wall/sim is the transient alone (settling included), preload apart;\n"
+               "gmres / gm.fail: Krylov iterations and unconverged solves; err v / err z: the velocities' and the\n"
+               "bristles' shares of IDA's local error estimate, what sets the step (docs/theory.md 9.5)\n",
+               mem);
     }
     return 0;
 }

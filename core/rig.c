@@ -375,10 +375,8 @@ int rotyre_roll_run(rotyre_tyre *t, rotyre_road *road, const rotyre_roll_opts *o
     if (stats && tr) {
         rt_solver_stats ss;
         rt_transient_stats(tr, &ss);
-        stats->steps = ss.steps, stats->residual_evals = ss.res_evals + ss.lin_res_evals + ss.jac_rhs_evals;
-        stats->jacobian_evals = ss.jac_evals, stats->newton_iters = ss.newton_iters;
-        stats->newton_fails = ss.newton_fails, stats->error_test_fails = ss.err_fails;
-        stats->simulated_s = rt_transient_time(tr) - tstart, stats->last_step_s = ss.last_step;
+        rt_solver_stats_to_run(&ss, stats);
+        stats->simulated_s = rt_transient_time(tr) - tstart;
         stats->states = rig.md.n;
     }
     if (stats) stats->wall_s = wall_now() - wall0, stats->preload_wall_s = wall_preload;

@@ -404,10 +404,8 @@ int rotyre_sim_stats(const rotyre_sim *s, rotyre_run_stats *st)
     if (!s->tr) return ROTYRE_OK;
     rt_solver_stats ss;
     rt_transient_stats(s->tr, &ss);
-    st->steps = ss.steps, st->residual_evals = ss.res_evals + ss.lin_res_evals + ss.jac_rhs_evals;
-    st->jacobian_evals = ss.jac_evals, st->newton_iters = ss.newton_iters;
-    st->newton_fails = ss.newton_fails, st->error_test_fails = ss.err_fails;
-    st->simulated_s = s->t_acc, st->last_step_s = ss.last_step;
+    rt_solver_stats_to_run(&ss, st);
+    st->simulated_s = s->t_acc;
     st->states = s->n;
     st->wall_s = wall_now() - s->wall0, st->preload_wall_s = s->wall_start;
     return ROTYRE_OK;

@@ -35,6 +35,9 @@ struct rt_transient {
     long pc_nst, pc_ncfn;        /* IDA steps and convergence failures when it was set up */
     double pc_cj;
     rt_solver_stats before;      /* IDA counters of the segments before the last reset */
+    N_Vector ewt, ele;           /* scratch: error weights and local error estimate */
+    double err_share_sum[RT_ERR_BLOCKS];
+    long err_share_n;            /* output times the shares were summed over */
 };
 
 /* Preconditioner refresh policy (docs/theory.md §9.3): the factorisation is the expensive part,
@@ -133,6 +136,8 @@ void rt_transient_free(rt_transient *tr)
     if (tr->y) N_VDestroy(tr->y);
     if (tr->yp) N_VDestroy(tr->yp);
     if (tr->atol) N_VDestroy(tr->atol);
+    if (tr->ewt) N_VDestroy(tr->ewt);
+    if (tr->ele) N_VDestroy(tr->ele);
     if (tr->ctx) SUNContext_Free(&tr->ctx);
     rt_jac_free(&tr->J);
     free(tr->g);
@@ -187,6 +192,16 @@ static int error_weights(N_Vector yv, N_Vector ewt, void *user)
     return 0;
 }
 
+void rt_solver_stats_to_run(const rt_solver_stats *ss, rotyre_run_stats *out)
+{
+    out->steps = ss->steps, out->residual_evals = ss->res_evals + ss->lin_res_evals + ss->jac_rhs_evals;
+    out->jacobian_evals = ss->jac_evals, out->newton_iters = ss->newton_iters;
+    out->newton_fails = ss->newton_fails, out->error_test_fails = ss->err_fails;
+    out->last_step_s = ss->last_step;
+    out->krylov_iters = ss->lin_iters, out->krylov_fails = ss->lin_conv_fails;
+    for (int b = 0; b < RT_ERR_BLOCKS; ++b) out->local_error_share[b] = ss->err_share[b];
+}
+
 void rt_transient_error_weights(const rt_transient *tr, const double *y, double *w)
 {
     const sunindextype n = tr->md->n;
@@ -219,7 +234,9 @@ int rt_transient_init(rt_transient **out, rt_model *md, double t0, const double 
     tr->y = N_VNew_Serial(n, tr->ctx);
     tr->yp = N_VNew_Serial(n, tr->ctx);
     tr->atol = N_VNew_Serial(n, tr->ctx);
-    if (!tr->y || !tr->yp || !tr->atol) goto fail;
+    tr->ewt = N_VNew_Serial(n, tr->ctx);
+    tr->ele = N_VNew_Serial(n, tr->ctx);
+    if (!tr->y || !tr->yp || !tr->atol || !tr->ewt || !tr->ele) goto fail;
     memcpy(N_VGetArrayPointer(tr->y), y0, (size_t)n * sizeof *y0);
     st = rt_model_rhs(md, t0, y0, N_VGetArrayPointer(tr->yp));
     if (st < 0) {
@@ -274,6 +291,32 @@ fail:;
     return rt_err_set(e, ROTYRE_E_SOLVER, "transient: IDA/KLU set-up failed%s%s", msg[0] ? ": " : "", msg);
 }
 
+/* Each block's share of the squared weighted rms norm of IDA's local error estimate of the
+ * last step (docs/theory.md §9.5: what sets the step); returns that norm, 0 before any step. */
+static double error_shares(rt_transient *tr, double share[RT_ERR_BLOCKS])
+{
+    const rt_model *md = tr->md;
+    for (int b = 0; b < RT_ERR_BLOCKS; ++b) share[b] = 0.0;
+    if (IDAGetErrWeights(tr->ida, tr->ewt) || IDAGetEstLocalErrors(tr->ida, tr->ele)) return 0.0;
+    const double *w = N_VGetArrayPointer(tr->ewt), *el = N_VGetArrayPointer(tr->ele);
+    double sum = 0.0;
+    for (int k = 0; k < md->n; ++k) {
+        const int b = k < md->off_v ? RT_ERR_POSITIONS
+                      : k < md->off_ef ? RT_ERR_VELOCITIES
+                      : k < md->off_zb ? RT_ERR_INNER_FRICTION
+                      : k < md->off_rim ? RT_ERR_BRISTLES
+                                        : RT_ERR_RIM;
+        const double x = w[k] * el[k];
+        share[b] += x * x, sum += x * x;
+    }
+    if (!(sum > 0.0) || !isfinite(sum)) {
+        for (int b = 0; b < RT_ERR_BLOCKS; ++b) share[b] = 0.0;
+        return 0.0;
+    }
+    for (int b = 0; b < RT_ERR_BLOCKS; ++b) share[b] /= sum;
+    return sqrt(sum / md->n);
+}
+
 int rt_transient_advance(rt_transient *tr, double tout, rt_err *e)
 {
     if (tout <= tr->t) return ROTYRE_OK;
@@ -292,6 +335,11 @@ int rt_transient_advance(rt_transient *tr, double tout, rt_err *e)
     }
     /* outputs of the model at the returned state */
     rt_model_rhs(tr->md, tr->t, N_VGetArrayPointer(tr->y), tr->g);
+    double share[RT_ERR_BLOCKS];
+    if (error_shares(tr, share) > 0) {
+        for (int b = 0; b < RT_ERR_BLOCKS; ++b) tr->err_share_sum[b] += share[b];
+        tr->err_share_n++;
+    }
     return ROTYRE_OK;
 }
 
@@ -307,6 +355,7 @@ static void ida_counters(const rt_transient *tr, rt_solver_stats *s)
     if (tr->krylov) {
         IDAGetNumLinResEvals(tr->ida, &s->lin_res_evals);
         IDAGetNumLinIters(tr->ida, &s->lin_iters);
+        IDAGetNumLinConvFails(tr->ida, &s->lin_conv_fails);
     }
 }
 
@@ -319,7 +368,7 @@ int rt_transient_reset(rt_transient *tr, double t, const double *y, rt_err *e)
     tr->before.steps += c.steps, tr->before.res_evals += c.res_evals, tr->before.jac_evals += c.jac_evals;
     tr->before.newton_iters += c.newton_iters, tr->before.newton_fails += c.newton_fails;
     tr->before.err_fails += c.err_fails, tr->before.lin_res_evals += c.lin_res_evals;
-    tr->before.lin_iters += c.lin_iters;
+    tr->before.lin_iters += c.lin_iters, tr->before.lin_conv_fails += c.lin_conv_fails;
     tr->pc_nst = 0, tr->pc_ncfn = 0;
     memcpy(N_VGetArrayPointer(tr->y), y, (size_t)tr->md->n * sizeof *y);
     if (rt_model_rhs(tr->md, t, y, N_VGetArrayPointer(tr->yp)) < 0)
@@ -364,8 +413,10 @@ void rt_transient_stats(const rt_transient *tr, rt_solver_stats *s)
     IDAGetLastStep(tr->ida, &s->last_step);
     IDAGetLastOrder(tr->ida, &s->last_order);
     s->current_time = tr->t;
+    for (int b = 0; b < RT_ERR_BLOCKS; ++b) s->err_share[b] = tr->err_share_n ? tr->err_share_sum[b] / tr->err_share_n : 0.0;
     if (tr->krylov) {
         s->lin_res_evals += tr->before.lin_res_evals, s->lin_iters += tr->before.lin_iters;
+        s->lin_conv_fails += tr->before.lin_conv_fails;
         s->jac_rhs_evals = rt_reduced_rhs_evals(tr->PC);
         s->jac_evals = rt_reduced_setups(tr->PC);
     } else {
@@ -374,19 +425,3 @@ void rt_transient_stats(const rt_transient *tr, rt_solver_stats *s)
     }
 }
 
-void rt_transient_error_blocks(const rt_transient *tr, double out[5])
-{
-    const rt_model *md = tr->md;
-    N_Vector w = N_VClone(tr->y), el = N_VClone(tr->y);
-    for (int k = 0; k < 5; ++k) out[k] = 0.0;
-    if (w && el && !IDAGetErrWeights(tr->ida, w) && !IDAGetEstLocalErrors(tr->ida, el)) {
-        const double *wv = N_VGetArrayPointer(w), *ev = N_VGetArrayPointer(el);
-        for (int k = 0; k < md->n; ++k) {
-            const int b = k < md->off_v ? 0 : k < md->off_ef ? 1 : k < md->off_zb ? 2 : k < md->off_rim ? 3 : 4;
-            const double x = fabs(wv[k] * ev[k]);
-            if (x > out[b]) out[b] = x;
-        }
-    }
-    if (w) N_VDestroy(w);
-    if (el) N_VDestroy(el);
-}

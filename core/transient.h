@@ -8,12 +8,20 @@
 
 #include "jacobian.h"
 #include "model.h"
+#include "rotyre/rotyre.h"
+
+/* state blocks, in the order of the state vector (docs/theory.md §8) */
+enum { RT_ERR_POSITIONS, RT_ERR_VELOCITIES, RT_ERR_INNER_FRICTION, RT_ERR_BRISTLES, RT_ERR_RIM, RT_ERR_BLOCKS };
 
 typedef struct rt_solver_stats {
     long steps, res_evals, jac_evals, newton_iters, newton_fails, err_fails, jac_rhs_evals;
     long lin_iters, lin_res_evals; /* Krylov iterations and their residual evaluations */
+    long lin_conv_fails;           /* Krylov solves that did not converge (each a Newton failure) */
     double last_step, current_time;
     int last_order;
+    /* per block, its share of the squared weighted norm of IDA's local error estimate, mean
+     * over the times the integrator was advanced to (what sets the step, theory §9.5) */
+    double err_share[RT_ERR_BLOCKS];
 } rt_solver_stats;
 
 typedef struct rt_transient rt_transient;
@@ -48,10 +56,10 @@ double rt_transient_time(const rt_transient *tr);
 const double *rt_transient_state(const rt_transient *tr);
 void rt_transient_stats(const rt_transient *tr, rt_solver_stats *s);
 
+/** The public run figures from the solver's (all but simulated_s, wall times and states). */
+void rt_solver_stats_to_run(const rt_solver_stats *ss, rotyre_run_stats *out);
+
 /** IDA's error weights at state y (n values into w): 1/(rtol |y - y_ref| + atol), theory §9.1. */
 void rt_transient_error_weights(const rt_transient *tr, const double *y, double *w);
-
-/** Largest weighted local error estimate of the last step per block: x, v, ef, zb, rim. */
-void rt_transient_error_blocks(const rt_transient *tr, double out[5]);
 
 #endif

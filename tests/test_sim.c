@@ -10,6 +10,8 @@
  *  - two simulations of different tyres interleaved give the results each gives alone;
  *  - bad inputs (NaN, non-orthonormal rotation, time before the accepted one) are refused
  *    with a message;
+ *  - the run's solver figures: the state blocks' shares of the local error estimate sum to 1,
+ *    Krylov failures are at most the Newton failures;
  *  - a ground body moving at 40 Hz through rotyre_sim_set_ground gives the same Fz with
  *    reproducible restarts and with a continuing integrator (within 2 % of the swing:
  *    regression for a preconditioner that differenced across a change of the motion).
@@ -180,6 +182,20 @@ int main(int argc, char **argv)
     /* and the simulation goes on after refused calls */
     wheel_at((NSTEP + 1) * DT, h, Re, &k);
     CHECK(rotyre_sim_advance(s1, (NSTEP + 1) * DT, &k, &o) == ROTYRE_OK);
+    /* the solver figures: the blocks' shares of the local error estimate are a partition, and
+     * every unconverged Krylov solve is a Newton failure (a solve may need no Krylov iteration) */
+    rotyre_run_stats rs;
+    CHECK(rotyre_sim_stats(s1, &rs) == ROTYRE_OK);
+    double share = 0;
+    for (int q = 0; q < 5; ++q) {
+        CHECK(rs.local_error_share[q] >= 0.0 && rs.local_error_share[q] <= 1.0);
+        share += rs.local_error_share[q];
+    }
+    fprintf(stderr, "steps %ld, newton %ld (fails %ld), gmres %ld (fails %ld), error shares x %.3f v %.3f ef %.3f z %.3f rim %.3f\n",
+            rs.steps, rs.newton_iters, rs.newton_fails, rs.krylov_iters, rs.krylov_fails, rs.local_error_share[0],
+            rs.local_error_share[1], rs.local_error_share[2], rs.local_error_share[3], rs.local_error_share[4]);
+    CHECK_MSG(fabs(share - 1.0) < 1e-9, "error shares sum to %.12f", share);
+    CHECK(rs.krylov_iters > 0 && rs.krylov_fails <= rs.newton_fails);
     rotyre_sim_free(s1), rotyre_sim_free(s2);
 
     double fa[41], fb[41], lo = 1e30, hi = -1e30, d = 0;

@@ -166,6 +166,12 @@ typedef struct rotyre_run_stats {
     double simulated_s, wall_s, last_step_s;
     double preload_wall_s;  /**< part of wall_s spent on inflation and static preload */
     int states;
+    long krylov_iters;      /**< GMRES iterations of the Newton solves */
+    long krylov_fails;      /**< GMRES solves that did not converge (IDA counts each as a Newton failure) */
+    /** What sets the step (docs/theory.md §9.5): each state block's share of the squared
+     *  weighted norm of IDA's local error estimate, mean over the output times; the blocks are
+     *  node positions, node velocities, inner friction, bristles, rim. */
+    double local_error_share[5];
 } rotyre_run_stats;
 
 /** Static loading on a flat road (or the given road at x = 0). */
