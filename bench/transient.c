@@ -102,34 +102,37 @@ int main(int argc, char **argv)
             printf("%s\"%s\": {\"status\": %d, \"wall_s\": %.4g, \"preload_wall_s\": %.4g, \"simulated_s\": %.4g, "
                    "\"wall_per_simulated_s\": %.4g, \"steps\": %ld, \"jacobian_setups\": %ld, \"rhs_evals\": %ld, "
                    "\"newton_iters\": %ld, \"newton_fails\": %ld, \"error_test_fails\": %ld, \"krylov_iters\": %ld, "
-                   "\"krylov_fails\": %ld, \"mean_step_s\": %.4g, \"error_share_velocities\": %.3g, "
-                   "\"error_share_bristles\": %.3g, \"states\": %d}",
+                   "\"krylov_fails\": %ld, \"mean_step_s\": %.4g, \"error_share\": {\"positions\": %.3g, "
+                   "\"velocities\": %.3g, \"inner_friction\": %.3g, \"bristles\": %.3g, \"rim\": %.3g}, "
+                   "\"states\": %d}",
                    i ? ", " : "", i ? "poster" : "cleat", res[i].status, st->wall_s, st->preload_wall_s, st->simulated_s,
                    st->simulated_s > 0 ? tw / st->simulated_s : 0.0, st->steps, st->jacobian_evals, st->residual_evals,
                    st->newton_iters, st->newton_fails, st->error_test_fails, st->krylov_iters, st->krylov_fails,
-                   st->steps ? st->simulated_s / st->steps : 0.0, st->local_error_share[1], st->local_error_share[3],
-                   st->states);
+                   st->steps ? st->simulated_s / st->steps : 0.0, st->local_error_share[0], st->local_error_share[1],
+                   st->local_error_share[2], st->local_error_share[3], st->local_error_share[4], st->states);
         }
         printf(", \"peak_memory_MB\": %.1f, \"target_wall_per_simulated_s\": 10}\n", mem);
     } else {
         printf("transient speed, one core (target <= 10 wall s per simulated s, goal <= 5)\n");
-        printf("%-20s %8s %8s %10s %11s %7s %7s %9s %7s %7s %7s %7s %9s %6s %6s\n", "run", "status", "sim [s]",
-               "wall/sim", "preload [s]", "steps", "setups", "rhs", "newton", "fails", "gmres", "gm.fail",
-               "step [us]", "err v", "err z");
+        printf("%-20s %8s %8s %10s %11s %7s %7s %9s %7s %7s %7s %7s %9s %6s %6s %6s %6s\n", "run", "status",
+               "sim [s]", "wall/sim", "preload [s]", "steps", "setups", "rhs", "newton", "fails", "gmres", "gm.fail",
+               "step [us]", "err x", "err v", "err ef", "err z");
         for (int i = 0; i < 2; ++i) {
             const rotyre_run_stats *st = &res[i].st;
             const double tw = st->wall_s - st->preload_wall_s;
-            printf("%-20s %8s %8.4f %10.1f %11.1f %7ld %7ld %9ld %7ld %7ld %7ld %7ld %9.1f %6.2f %6.2f\n", res[i].name,
+            printf("%-20s %8s %8.4f %10.1f %11.1f %7ld %7ld %9ld %7ld %7ld %7ld %7ld %9.1f %6.2f %6.2f %6.2f %6.2f\n",
+                   res[i].name,
                    rotyre_status_name(res[i].status), st->simulated_s, st->simulated_s > 0 ? tw / st->simulated_s : 0.0,
                    st->preload_wall_s, st->steps, st->jacobian_evals, st->residual_evals, st->newton_iters,
                    st->newton_fails, st->krylov_iters, st->krylov_fails,
-                   st->steps ? 1e6 * st->simulated_s / st->steps : 0.0, st->local_error_share[1],
-                   st->local_error_share[3]);
+                   st->steps ? 1e6 * st->simulated_s / st->steps : 0.0, st->local_error_share[0],
+                   st->local_error_share[1], st->local_error_share[2], st->local_error_share[3]);
             if (res[i].status < 0) printf("  %s\n", res[i].msg);
         }
         printf("peak memory %.1f MB; wall/sim is the transient alone (settling included), preload apart;\n"
-               "gmres / gm.fail: Krylov iterations and unconverged solves; err v / err z: the velocities' and the\n"
-               "bristles' shares of IDA's local error estimate, what sets the step (docs/theory.md 9.5)\n",
+               "gmres / gm.fail: Krylov iterations and unconverged solves; err x / v / ef / z: the shares of the\n"
+               "positions, velocities, inner friction and bristles in IDA's local error estimate, what sets the\n"
+               "step (docs/theory.md 9.5)\n",
                mem);
     }
     return 0;
