@@ -257,6 +257,10 @@ static void poster_section(FILE *r, const char *out, const char *dir, const char
     fprintf(r, "\n## Poster %s: nonlinear H1 against the linear G (+-1 mm pink noise, %s)\n\n", label, mesh);
     if (!s) fprintf(r, "(not run, or the step failed: `%s/`)\n", dir);
     int checked, within;
+    const double K = num(s, "grid_phases");
+    if (K > 1)
+        fprintf(r, "The linear model is the mean over %.0f grid phases (`--grid-phases`, `docs/theory.md` §18.3).\n\n",
+                K);
     if (s) poster_table(r, s, &checked, &within);
     free(s);
     const char *v = strstr(dir, "-20") ? "v20" : "v0";
