@@ -7,6 +7,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "rotyre/rotyre.h"
+
 int cli_opt(int argc, char **argv, int *i, const char *name, const char **val)
 {
     if (strcmp(argv[*i], name)) return 0;
@@ -57,6 +59,8 @@ int cli_double(const char *job, const char *opt, const char *s, double *out)
     *out = v;
     return 0;
 }
+
+int cli_grid_phases_ok(double k) { return k >= 0 && k <= ROTYRE_MAX_GRID_PHASES && k == floor(k); }
 
 int cli_pair(const char *job, const char *opt, const char *s, double *a, double *b)
 {

@@ -9,6 +9,8 @@ int cli_opt(int argc, char **argv, int *i, const char *name, const char **val);
 
 /** Parse a finite double; prints "rotyre <job>: --opt: 'x' is not a number" on failure. */
 int cli_double(const char *job, const char *opt, const char *s, double *out);
+/** A --grid-phases value: a whole number 0 (the property file's) to ROTYRE_MAX_GRID_PHASES. */
+int cli_grid_phases_ok(double k);
 
 /** Parse "a,b" into two doubles. */
 int cli_pair(const char *job, const char *opt, const char *s, double *a, double *b);

@@ -413,7 +413,7 @@ static int compare_poster(int argc, char **argv)
     if (ns == 0 || !(a.block >= 64) || a.block != floor(a.block) || !(a.overlap >= 0) || !(a.overlap < a.block) ||
         a.overlap != floor(a.overlap) || !(a.rate > 0) || !(a.duration > 0) || !(a.peak > 0) || !(a.f1 > a.f0) ||
         !(a.f0 > 0) || !(a.f1 <= 0.5 * a.rate) || !(a.fmax > 0) || !(a.settle >= 0) || !(a.prominence > 0) ||
-        !(a.grid_phases >= 0 && a.grid_phases <= 64 && a.grid_phases == floor(a.grid_phases))) {
+        !cli_grid_phases_ok(a.grid_phases)) {
         fprintf(stderr, "rotyre compare poster: need speeds, --block >= 64, 0 <= --overlap < --block (whole numbers),\n"
                         "--rate, --duration, --peak, --prominence, --fmax > 0, 0 < --f0 < --f1 <= rate / 2,\n"
                         "--grid-phases 0 to 64\n");
@@ -701,7 +701,7 @@ static int compare_road(int argc, char **argv)
         }
     if (ns == 0 || !(a.duration > 0) || !(a.rate > 0) || !(a.wavelength > 0) || !(a.settle >= 0) ||
         !isfinite(a.amplitude) || !isfinite(a.start) ||
-        !(a.grid_phases >= 0 && a.grid_phases <= 64 && a.grid_phases == floor(a.grid_phases))) {
+        !cli_grid_phases_ok(a.grid_phases)) {
         fprintf(stderr, "rotyre compare road: need speeds, --duration, --rate, --wavelength > 0, --settle >= 0,\n"
                         "--grid-phases 0 to 64\n");
         return 2;
@@ -852,7 +852,7 @@ static int compare_cleat(int argc, char **argv)
     const int pr = cli_parse("compare cleat", argc, argv, defs, (int)(sizeof defs / sizeof defs[0]), help_cleat);
     if (pr) return pr == 1 ? 0 : 2;
     if (!(speed > 0) || !(len > 0) || !(rate > 0) || !(settle >= 0) || !(start > 0.2) || !isfinite(h) ||
-        !(phases >= 0 && phases <= 64 && phases == floor(phases))) {
+        !cli_grid_phases_ok(phases)) {
         fprintf(stderr, "rotyre compare cleat: need --speed, --length, --rate > 0, --settle >= 0, --start > 0.2 m,\n"
                         "--grid-phases 0 to 64\n");
         return 2;

@@ -63,7 +63,7 @@ int job_linearise(int argc, char **argv)
         return 2;
     }
     o.patch_nx = a, o.patch_ny = b;
-    if (!(phases >= 0 && phases <= 64 && phases == floor(phases))) {
+    if (!cli_grid_phases_ok(phases)) {
         fprintf(stderr, "rotyre linearise: --grid-phases K, a whole number 1 to 64\n");
         return 2;
     }

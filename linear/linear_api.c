@@ -170,9 +170,9 @@ int rotyre_linearise(rotyre_linear *m, rotyre_tyre *t, const rotyre_linearise_op
     if (!t->loaded) return rt_err_set(e, ROTYRE_E_STATE, "rotyre_linearise: no tyre loaded");
     if (!(o->load > 0) || !(o->speed >= 0) || !isfinite(o->load) || !isfinite(o->speed))
         return rt_err_set(e, ROTYRE_E_ARG, "rotyre_linearise: load %g N (> 0) and speed %g m/s (>= 0)", o->load, o->speed);
-    if (o->grid_phases < 0 || o->grid_phases > 64)
-        return rt_err_set(e, ROTYRE_E_ARG, "rotyre_linearise: %d grid phases (0: the property file's, 1 to 64)",
-                          o->grid_phases);
+    if (o->grid_phases < 0 || o->grid_phases > ROTYRE_MAX_GRID_PHASES)
+        return rt_err_set(e, ROTYRE_E_ARG, "rotyre_linearise: %d grid phases (0: the property file's, 1 to %d)",
+                          o->grid_phases, ROTYRE_MAX_GRID_PHASES);
     /* standing, the transient sits at one grid phase: the model does too (§18.3) */
     const int K = o->speed > 0 ? (o->grid_phases > 0 ? o->grid_phases : t->p.grid_phases) : 1;
     rt_linear *L = calloc((size_t)K, sizeof *L);

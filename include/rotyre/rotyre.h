@@ -307,8 +307,11 @@ typedef struct rotyre_linearise_opts {
     int grid_phases;      /**< rolling (speed > 0): the mean of this many linearisations with the grid
                                turned k / grid_phases of a slot against the road (theory §18.3), one
                                parallel system; 0: the property file's [LINEARISATION] GRID_PHASES
-                               (default 1). Standing: always 1 (the transient sits at one phase) */
+                               (default 1), at most ROTYRE_MAX_GRID_PHASES. Standing: always 1 (the
+                               transient sits at one phase) */
 } rotyre_linearise_opts;
+
+#define ROTYRE_MAX_GRID_PHASES 64
 
 typedef struct rotyre_linear_info {
     int nx, nu, ny;
