@@ -91,7 +91,7 @@ int job_campbell(int argc, char **argv)
     cli_json_num(js, "load_N", load, 0);
     fprintf(js, "  \"campbell\": [");
     int failed = 0;
-    const double w0 = cli_wall();
+    const double w0 = rt_wall_seconds();
     rotyre_modes_opts o = {0, fmin, fmax, 0, load, 0, 0, NULL};
     rotyre_modes_result res[MAX_SPEEDS];
     st = rotyre_campbell_run(t, &o, speeds, ns, res);
@@ -131,7 +131,7 @@ int job_campbell(int argc, char **argv)
         fprintf(js, "]}");
     }
     fprintf(js, "\n  ],\n");
-    cli_json_num(js, "wall_s", cli_wall() - w0, 1);
+    cli_json_num(js, "wall_s", rt_wall_seconds() - w0, 1);
     fprintf(js, "}\n");
     fclose(js);
     fclose(csv);

@@ -98,10 +98,10 @@ static int nonlinear_run(rotyre_tyre *t, rotyre_road *road, double speed, double
     ro.speed = speed, ro.load = load, ro.axle_height = axle_height, ro.duration = duration, ro.rate = rate;
     ro.free_rim = 1, ro.settle = settle;
     rotyre_run_stats rs;
-    const double t0 = cli_wall();
+    const double t0 = rt_wall_seconds();
     const int st = rotyre_roll_run(t, road, &ro, record_sample, rec, &rs);
     cli_series_close(&rec->ser);
-    *wall = cli_wall() - t0;
+    *wall = rt_wall_seconds() - t0;
     if (st < 0) snprintf(msg, msg_size, "nonlinear run: %s", rotyre_last_error(t));
     return st < 0 ? st : 0;
 }
@@ -202,7 +202,7 @@ static int compare_speed(rotyre_tyre *t, const poster_args *a, double v, const c
         goto done;
     }
     /* 1. the linear model at the steady state (flat road, free rim, no patch) */
-    double t0 = cli_wall();
+    double t0 = rt_wall_seconds();
     rotyre_linearise_opts lo = {.load = a->load, .speed = v, .grid_phases = (int)a->grid_phases};
     st = rotyre_linearise(lin, t, &lo);
     if (st < 0) {
@@ -212,7 +212,7 @@ static int compare_speed(rotyre_tyre *t, const poster_args *a, double v, const c
     rotyre_linear_info info;
     rotyre_linear_get_info(lin, &info);
     res->axle_height = info.axle_height, res->omega0 = info.omega0, res->grid_phases = info.grid_phases;
-    res->wall_linear_s = cli_wall() - t0;
+    res->wall_linear_s = rt_wall_seconds() - t0;
     const int iz = rotyre_linear_input_index(lin, "ground_z");
     const int io[NOUT] = {rotyre_linear_output_index(lin, "Fz"), rotyre_linear_output_index(lin, "Fx")};
     if (iz < 0 || io[0] < 0 || io[1] < 0) {
@@ -239,7 +239,7 @@ static int compare_speed(rotyre_tyre *t, const poster_args *a, double v, const c
     /* the record's samples are the signal's, k / rate from t = 0 */
     const long n = rec.n < nz ? rec.n : nz;
     /* 3. H1 and coherence, nonlinear and linear (the linear model's response to the same z) */
-    t0 = cli_wall();
+    t0 = rt_wall_seconds();
     rt_err e = {{0}};
     const size_t nf = wo.nwin / 2 + 1;
     f = malloc(nf * sizeof *f), coh = malloc(NOUT * nf * sizeof *coh), mag = malloc(nf * sizeof *mag);
@@ -258,14 +258,14 @@ static int compare_speed(rotyre_tyre *t, const poster_args *a, double v, const c
         }
     }
     res->segments = (int)((n - (long)wo.noverlap) / (long)(wo.nwin - wo.noverlap));
-    res->wall_h1_s = cli_wall() - t0;
-    t0 = cli_wall();
+    res->wall_h1_s = rt_wall_seconds() - t0;
+    t0 = rt_wall_seconds();
     rotyre_linsim_opts lso = {ROTYRE_TF_EXACT, 1.0 / a->rate, 0, 0}; /* implicit: one LU */
     if ((st = rotyre_linear_sim(lin, &lso, n, 1, &iz, z, ylin, NULL)) < 0) {
         snprintf(res->message, sizeof res->message, "linsim: %s", rotyre_last_error(lin));
         goto done;
     }
-    res->wall_linsim_s = cli_wall() - t0;
+    res->wall_linsim_s = rt_wall_seconds() - t0;
     for (int q = 0; q < NOUT; ++q) {
         double *y = malloc((size_t)n * sizeof *y);
         if (!y) {
@@ -447,7 +447,7 @@ static int compare_poster(int argc, char **argv)
     }
     speed_result res[MAX_SPEEDS];
     int first = 1, failed = 0, nskip = 0;
-    const double wall0 = cli_wall();
+    const double wall0 = rt_wall_seconds();
     for (int s = 0; s < ns; ++s) {
         char dir[4300];
         snprintf(dir, sizeof dir, "%s/v%g", a.out, speeds[s]);
@@ -494,7 +494,7 @@ static int compare_poster(int argc, char **argv)
             fprintf(sf, "}");
         }
         fprintf(sf, "\n  ],\n");
-        cli_json_num(sf, "wall_s", cli_wall() - wall0, 1);
+        cli_json_num(sf, "wall_s", rt_wall_seconds() - wall0, 1);
         fprintf(sf, "}\n");
     }
     if (pf) fclose(pf);
@@ -503,7 +503,7 @@ static int compare_poster(int argc, char **argv)
     if (sf) fclose(sf);
     remove(path);
     rotyre_tyre_free(t);
-    if (!failed) printf("compare poster: %d speed(s) in %.0f s; results in %s/\n", ns, cli_wall() - wall0, a.out);
+    if (!failed) printf("compare poster: %d speed(s) in %.0f s; results in %s/\n", ns, rt_wall_seconds() - wall0, a.out);
     return failed ? 1 : 0;
 }
 
@@ -597,7 +597,7 @@ static int compare_road_speed(rotyre_tyre *t, rotyre_road *road, const road_args
     memset(&rec, 0, sizeof rec);
     double *y = NULL;
     if (!lin) return ROTYRE_E_NOMEM;
-    double t0 = cli_wall();
+    double t0 = rt_wall_seconds();
     rotyre_linearise_opts lo = {.load = a->load, .speed = v, .patch_nx = -1, .patch_ny = -1,
                                 .grid_phases = (int)a->grid_phases};
     if ((st = rotyre_linearise(lin, t, &lo)) < 0) {
@@ -611,7 +611,7 @@ static int compare_road_speed(rotyre_tyre *t, rotyre_road *road, const road_args
                             &res->wall_nl, res->message, sizeof res->message)) < 0)
         goto done;
     /* the linear model on the patch heights under the same path */
-    t0 = cli_wall();
+    t0 = rt_wall_seconds();
     const long n = rec.n;
     const double dt = 1.0 / a->rate;
     y = malloc((size_t)n * info.ny * sizeof *y);
@@ -621,7 +621,7 @@ static int compare_road_speed(rotyre_tyre *t, rotyre_road *road, const road_args
         goto done;
     }
     if ((st = linear_on_road(lin, &info, road, n, dt, y, res->message, sizeof res->message)) < 0) goto done;
-    res->wall_l = cli_wall() - t0;
+    res->wall_l = rt_wall_seconds() - t0;
     const int iq[2] = {rotyre_linear_output_index(lin, "Fz"), rotyre_linear_output_index(lin, "Fx")};
     /* the second half of the record: after the start transient of the road's first wave */
     const long k0 = n / 2, k1 = n;
@@ -737,7 +737,7 @@ static int compare_road(int argc, char **argv)
     }
     road_result res[MAX_SPEEDS];
     int failed = 0;
-    const double wall0 = cli_wall();
+    const double wall0 = rt_wall_seconds();
     for (int s = 0; s < ns; ++s) {
         char dir[4300];
         snprintf(dir, sizeof dir, "%s/v%g", a.out, speeds[s]);
@@ -781,13 +781,13 @@ static int compare_road(int argc, char **argv)
             fprintf(sf, "}");
         }
         fprintf(sf, "\n  ],\n");
-        cli_json_num(sf, "wall_s", cli_wall() - wall0, 1);
+        cli_json_num(sf, "wall_s", rt_wall_seconds() - wall0, 1);
         fprintf(sf, "}\n");
         fclose(sf);
     }
     rotyre_road_free(road);
     rotyre_tyre_free(t);
-    if (!failed) printf("compare road: %d speed(s) in %.0f s; results in %s/\n", ns, cli_wall() - wall0, a.out);
+    if (!failed) printf("compare road: %d speed(s) in %.0f s; results in %s/\n", ns, rt_wall_seconds() - wall0, a.out);
     return failed ? 1 : 0;
 }
 
@@ -897,13 +897,13 @@ static int compare_cleat(int argc, char **argv)
     snprintf(gpath, sizeof gpath, "%s/enveloped.rgd", out);
     snprintf(opath, sizeof opath, "%s/geometric.rgd", out);
     double R = NAN, L = NAN;
-    const double w0 = cli_wall();
+    const double w0 = rt_wall_seconds();
     if ((st = rotyre_envelope_run(g, raw, &eo, gpath, &er)) < 0 ||
         (st = rotyre_envelope_geometric(g, raw, &eo, opath, &er, &R, &L)) < 0) {
         snprintf(msg, sizeof msg, "envelope: %s", rotyre_last_error(g));
         goto done;
     }
-    const double w_env = cli_wall() - w0;
+    const double w_env = rt_wall_seconds() - w0;
     if ((st = rotyre_road_load(env, gpath)) < 0 || (st = rotyre_road_load(geo, opath)) < 0) {
         snprintf(msg, sizeof msg, "enveloped road: %s", rotyre_last_error(st < 0 && env ? env : geo));
         goto done;

@@ -135,9 +135,9 @@ static int run_step(const step *s, const char *tyre, const char *coarse, const c
     }
     printf("== %s\n", s->title);
     fflush(stdout);
-    const double w0 = cli_wall();
+    const double w0 = rt_wall_seconds();
     const int rc = s->fn(argc, argv);
-    printf("== %s: %s in %.0f s\n", s->title, rc ? "FAILED" : "done", cli_wall() - w0);
+    printf("== %s: %s in %.0f s\n", s->title, rc ? "FAILED" : "done", rt_wall_seconds() - w0);
     fflush(stdout);
     return rc;
 }
@@ -421,7 +421,7 @@ int job_demo(int argc, char **argv)
         fprintf(stderr, "rotyre demo: cannot create %s\n", out);
         return 1;
     }
-    const double w0 = cli_wall();
+    const double w0 = rt_wall_seconds();
     const int na = (int)(sizeof CHAIN_A / sizeof CHAIN_A[0]), nb = (int)(sizeof CHAIN_B / sizeof CHAIN_B[0]);
     const chain_opts o = {tyre, coarse, out, validation, resume, serial};
     int failed = 0;
@@ -459,8 +459,8 @@ int job_demo(int argc, char **argv)
         snprintf(prefix, sizeof prefix, "%s/", strncmp(out, report, rl) ? out : out + rl);
         link_prefix = prefix;
     }
-    write_report(&o, report, cli_wall() - w0);
+    write_report(&o, report, rt_wall_seconds() - w0);
     printf("rotyre demo: %s in %.0f s; report %s%s\n", failed ? "a step FAILED (see the logs)" : "done",
-           cli_wall() - w0, report ? report : out, report ? "" : "/report.md");
+           rt_wall_seconds() - w0, report ? report : out, report ? "" : "/report.md");
     return failed ? 1 : 0;
 }

@@ -74,13 +74,13 @@ int job_envelope(int argc, char **argv)
     rotyre_envelope_result rg, ro;
     memset(&rg, 0, sizeof rg), memset(&ro, 0, sizeof ro);
     double R = NAN, L = NAN;
-    const double w0 = cli_wall();
+    const double w0 = rt_wall_seconds();
     if (do_golden && (st = rotyre_envelope_run(t, road, &o, gpath, &rg)) < 0)
         fprintf(stderr, "rotyre envelope: %s\n", rotyre_last_error(t));
-    const double w_golden = cli_wall() - w0;
+    const double w_golden = rt_wall_seconds() - w0;
     if (st >= 0 && do_geo && (st = rotyre_envelope_geometric(t, road, &o, opath, &ro, &R, &L)) < 0)
         fprintf(stderr, "rotyre envelope: %s\n", rotyre_last_error(t));
-    const double w_geo = cli_wall() - w0 - w_golden;
+    const double w_geo = rt_wall_seconds() - w0 - w_golden;
     /* the centre lane: raw and enveloped */
     if (st >= 0) {
         rotyre_road *eg = do_golden ? rotyre_road_new() : NULL, *eo = do_geo ? rotyre_road_new() : NULL;

@@ -127,9 +127,9 @@ int job_modes(int argc, char **argv)
         snprintf(mat, sizeof mat, "%s/shapes.mat", out);
         o.shapes = 1, o.shapes_mat = mat;
     }
-    const double w0 = cli_wall();
+    const double w0 = rt_wall_seconds();
     st = rotyre_modes_run(t, &o, &r);
-    const double wall = cli_wall() - w0;
+    const double wall = rt_wall_seconds() - w0;
     FILE *js = cli_open_out(out, "summary.json");
     if (js) {
         fprintf(js, "{\n");

@@ -52,9 +52,9 @@ int job_static(int argc, char **argv)
     if (load <= 0 && height <= 0) load = cli_nominal_load(t); /* FNOMIN from the file */
     rotyre_static_opts o = {load, height, camber * M_PI / 180.0, 0};
     rotyre_static_result r;
-    const double w0 = cli_wall();
+    const double w0 = rt_wall_seconds();
     st = rotyre_static_run(t, NULL, &o, &r);
-    const double wall = cli_wall() - w0;
+    const double wall = rt_wall_seconds() - w0;
     FILE *js = cli_open_out(out, "summary.json");
     if (js) {
         fprintf(js, "{\n");

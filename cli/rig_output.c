@@ -5,7 +5,6 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "cli_util.h"
@@ -19,13 +18,6 @@ const char *cli_default_tyre(void)
     /* a tree-relative path wins when run from the repository; else the build-time path */
     if (access("data/tyres/205_55R16.tir", R_OK) == 0) return "data/tyres/205_55R16.tir";
     return ROTYRE_DEFAULT_TYRE;
-}
-
-double cli_wall(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 rotyre_tyre *cli_open_tyre(const char *job, const char *file, const char *out)
@@ -71,7 +63,7 @@ int cli_series_open(cli_series *s, const char *dir, double t_end)
     s->csv = cli_open_out(dir, "timeseries.csv");
     if (!s->csv) return -1;
     s->t_end = t_end;
-    s->wall0 = cli_wall();
+    s->wall0 = rt_wall_seconds();
     s->tty = cli_is_tty();
     s->Fz_min = s->Fx_min = INFINITY, s->Fz_max = s->Fx_max = -INFINITY;
     fprintf(s->csv, "t_s,Fx_N,Fy_N,Fz_N,Mx_Nm,My_Nm,Mz_Nm,spin_rad_per_s,x_m,ground_z_m,contact_elements\n");
@@ -108,7 +100,7 @@ int cli_series_sample(void *user, const rotyre_sample *p)
         s->n_avg++;
     }
     if (s->tty && (s->n % 50 == 0)) {
-        const double w = cli_wall() - s->wall0;
+        const double w = rt_wall_seconds() - s->wall0;
         const double rem = p->t > 0 ? w * (s->t_end - p->t) / p->t : 0;
         fprintf(stderr, "\r  t = %.4f / %.4f s   wall %.1f s   remaining ~%.0f s   ", p->t, s->t_end, w, rem);
     }

@@ -5,6 +5,7 @@
 #include <stdio.h>
 
 #include "rotyre/rotyre.h"
+#include "wall_clock.h"
 
 /** Default tyre: the shipped 205/55 R16 (path fixed at build time). */
 const char *cli_default_tyre(void);
@@ -56,7 +57,5 @@ void cli_json_str(FILE *f, const char *key, const char *v, int last);
 /** Open DIR/summary.json and write its head: "{", job, status and (on failure) message. NULL: not opened. */
 FILE *cli_summary_open(const char *dir, const char *job, int status, const char *message);
 void cli_json_stats(FILE *f, const rotyre_run_stats *st, int last);
-
-double cli_wall(void);
 
 #endif

@@ -5,16 +5,9 @@
 #include <stdlib.h>
 #include <string.h>
 #include <stdio.h>
-#include <time.h>
 
 #include "transient.h"
-
-static double wall_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
+#include "wall_clock.h"
 
 int rt_rig_init(rt_rig *rig, rotyre_tyre *t, const rt_road *road, int with_friction, rt_err *e)
 {
@@ -275,7 +268,7 @@ int rotyre_roll_run(rotyre_tyre *t, rotyre_road *road, const rotyre_roll_opts *o
         if (!own) return rt_err_set(e, ROTYRE_E_NOMEM, "rotyre_roll_run: out of memory");
         road = own;
     }
-    const double wall0 = wall_now();
+    const double wall0 = rt_wall_seconds();
     rt_rig rig;
     int st = rt_rig_init(&rig, t, road, 1, e);
     if (st) {
@@ -298,7 +291,7 @@ int rotyre_roll_run(rotyre_tyre *t, rotyre_road *road, const rotyre_roll_opts *o
         }
     }
     rt_transient *tr = NULL;
-    const double wall_preload = wall_now() - wall0;
+    const double wall_preload = rt_wall_seconds() - wall0;
     if (!st) {
         const double defl = rig.inflated_radius - rig.axle_height;
         /* effective rolling radius of a radial tyre: about R0 - defl/3 */
@@ -379,7 +372,7 @@ int rotyre_roll_run(rotyre_tyre *t, rotyre_road *road, const rotyre_roll_opts *o
         stats->simulated_s = rt_transient_time(tr) - tstart;
         stats->states = rig.md.n;
     }
-    if (stats) stats->wall_s = wall_now() - wall0, stats->preload_wall_s = wall_preload;
+    if (stats) stats->wall_s = rt_wall_seconds() - wall0, stats->preload_wall_s = wall_preload;
     free(cpts);
     rt_transient_free(tr);
     rt_rig_free(&rig);

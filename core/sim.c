@@ -6,7 +6,6 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "rig.h"
 #include "rot3.h"
@@ -14,6 +13,7 @@
 #include "rt_object.h"
 #include "transient.h"
 #include "tyre_internal.h"
+#include "wall_clock.h"
 
 /* first step of a reproducible restart, relative to the last step of the accepted advance */
 #define RT_SIM_RESTART_STEP 0.1
@@ -50,13 +50,6 @@ struct rotyre_sim {
     rt_road_hint *hint_save;
     double wall0, wall_start;
 };
-
-static double wall_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 static void to_rim_state(const rotyre_wheel_state *k, rt_rim_state *s)
 {
@@ -191,7 +184,7 @@ int rotyre_sim_start(rotyre_sim *s, rotyre_tyre *tyre, rotyre_road *road, double
     if (!isfinite(t0)) return rt_err_set(e, ROTYRE_E_ARG, "rotyre_sim_start: start time is not finite");
     int st = check_wheel_state(s, k0, "rotyre_sim_start");
     if (st) return st;
-    s->wall0 = wall_now();
+    s->wall0 = rt_wall_seconds();
     s->tyre = tyre;
     if (!road) {
         road = s->own_road = rotyre_road_new();
@@ -267,7 +260,7 @@ int rotyre_sim_start(rotyre_sim *s, rotyre_tyre *tyre, rotyre_road *road, double
     collect(s, t0, &s->out_acc);
     s->pending = 0, s->at_pending = 0;
     s->h_acc = 1e-5;
-    s->wall_start = wall_now() - s->wall0;
+    s->wall_start = rt_wall_seconds() - s->wall0;
     if (out) *out = s->out_acc;
     return ROTYRE_OK;
 }
@@ -407,6 +400,6 @@ int rotyre_sim_stats(const rotyre_sim *s, rotyre_run_stats *st)
     rt_solver_stats_to_run(&ss, st);
     st->simulated_s = s->t_acc;
     st->states = s->n;
-    st->wall_s = wall_now() - s->wall0, st->preload_wall_s = s->wall_start;
+    st->wall_s = rt_wall_seconds() - s->wall0, st->preload_wall_s = s->wall_start;
     return ROTYRE_OK;
 }

@@ -9,9 +9,9 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "rotyre/rotyre.h"
+#include "wall_clock.h"
 
 #define EIG_NEV_DEFAULT 40
 #define EIG_DENSE_DEFAULT 600
@@ -53,13 +53,6 @@ static double residual(const rt_sparse *A, double complex lam, const double comp
     double s = 0;
     for (int r = 0; r < n; ++r) s += creal(y[r]) * creal(y[r]) + cimag(y[r]) * cimag(y[r]);
     return sqrt(s);
-}
-
-static double wall_time(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
 /* unit 2-norm, largest-modulus component real positive */
@@ -575,7 +568,7 @@ static int band_arpack(const rt_sparse *A, const band *b, store *S, rt_eig_stats
             break;
         }
         const int r = nrun;
-        const double t0 = wall_time();
+        const double t0 = rt_wall_seconds();
         for (int attempt = 0;; ++attempt) {
             status = shift_run(&zo, b, C->c, &w, &ar, st, e);
             if (status) break;
@@ -611,7 +604,7 @@ static int band_arpack(const rt_sparse *A, const band *b, store *S, rt_eig_stats
             L->re = C->c, L->f_hz = w / (2 * M_PI), L->radius = rho;
             L->lo_hz = (w - s) / (2 * M_PI), L->hi_hz = (w + s) / (2 * M_PI);
             L->nev = nev, L->nconv = ar.nconv, L->in_disk = in_disk, L->added = added;
-            L->seconds = wall_time() - t0;
+            L->seconds = rt_wall_seconds() - t0;
         }
         /* too dense for a disk across the column even with the most eigenvalues per run:
          * twice the columns, each half as wide (what was found stays) */

@@ -8,7 +8,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "eig_band.h"
 #include "linear_handle.h"
@@ -20,13 +19,7 @@
 #include "steady_rolling.h"
 #include "transfer.h"
 #include "tyre_internal.h"
-
-static double wall(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
+#include "wall_clock.h"
 
 static void free_names(char **s, int n)
 {
@@ -199,16 +192,16 @@ int rotyre_linearise(rotyre_linear *m, rotyre_tyre *t, const rotyre_linearise_op
     for (; done < K && !st; ++done) {
         rt_rolling *R = &rig[done % 2], *prev = have_prev ? &rig[(done + 1) % 2] : NULL;
         const double phase = fmod(t->p.grid_phase + (double)done / K, 1.0);
-        double w0 = wall();
+        double w0 = rt_wall_seconds();
         st = steady_at_phase(t, o, phase, prev, R, e);
         if (prev) rt_rolling_free(prev);
         have_prev = 0;
         if (st) break;
-        in->wall_steady_s += wall() - w0;
-        w0 = wall();
+        in->wall_steady_s += rt_wall_seconds() - w0;
+        w0 = rt_wall_seconds();
         st = rt_linearise(&R->E, R->y, &lo, &L[done], e);
         if (!st && done == 0 && o->step_check) st = step_check(R, &lo, &L[0], in, e);
-        in->wall_linearise_s += wall() - w0;
+        in->wall_linearise_s += rt_wall_seconds() - w0;
         if (!st && done == 0 && K > 1 && L[0].npatch) {
             /* the other phases read the same road points */
             const rt_road_patch *q = &L[0].patch;
@@ -432,20 +425,20 @@ static int tf_modal(const rt_lti *sys, const rotyre_tf_opts *o, int nf, const do
     const double band = o->modal_fmax_hz > 0 ? o->modal_fmax_hz : fmax(350.0, 1.4 * ftop);
     double complex *lam, *V;
     int nm = 0;
-    double t0 = wall();
+    double t0 = rt_wall_seconds();
     int st = modes_of(sys, band, 0.15 * 2 * M_PI * band, o->max_modes > 0 ? o->max_modes : 800, &nm, &lam, &V, e);
-    ts->wall_modes_s = wall() - t0;
+    ts->wall_modes_s = rt_wall_seconds() - t0;
     ts->modes = nm;
     if (!st) {
         rt_tf_modal md;
         rt_tf_modal_opts mo = {.residual_points = 8, .residual_fmax_hz = ftop > 0 ? ftop : band};
-        t0 = wall();
+        t0 = rt_wall_seconds();
         st = rt_tf_modal_build(&md, sys, nm, lam, V, NULL, &mo, e);
-        ts->wall_build_s = wall() - t0;
+        ts->wall_build_s = rt_wall_seconds() - t0;
         if (!st) {
-            t0 = wall();
+            t0 = rt_wall_seconds();
             st = rt_tf_modal_eval(&md, nf, f, G, e);
-            ts->wall_eval_s = wall() - t0;
+            ts->wall_eval_s = rt_wall_seconds() - t0;
             rt_tf_modal_free(&md);
         }
         free(lam), free(V);
@@ -468,7 +461,7 @@ int rotyre_linear_tf(rotyre_linear *m, const rotyre_tf_opts *opts, int nf, const
     const size_t blk = (size_t)m->sys.ny * m->sys.nu;
     double complex *G = malloc((size_t)nf * blk * sizeof *G);
     if (!G) return rt_err_set(e, ROTYRE_E_NOMEM, "rotyre_linear_tf: out of memory");
-    const double t0 = wall();
+    const double t0 = rt_wall_seconds();
     /* a grid-phase bank (§18.3): the mean of its members' G, member by member (K solves of
      * 1/K the size; K members' modes, not K times as many modes of K times the size) */
     const int K = m->info.grid_phases > 1 ? m->info.grid_phases : 1;
@@ -484,13 +477,13 @@ int rotyre_linear_tf(rotyre_linear *m, const rotyre_tf_opts *opts, int nf, const
         }
         rotyre_tf_stats tk;
         memset(&tk, 0, sizeof tk);
-        const double t1 = wall();
+        const double t1 = rt_wall_seconds();
         if (o.method == ROTYRE_TF_MODAL) {
             st = tf_modal(sys, &o, nf, f_hz, Gk, &tk, e);
         } else {
             rt_tf_stats xs;
             st = rt_tf_exact_run(sys, nf, f_hz, RT_TF_SIDE_AUTO, Gk, &xs, e);
-            tk.wall_eval_s = wall() - t1;
+            tk.wall_eval_s = rt_wall_seconds() - t1;
         }
         ts.modes += tk.modes, ts.wall_modes_s += tk.wall_modes_s, ts.wall_build_s += tk.wall_build_s;
         ts.wall_eval_s += tk.wall_eval_s;
@@ -500,7 +493,7 @@ int rotyre_linear_tf(rotyre_linear *m, const rotyre_tf_opts *opts, int nf, const
         }
     }
     if (K > 1) free(Gk);
-    ts.wall_s = wall() - t0;
+    ts.wall_s = rt_wall_seconds() - t0;
     if (!st)
         for (size_t q = 0; q < (size_t)nf * blk; ++q) G_re[q] = creal(G[q]), G_im[q] = cimag(G[q]);
     free(G);
@@ -514,15 +507,15 @@ int rt_linear_modal_linsim(const rt_lti *sys, const rotyre_linsim_opts *opts, rt
     const double band = opts->modal_fmax_hz > 0 ? opts->modal_fmax_hz : 350.0;
     double complex *lam = NULL, *V = NULL, *W = NULL;
     int nm = 0;
-    double t1 = wall();
+    double t1 = rt_wall_seconds();
     /* a wide strip (damping ratios to 0.5 at the top of the band): the heavily damped
      * modes near the band (tread and bristles) are not quasi-static there, and a first-order
      * residual cannot stand in for them (theory §17.3; 0.15 gave 28 % too much Fx rms) */
     int st = modes_of(sys, band, 0.5 * 2 * M_PI * band, opts->max_modes > 0 ? opts->max_modes : 800, &nm, &lam, &V, e);
-    if (ts) ts->wall_modes_s = wall() - t1, ts->modes = nm;
+    if (ts) ts->wall_modes_s = rt_wall_seconds() - t1, ts->modes = nm;
     rt_tf_modal md;
     memset(&md, 0, sizeof md);
-    t1 = wall();
+    t1 = rt_wall_seconds();
     /* left eigenvectors once, then the residual of the modes left out to first order,
      * R0 + s R1 matched at 0.7 of the band (a D and a D' correction: time-domain ready) */
     rt_tf_modal_opts mo = {.residual_points = 1, .residual_fmax_hz = 0.7 * band};
@@ -532,7 +525,7 @@ int rt_linear_modal_linsim(const rt_lti *sys, const rotyre_linsim_opts *opts, rt
     if (!st) st = rt_tf_modal_build(&md, sys, nm, lam, V, W, &mo, e);
     rt_linsim_modes mb = {nm, lam, V, W, md.nres ? md.pres : md.r, md.nres ? md.qres : NULL};
     if (!st) st = rt_linsim_create_modal(sim, sys, &mb, opts->dt, NULL, e);
-    if (ts) ts->wall_build_s = wall() - t1;
+    if (ts) ts->wall_build_s = rt_wall_seconds() - t1;
     rt_tf_modal_free(&md);
     free(lam), free(V), free(W);
     return st;
@@ -557,7 +550,7 @@ int rotyre_linear_sim(rotyre_linear *m, const rotyre_linsim_opts *opts, long nst
     if (!uu) return rt_err_set(e, ROTYRE_E_NOMEM, "rotyre_linear_sim: out of memory for %ld steps", nsteps);
     for (long k = 0; k < nsteps; ++k)
         for (int q = 0; q < nin; ++q) uu[(size_t)k * nu + inputs[q]] = u[(size_t)k * nin + q];
-    const double t0 = wall();
+    const double t0 = rt_wall_seconds();
     rt_linsim *sim = NULL;
     int st;
     if (opts->method == ROTYRE_TF_MODAL)
@@ -566,11 +559,11 @@ int rotyre_linear_sim(rotyre_linear *m, const rotyre_linsim_opts *opts, long nst
         st = rt_linsim_create(&sim, &m->sys, opts->dt, NULL, e);
     double *yy = st ? NULL : malloc((size_t)nsteps * ny * sizeof *yy);
     if (!st && !yy) st = rt_err_set(e, ROTYRE_E_NOMEM, "rotyre_linear_sim: out of memory");
-    const double t2 = wall();
+    const double t2 = rt_wall_seconds();
     if (!st) st = rt_linsim_run(sim, nsteps, uu, yy, e);
-    ts.wall_eval_s = wall() - t2;
+    ts.wall_eval_s = rt_wall_seconds() - t2;
     if (!st) memcpy(y, yy, (size_t)nsteps * ny * sizeof *y);
-    ts.wall_s = wall() - t0;
+    ts.wall_s = rt_wall_seconds() - t0;
     rt_linsim_free(sim);
     free(uu), free(yy);
     if (stats) *stats = ts;

@@ -6,7 +6,6 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "eulerian.h"
 #include "mode_export.h"
@@ -16,13 +15,7 @@
 #include "steady.h"
 #include "steady_rolling.h"
 #include "tyre_internal.h"
-
-static double wall(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
+#include "wall_clock.h"
 
 static double crown_radius(const rt_model *md, const double *y)
 {
@@ -56,7 +49,7 @@ int rotyre_steady_run(rotyre_tyre *t, const rotyre_steady_opts *o, rotyre_steady
     rt_err *e = &t->obj.err;
     memset(res, 0, sizeof *res);
     if (!t->loaded) return rt_err_set(e, ROTYRE_E_STATE, "rotyre_steady_run: no tyre loaded");
-    const double w0 = wall();
+    const double w0 = rt_wall_seconds();
     rt_rolling R;
     int st = rt_rolling_init(&R, t, NULL, e);
     if (st) return rt_err_prefix(e, st, "rotyre_steady_run");
@@ -69,7 +62,7 @@ int rotyre_steady_run(rotyre_tyre *t, const rotyre_steady_opts *o, rotyre_steady
         st = rt_rolling_solve(&R, &ro, e);
     if (st) rt_err_prefix(e, st, "rotyre_steady_run");
     else steady_result(&R, res);
-    res->wall_s = wall() - w0;
+    res->wall_s = rt_wall_seconds() - w0;
     rt_rolling_free(&R);
     return st;
 }
@@ -142,7 +135,7 @@ static int modes_unloaded(rotyre_tyre *t, const rotyre_modes_opts *o, rt_rolling
     if (st) return st;
     rt_euler E;
     memset(&E, 0, sizeof E);
-    double w0 = wall();
+    double w0 = rt_wall_seconds();
     st = rt_rig_inflate(&rig, e);
     const double r0 = st ? 0.0 : crown_radius(&rig.md, rig.y);
     if (!st) st = rt_euler_init(&E, &rig.md, &rig.line, e);
@@ -158,10 +151,10 @@ static int modes_unloaded(rotyre_tyre *t, const rotyre_modes_opts *o, rt_rolling
         res->steady.newton = rep.newton;
         res->steady.omega0 = o->spin;
     }
-    res->wall_steady_s = wall() - w0;
+    res->wall_steady_s = rt_wall_seconds() - w0;
     if (!st) {
         res->crown_radius_growth = crown_radius(&rig.md, rig.y) - r0;
-        w0 = wall();
+        w0 = rt_wall_seconds();
         rt_eig_stats es;
         double complex *shapes = NULL;
         if (o->shapes && !(shapes = malloc((size_t)o->max_modes * 3 * rig.md.mesh.nfree * sizeof *shapes)))
@@ -170,7 +163,7 @@ static int modes_unloaded(rotyre_tyre *t, const rotyre_modes_opts *o, rt_rolling
         if (st) rt_err_prefix(e, st, "modes");
         else st = shapes_out(t, &rig.md, rig.y, modes, *nm, shapes, o, e);
         free(shapes);
-        res->wall_modes_s = wall() - w0;
+        res->wall_modes_s = rt_wall_seconds() - w0;
         res->states = E.n - (rig.md.off_zb - rig.md.off_ef);
     }
     rt_euler_free(&E);
@@ -182,17 +175,17 @@ static int modes_rolling(rotyre_tyre *t, const rotyre_modes_opts *o, rt_rolling_
                          rotyre_modes_result *res, rt_err *e)
 {
     rt_rolling R;
-    double w0 = wall();
+    double w0 = rt_wall_seconds();
     int st = rt_rolling_init(&R, t, NULL, e);
     if (st) return st;
     rt_rolling_opts ro = {o->speed, o->load, 0, 0};
     st = rt_rolling_solve(&R, &ro, e);
     if (st) rt_err_prefix(e, st, "steady rolling");
     else steady_result(&R, &res->steady);
-    res->steady.wall_s = res->wall_steady_s = wall() - w0;
+    res->steady.wall_s = res->wall_steady_s = rt_wall_seconds() - w0;
     res->steady_residual = R.residual;
     if (!st) {
-        w0 = wall();
+        w0 = rt_wall_seconds();
         rt_eig_stats es;
         double complex *shapes = NULL;
         if (o->shapes && !(shapes = malloc((size_t)o->max_modes * 3 * R.rig.md.mesh.nfree * sizeof *shapes)))
@@ -201,7 +194,7 @@ static int modes_rolling(rotyre_tyre *t, const rotyre_modes_opts *o, rt_rolling_
         if (st) rt_err_prefix(e, st, "modes");
         else st = shapes_out(t, &R.rig.md, R.y, modes, *nm, shapes, o, e);
         free(shapes);
-        res->wall_modes_s = wall() - w0;
+        res->wall_modes_s = rt_wall_seconds() - w0;
         res->states = R.E.n - (R.rig.md.off_zb - R.rig.md.off_ef);
     }
     rt_rolling_free(&R);
@@ -258,7 +251,7 @@ int rotyre_campbell_run(rotyre_tyre *t, const rotyre_modes_opts *opts, const dou
     int st = rt_rolling_init(&R, t, NULL, e);
     const int inited = st == ROTYRE_OK;
     for (int s = 0; !st && s < n; ++s) {
-        double w0 = wall();
+        double w0 = rt_wall_seconds();
         rt_rolling_opts ro = {speeds[s], o.load, 0, 0};
         st = rt_rolling_solve(&R, &ro, e);
         if (st) {
@@ -266,9 +259,9 @@ int rotyre_campbell_run(rotyre_tyre *t, const rotyre_modes_opts *opts, const dou
             break;
         }
         steady_result(&R, &res[s].steady);
-        res[s].steady.wall_s = res[s].wall_steady_s = wall() - w0;
+        res[s].steady.wall_s = res[s].wall_steady_s = rt_wall_seconds() - w0;
         res[s].steady_residual = R.residual;
-        w0 = wall();
+        w0 = rt_wall_seconds();
         rt_eig_stats es;
         int nm = 0;
         st = rt_rolling_modes(&R.E, R.y, o.fmin_hz, o.fmax_hz, o.max_modes, modes, &nm, &es, NULL, e);
@@ -276,7 +269,7 @@ int rotyre_campbell_run(rotyre_tyre *t, const rotyre_modes_opts *opts, const dou
             rt_err_prefix(e, st, "rotyre_campbell_run: modes at %g m/s", speeds[s]);
             break;
         }
-        res[s].wall_modes_s = wall() - w0;
+        res[s].wall_modes_s = rt_wall_seconds() - w0;
         res[s].states = R.E.n - (R.rig.md.off_zb - R.rig.md.off_ef);
         rotyre_mode *out = &all[(size_t)s * o.max_modes];
         res[s].n = public_modes(modes, nm, NULL, 0, 0, out);

@@ -5,16 +5,9 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "rotyre/rotyre.h"
-
-static double wall_time(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
+#include "wall_clock.h"
 
 static void dense_of(const rt_csc *m, double *a) /* a zeroed, nrows x ncols column-major */
 {
@@ -119,9 +112,9 @@ static int ex_factor(rt_tf_exact *x, double complex s, rt_err *e)
     rt_lu *lu = s == 0 ? &x->lu0 : &x->lu;
     if (lu == &x->lu) x->have_lu = 0;
     x->cur = lu;
-    const double t0 = wall_time();
+    const double t0 = rt_wall_seconds();
     const int st = rt_lu_factor_complex(lu, x->n, x->p, x->i, x->z, e);
-    x->st.seconds_factor += wall_time() - t0;
+    x->st.seconds_factor += rt_wall_seconds() - t0;
     if (st) {
         x->singular = lu->singular;
         return rt_err_prefix(e, st, "transfer function: LU of s I - A at s = %g%+g i (f = %g Hz)%s", creal(s), cimag(s),
@@ -160,7 +153,7 @@ int rt_tf_exact_at(rt_tf_exact *x, double complex s, double complex *G, rt_err *
     if (!n) return ROTYRE_OK;
     int st = ex_factor(x, s, e);
     if (st) return st;
-    const double t0 = wall_time();
+    const double t0 = rt_wall_seconds();
     const rt_csc *B = &S->B, *Bp = &S->Bp;
     if (x->side == RT_TF_SIDE_INPUTS) {
         for (int j = 0; j < nu && !st; ++j) {
@@ -189,7 +182,7 @@ int rt_tf_exact_at(rt_tf_exact *x, double complex s, double complex *G, rt_err *
             }
         }
     }
-    x->st.seconds_solve += wall_time() - t0;
+    x->st.seconds_solve += rt_wall_seconds() - t0;
     if (s == 0) rt_lu_free(&x->lu0), rt_lu_init(&x->lu0), x->cur = &x->lu;
     if (st) return rt_err_prefix(e, st, "transfer function at s = %g%+g i", creal(s), cimag(s));
     return ROTYRE_OK;
@@ -542,7 +535,7 @@ static double auto_wref(int nmodes, const double complex *lambda, double scale)
 int rt_tf_modal_build(rt_tf_modal *m, const rt_lti *s, int nmodes, const double complex *lambda,
                       const double complex *V, const double complex *W, const rt_tf_modal_opts *o, rt_err *e)
 {
-    const double t0 = wall_time();
+    const double t0 = rt_wall_seconds();
     memset(m, 0, sizeof *m);
     if (!s) return rt_err_set(e, ROTYRE_E_ARG, "modal transfer function: no model");
     if (nmodes < 0 || (nmodes > 0 && (!lambda || !V)))
@@ -666,6 +659,6 @@ done:
     rt_tf_exact_free(&x);
     free(G1), free(G2);
     if (st) rt_tf_modal_free(m);
-    else m->seconds = wall_time() - t0;
+    else m->seconds = rt_wall_seconds() - t0;
     return st;
 }

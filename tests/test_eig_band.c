@@ -17,18 +17,11 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "check.h"
 #include "eig_band.h"
 #include "rotyre/rotyre.h"
-
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
+#include "wall_clock.h"
 
 static uint64_t rng = 88172645463325252ull;
 static double urand(void) /* [0, 1) */
@@ -230,9 +223,9 @@ static void test_chain(void)
         rt_eig_stats st;
         rt_err e = {{0}};
         int nf = 0;
-        const double t0 = now();
+        const double t0 = rt_wall_seconds();
         const int s = rt_eig_band(&A, &o, &nf, lam, vec, &st, &e);
-        const double dt = now() - t0;
+        const double dt = rt_wall_seconds() - t0;
         CHECK_MSG(s == ROTYRE_OK, "%s", e.msg);
         fprintf(stderr, " %s: %d found in %.3f s, %d shifts, %d factorisations, %d ARPACK iterations, %ld solves, nev max %d, "
                 "max residual %.2e\n", runs[r].label, nf, dt, st.shifts, st.factorisations, st.arpack_iters, st.op_applies,
@@ -407,9 +400,9 @@ static void test_blocks(void)
     rt_eig_stats st;
     rt_err e = {{0}};
     int nf = 0;
-    const double t0 = now();
+    const double t0 = rt_wall_seconds();
     const int s = rt_eig_band(&A, &o, &nf, lam, vec, &st, &e);
-    const double dt = now() - t0;
+    const double dt = rt_wall_seconds() - t0;
     CHECK_MSG(s == ROTYRE_OK, "%s", e.msg);
     fprintf(stderr, " arpack: %d found in %.2f s, %d shifts, %d factorisations, %d ARPACK iterations, %ld solves, nev max %d, "
             "max residual %.2e\n", nf, dt, st.shifts, st.factorisations, st.arpack_iters, st.op_applies, st.nev_max,

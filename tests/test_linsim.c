@@ -20,18 +20,11 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "check.h"
 #include "linsim.h"
 #include "rotyre/rotyre.h"
-
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
+#include "wall_clock.h"
 
 static uint64_t rng = 88172645463325252ull;
 static double urand(void) /* [0, 1) */
@@ -831,9 +824,9 @@ static void test_timing(void)
         for (int j = 0; j < 12; ++j) u[k * 12 + j] = 1e-4 * sin(2 * M_PI * (10 + 17 * j) * (double)k * h + j);
     rt_err e;
     rt_linsim *sim;
-    double t0 = now();
+    double t0 = rt_wall_seconds();
     int st = rt_linsim_create(&sim, &s, h, NULL, &e);
-    const double tf = now() - t0;
+    const double tf = rt_wall_seconds() - t0;
     CHECK(st == ROTYRE_OK);
     if (st) {
         fprintf(stderr, "%s\n", e.msg);
@@ -841,9 +834,9 @@ static void test_timing(void)
     }
     rt_linsim_info info;
     rt_linsim_get_info(sim, &info);
-    t0 = now();
+    t0 = rt_wall_seconds();
     CHECK(rt_linsim_run(sim, n, u, y, &e) == ROTYRE_OK);
-    const double tr = now() - t0;
+    const double tr = rt_wall_seconds() - t0;
     rt_linsim_free(sim);
     printf("timing: n = %d (nnz A %lld), 12 inputs, 6 outputs, h = 0.1 ms, %.3g s simulated"
            " (ROTYRE_LINSIM_STEPS=50000 for all 5 s)\n",
@@ -869,14 +862,14 @@ static void test_timing(void)
         for (int i = 0; i < nx; ++i) W[(size_t)k * nx + i] /= conj(wv);
     }
     rt_linsim_modes md = {nm, lam, V, W, NULL, NULL};
-    t0 = now();
+    t0 = rt_wall_seconds();
     st = rt_linsim_create_modal(&sim, &s, &md, h, NULL, &e);
-    const double tm0 = now() - t0;
+    const double tm0 = rt_wall_seconds() - t0;
     CHECK(st == ROTYRE_OK);
     if (!st) {
-        t0 = now();
+        t0 = rt_wall_seconds();
         CHECK(rt_linsim_run(sim, n, u, y, &e) == ROTYRE_OK);
-        const double tm = now() - t0;
+        const double tm = rt_wall_seconds() - t0;
         printf("  modal, %d modes: set-up %.2f s; %lld steps %.2f s -> 5 s at 10 kHz: %.2f s\n", nm, tm0, (long long)n,
                tm, tm0 + tm * (double)nfull / (double)n);
         rt_linsim_free(sim);

@@ -32,12 +32,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "check.h"
 #include "rotyre/rotyre.h"
 #include "rotyre/rotyre_sti.h"
 #include "sti_host_abi.h"
+#include "wall_clock.h"
 
 #define DT 1e-3
 
@@ -49,13 +49,6 @@ typedef struct roll_case {
 
 static const char *src_dir, *scratch;
 static char tir_a[4096], tir_b[4096], tir_tight[4096], road_cleat[4096];
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 static void wheel_at(const roll_case *rc, double t, wheel *w)
 {
@@ -157,13 +150,13 @@ static int sti_run(host *H, int id, const char *tir, const char *road, const rol
 {
     memset(s, 0, sizeof *s);
     if (sti_init(H, id, tir, road)) return -1;
-    double t0 = now();
+    double t0 = rt_wall_seconds();
     if (sti_first(H, id, rc, s)) return -1;
-    s->wall_start = now() - t0;
-    t0 = now();
+    s->wall_start = rt_wall_seconds() - t0;
+    t0 = rt_wall_seconds();
     for (int i = 1; i <= nstep; ++i)
         if (sti_step(H, id, rc, i, o, s)) return -1;
-    s->wall_steps = now() - t0;
+    s->wall_steps = rt_wall_seconds() - t0;
     result r;
     call(H, ROTYRE_STI_END, id, 1, nstep * DT, NULL, NULL, NULL, &r);
     return r.ierr;
@@ -229,9 +222,9 @@ static void test_compare(host *H)
     static series sti, nat;
     const seq_opts o = {1, 0, 0};
     CHECK(sti_run(H, 7, tir_a, road_cleat, &CASE_A, N, &o, &sti) == 0);
-    double t0 = now();
+    double t0 = rt_wall_seconds();
     CHECK(native_run(tir_a, road_cleat, &CASE_A, N, &nat) == 0);
-    const double wall_native = now() - t0;
+    const double wall_native = rt_wall_seconds() - t0;
     const double d = rel_diff(&sti, &nat);
     double fzmin = 1e30, fzmax = -1e30;
     for (int i = 0; i < nat.n; ++i) fzmin = fmin(fzmin, nat.F[i][2]), fzmax = fmax(fzmax, nat.F[i][2]);
@@ -864,7 +857,7 @@ int main(int argc, char **argv)
     snprintf(road_cleat, sizeof road_cleat, "%s/data/roads/cleat_4x200.rdf", src_dir);
     host H;
     if (open_host(&H, argv[2])) return 1;
-    const double t0 = now();
+    const double t0 = rt_wall_seconds();
     if (!strcmp(argv[1], "compare"))
         test_compare(&H);
     else if (!strcmp(argv[1], "difference"))
@@ -883,7 +876,7 @@ int main(int argc, char **argv)
         test_host_road(&H);
     else
         return 2;
-    fprintf(stderr, "%s: %.1f s\n", argv[1], now() - t0);
+    fprintf(stderr, "%s: %.1f s\n", argv[1], rt_wall_seconds() - t0);
     dlclose(H.dl);
     CHECK_DONE();
 }

@@ -19,20 +19,13 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "check.h"
 #include "eig_band.h"
 #include "lti.h"
 #include "rotyre/rotyre.h"
 #include "transfer.h"
-
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
+#include "wall_clock.h"
 
 /* ---- triplets -> CSC (rows ascending, duplicates summed) --------------------------------- */
 
@@ -398,9 +391,9 @@ static double modal_vs_exact(const char *label, const rt_lti *s, int nm, const d
     linspace(nf, f0, f1, f);
     const int blk = s->ny * s->nu;
     double complex *G = malloc((size_t)nf * blk * sizeof *G);
-    const double t0 = now();
+    const double t0 = rt_wall_seconds();
     rc = rt_tf_modal_eval(&m, nf, f, G, &e);
-    const double t_eval = now() - t0;
+    const double t_eval = rt_wall_seconds() - t0;
     CHECK_MSG(rc == ROTYRE_OK, "%s: %s", label, e.msg);
     int kf = 0, ki = 0, kj = 0;
     const double dv = deviation(nf, s->ny, s->nu, G, Gex, FLOOR, &kf, &ki, &kj);
@@ -471,9 +464,9 @@ static void test_modal_dense(int kind)
     double complex *Gex = malloc((size_t)NF * blk * sizeof *Gex);
     rt_err e = {{0}};
     rt_tf_stats st;
-    const double t0 = now();
+    const double t0 = rt_wall_seconds();
     int rc = rt_tf_exact_run(&s, NF, f, RT_TF_SIDE_AUTO, Gex, &st, &e);
-    const double t_ex = now() - t0;
+    const double t_ex = rt_wall_seconds() - t0;
     CHECK_MSG(rc == ROTYRE_OK, "%s", e.msg);
     fprintf(stderr, "  exact: %d frequencies %.3f s (%.2f ms each: LU %.2f ms, %ld solves %.2f ms; LU %.0f entries)\n",
             NF, t_ex, 1e3 * t_ex / NF, 1e3 * st.seconds_factor / NF, st.solves, 1e3 * st.seconds_solve / NF, st.lu_nnz);
@@ -636,9 +629,9 @@ static void test_large(void)
     int nm = 0;
     rt_eig_stats es;
     rt_err e = {{0}};
-    double t0 = now();
+    double t0 = rt_wall_seconds();
     int rc = rt_eig_band(&As, &eo, &nm, lam, V, &es, &e);
-    const double t_eig = now() - t0;
+    const double t_eig = rt_wall_seconds() - t0;
     CHECK_MSG(rc == ROTYRE_OK, "%s", e.msg);
     CHECK(!es.truncated);
     fprintf(stderr, "  rt_eig_band: %d modes in 0-350 Hz, %.2f s (%d shifts)\n", nm, t_eig, es.shifts);
@@ -647,9 +640,9 @@ static void test_large(void)
     linspace(NF, 0, 250, f);
     double complex *Gex = malloc((size_t)NF * blk * sizeof *Gex);
     rt_tf_stats st;
-    t0 = now();
+    t0 = rt_wall_seconds();
     rc = rt_tf_exact_run(&s, NF, f, RT_TF_SIDE_AUTO, Gex, &st, &e);
-    const double t_ex = now() - t0;
+    const double t_ex = rt_wall_seconds() - t0;
     CHECK_MSG(rc == ROTYRE_OK, "%s", e.msg);
     fprintf(stderr, "  exact: %d frequencies %.3f s (%.2f ms each: LU %.2f ms, %ld solves; LU %.0f entries, %.2g flops)\n",
             NF, t_ex, 1e3 * t_ex / NF, 1e3 * st.seconds_factor / NF, st.solves, st.lu_nnz, st.lu_flops);
@@ -672,11 +665,11 @@ static void test_large(void)
         double *f1 = malloc(1000 * sizeof *f1);
         double complex *G1 = malloc((size_t)1000 * blk * sizeof *G1);
         linspace(1000, 0, 350, f1);
-        t0 = now();
+        t0 = rt_wall_seconds();
         rc = rt_tf_modal_eval(&m, 1000, f1, G1, &e);
         CHECK(rc == ROTYRE_OK);
         fprintf(stderr, "  modal G at 1000 frequencies (%d modes, %d x %d): %.4f s; build %.3f s (%d LUs)\n", nm, s.ny,
-                s.nu, now() - t0, m.seconds, m.factorisations);
+                s.nu, rt_wall_seconds() - t0, m.seconds, m.factorisations);
         free(f1), free(G1);
         rt_tf_modal_free(&m);
     }
