@@ -35,6 +35,15 @@ static double peak_mb(void)
     return ru.ru_maxrss / 1024.0;
 }
 
+/* Wall time per simulated second if every step took one residual and one reduced solve at
+ * this run's mean costs and step count: the floor of any Newton-type implicit step (§9.5). */
+static double floor_per_simulated_s(const rotyre_run_stats *st)
+{
+    if (st->simulated_s <= 0 || !st->residual_calls || !st->linear_solves) return 0.0;
+    const double per_step = st->wall_residual_s / st->residual_calls + st->wall_solve_s / st->linear_solves;
+    return st->steps / st->simulated_s * per_step;
+}
+
 static void run(result *r, const char *tyre_file, rotyre_road *road, const rotyre_roll_opts *o)
 {
     rotyre_tyre *t = rotyre_tyre_new();
@@ -104,12 +113,16 @@ int main(int argc, char **argv)
                    "\"newton_iters\": %ld, \"newton_fails\": %ld, \"error_test_fails\": %ld, \"krylov_iters\": %ld, "
                    "\"krylov_fails\": %ld, \"mean_step_s\": %.4g, \"error_share\": {\"positions\": %.3g, "
                    "\"velocities\": %.3g, \"inner_friction\": %.3g, \"bristles\": %.3g, \"rim\": %.3g}, "
+                   "\"wall_residuals_s\": %.4g, \"wall_setups_s\": %.4g, \"wall_solves_s\": %.4g, "
+                   "\"residual_calls\": %ld, \"linear_solves\": %ld, \"floor_wall_per_simulated_s\": %.4g, "
                    "\"states\": %d}",
                    i ? ", " : "", i ? "poster" : "cleat", res[i].status, st->wall_s, st->preload_wall_s, st->simulated_s,
                    st->simulated_s > 0 ? tw / st->simulated_s : 0.0, st->steps, st->jacobian_evals, st->residual_evals,
                    st->newton_iters, st->newton_fails, st->error_test_fails, st->krylov_iters, st->krylov_fails,
                    st->steps ? st->simulated_s / st->steps : 0.0, st->local_error_share[0], st->local_error_share[1],
-                   st->local_error_share[2], st->local_error_share[3], st->local_error_share[4], st->states);
+                   st->local_error_share[2], st->local_error_share[3], st->local_error_share[4], st->wall_residual_s,
+                   st->wall_setup_s, st->wall_solve_s, st->residual_calls, st->linear_solves,
+                   floor_per_simulated_s(st), st->states);
         }
         printf(", \"peak_memory_MB\": %.1f, \"target_wall_per_simulated_s\": 10}\n", mem);
     } else {
@@ -129,10 +142,26 @@ int main(int argc, char **argv)
                    st->local_error_share[1], st->local_error_share[2], st->local_error_share[3]);
             if (res[i].status < 0) printf("  %s\n", res[i].msg);
         }
+        printf("\nwhere the transient's wall time goes (per step [ms] and share of the transient)\n");
+        printf("%-20s %16s %16s %16s %12s %10s %10s %12s\n", "run", "residuals", "set-ups", "solves", "rest",
+               "1 res [ms]", "1 sol [ms]", "floor w/sim");
+        for (int i = 0; i < 2; ++i) {
+            const rotyre_run_stats *st = &res[i].st;
+            const double tw = st->wall_s - st->preload_wall_s, ns = st->steps > 0 ? (double)st->steps : 1.0;
+            if (tw <= 0) continue;
+            const double rest = tw - st->wall_residual_s - st->wall_setup_s - st->wall_solve_s;
+            printf("%-20s %7.1f (%4.1f%%) %7.1f (%4.1f%%) %7.1f (%4.1f%%) %5.1f (%3.0f%%) %10.2f %10.2f %12.1f\n",
+                   res[i].name, 1e3 * st->wall_residual_s / ns, 100 * st->wall_residual_s / tw,
+                   1e3 * st->wall_setup_s / ns, 100 * st->wall_setup_s / tw, 1e3 * st->wall_solve_s / ns,
+                   100 * st->wall_solve_s / tw, 1e3 * rest / ns, 100 * rest / tw,
+                   st->residual_calls ? 1e3 * st->wall_residual_s / st->residual_calls : 0.0,
+                   st->linear_solves ? 1e3 * st->wall_solve_s / st->linear_solves : 0.0, floor_per_simulated_s(st));
+        }
         printf("peak memory %.1f MB; wall/sim is the transient alone (settling included), preload apart;\n"
                "gmres / gm.fail: Krylov iterations and unconverged solves; err x / v / ef / z: the shares of the\n"
                "positions, velocities, inner friction and bristles in IDA's local error estimate, what sets the\n"
-               "step (docs/theory.md 9.5)\n",
+               "step; floor w/sim: wall s per simulated s with one residual and one solve per step at this\n"
+               "step count (docs/theory.md 9.5)\n",
                mem);
     }
     return 0;

@@ -9,6 +9,7 @@
 
 #include "fill_ordering.h"
 #include "jacobian.h"
+#include "wall_clock.h"
 #include "rotyre/rotyre.h"
 
 typedef struct rblock {
@@ -37,6 +38,13 @@ typedef struct reduced {
     unsigned long epoch;  /* md->input_epoch of g0 */
     double *y0, *g0, *g1, *yd, *rhs, *tb, *dx;
     long rhs_evals, setups;
+    double wall_setup, wall_solve; /* [s] spent in rt_reduced_setup_at / rt_reduced_solve */
+    long solves;
+    /* the entries of the combo Jacobian the solve uses, found once from its fixed pattern:
+     * A_s (velocity rows of the internal-state columns, in block order) and C (internal-state
+     * rows of the position columns); q indexes J.val */
+    int64_t *as_ptr, *as_q, *cp_ptr, *cp_q;
+    int *as_p, *cp_row;
 } reduced;
 
 static reduced *R_(SUNLinearSolver S) { return (reduced *)S->content; }
@@ -186,9 +194,20 @@ static int lssetup(SUNLinearSolver S, SUNMatrix A)
     return SUNLS_SUCCESS; /* done by rt_reduced_setup_at from the Jacobian callback */
 }
 
+static int reduced_setup(reduced *r, double t, const double *y, double cj);
+static int reduced_solve(reduced *r, const double *b, double *out);
+
 int rt_reduced_setup_at(SUNLinearSolver S, double t, const double *y, double cj)
 {
     reduced *r = R_(S);
+    const double w0 = rt_wall_seconds();
+    const int st = reduced_setup(r, t, y, cj);
+    r->wall_setup += rt_wall_seconds() - w0;
+    return st;
+}
+
+static int reduced_setup(reduced *r, double t, const double *y, double cj)
+{
     rt_model *md = r->md;
     r->cj = cj, r->t = t;
     memcpy(r->y0, y, (size_t)r->n * sizeof *r->y0);
@@ -271,6 +290,15 @@ static int lssolve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector bv, sunr
 int rt_reduced_solve(SUNLinearSolver S, const double *b, double *out)
 {
     reduced *r = R_(S);
+    const double w0 = rt_wall_seconds();
+    const int st = reduced_solve(r, b, out);
+    r->wall_solve += rt_wall_seconds() - w0;
+    r->solves++;
+    return st;
+}
+
+static int reduced_solve(reduced *r, const double *b, double *out)
+{
     rt_model *md = r->md;
     const int n = r->n;
     const double cj = r->cj;
@@ -309,13 +337,8 @@ int rt_reduced_solve(SUNLinearSolver S, const double *b, double *out)
             r->tb[bl->off + i] = s;
         }
         for (int s = 0; s < bl->size; ++s) {
-            const int sc = bl->off + s;
-            for (int64_t q = J->colptr[sc]; q < J->colptr[sc + 1]; ++q) {
-                const int row = (int)J->rowidx[q];
-                if (r->blk_of_state[row] >= 0 || r->p_of_state[row] < 0) continue;
-                if (row == r->pos_of_p[r->p_of_state[row]]) continue;
-                r->rhs[r->p_of_state[row]] += J->val[q] * r->tb[sc];
-            }
+            const int sc = bl->off + s, c = bl->off - r->blk[0].off + s;
+            for (int64_t i = r->as_ptr[c]; i < r->as_ptr[c + 1]; ++i) r->rhs[r->as_p[i]] += J->val[r->as_q[i]] * r->tb[sc];
         }
     }
     memcpy(r->dx, r->rhs, (size_t)r->np * sizeof *r->dx);
@@ -329,13 +352,8 @@ int rt_reduced_solve(SUNLinearSolver S, const double *b, double *out)
     /* C dx for every block in one pass over the position columns of D */
     for (int k = 0; k < n; ++k)
         if (r->blk_of_state[k] >= 0) r->g1[k] = 0.0;
-    for (int k = 0; k < r->np; ++k) {
-        const int c = r->pos_of_p[k];
-        for (int64_t q = J->colptr[c]; q < J->colptr[c + 1]; ++q) {
-            const int row = (int)J->rowidx[q];
-            if (r->blk_of_state[row] >= 0) r->g1[row] += J->val[q] * r->dx[k];
-        }
-    }
+    for (int k = 0; k < r->np; ++k)
+        for (int64_t i = r->cp_ptr[k]; i < r->cp_ptr[k + 1]; ++i) r->g1[r->cp_row[i]] += J->val[r->cp_q[i]] * r->dx[k];
     for (int bi = 0; bi < r->nblocks; ++bi) {
         const rblock *bl = &r->blk[bi];
         for (int i = 0; i < bl->size; ++i) {
@@ -357,6 +375,7 @@ static int lsfree(SUNLinearSolver S)
         rt_jac_free(&r->J);
         free(r->p_of_state), free(r->vel_of_p), free(r->pos_of_p), free(r->blk), free(r->blk_of_state);
         free(r->Kp), free(r->Ki), free(r->Kx), free(r->mark);
+        free(r->as_ptr), free(r->as_q), free(r->as_p), free(r->cp_ptr), free(r->cp_q), free(r->cp_row);
         free(r->y0), free(r->g0), free(r->g1), free(r->yd), free(r->rhs), free(r->tb), free(r->dx);
         free(r);
     }
@@ -367,6 +386,51 @@ static int lsfree(SUNLinearSolver S)
 
 long rt_reduced_rhs_evals(SUNLinearSolver S) { return R_(S)->rhs_evals; }
 long rt_reduced_setups(SUNLinearSolver S) { return R_(S)->setups; }
+void rt_reduced_wall(SUNLinearSolver S, double *setup_s, double *solve_s, long *solves)
+{
+    *setup_s = R_(S)->wall_setup, *solve_s = R_(S)->wall_solve, *solves = R_(S)->solves;
+}
+
+/* The solve's two sparse products touch only a few entries of the combo Jacobian's columns;
+ * list them once (the pattern is fixed) so that the solve does not filter every column. */
+static int build_solve_lists(reduced *r)
+{
+    const rt_jac *J = &r->J;
+    const int nint = r->nblocks ? r->blk[r->nblocks - 1].off + r->blk[r->nblocks - 1].size - r->blk[0].off : 0;
+    r->as_ptr = calloc((size_t)nint + 1, sizeof *r->as_ptr);
+    r->cp_ptr = calloc((size_t)r->np + 1, sizeof *r->cp_ptr);
+    if (!r->as_ptr || !r->cp_ptr) return -1;
+    for (int pass = 0; pass < 2; ++pass) { /* count, then fill */
+        int64_t na = 0, nc = 0;
+        for (int c = 0; c < nint; ++c) {
+            const int sc = r->blk[0].off + c;
+            for (int64_t q = J->colptr[sc]; q < J->colptr[sc + 1]; ++q) {
+                const int row = (int)J->rowidx[q];
+                if (r->blk_of_state[row] >= 0 || r->p_of_state[row] < 0) continue;
+                if (row == r->pos_of_p[r->p_of_state[row]]) continue;
+                if (pass) r->as_q[na] = q, r->as_p[na] = r->p_of_state[row];
+                ++na;
+            }
+            r->as_ptr[c + 1] = na;
+        }
+        for (int k = 0; k < r->np; ++k) {
+            const int c = r->pos_of_p[k];
+            for (int64_t q = J->colptr[c]; q < J->colptr[c + 1]; ++q) {
+                const int row = (int)J->rowidx[q];
+                if (r->blk_of_state[row] < 0) continue;
+                if (pass) r->cp_q[nc] = q, r->cp_row[nc] = row;
+                ++nc;
+            }
+            r->cp_ptr[k + 1] = nc;
+        }
+        if (!pass) {
+            r->as_q = malloc((size_t)(na + 1) * sizeof *r->as_q), r->as_p = malloc((size_t)(na + 1) * sizeof *r->as_p);
+            r->cp_q = malloc((size_t)(nc + 1) * sizeof *r->cp_q), r->cp_row = malloc((size_t)(nc + 1) * sizeof *r->cp_row);
+            if (!r->as_q || !r->as_p || !r->cp_q || !r->cp_row) return -1;
+        }
+    }
+    return 0;
+}
 
 SUNLinearSolver rt_reduced_solver(rt_model *md, void *ida, SUNContext ctx, rt_err *e)
 {
@@ -428,7 +492,7 @@ SUNLinearSolver rt_reduced_solver(rt_model *md, void *ida, SUNContext ctx, rt_er
         lsfree(S);
         return NULL;
     }
-    if (build_pattern(r)) goto oom;
+    if (build_pattern(r) || build_solve_lists(r)) goto oom;
     klu_l_defaults(&r->common);
     r->common.ordering = 0; /* AMD */
     return S;

@@ -27,5 +27,7 @@ int rt_reduced_solve(SUNLinearSolver S, const double *b, double *x);
 /** rhs evaluations spent by the solver (Jacobian sweeps and directional derivatives). */
 long rt_reduced_rhs_evals(SUNLinearSolver S);
 long rt_reduced_setups(SUNLinearSolver S);
+/** Wall time [s] spent so far in rt_reduced_setup_at and in rt_reduced_solve, and the solves. */
+void rt_reduced_wall(SUNLinearSolver S, double *setup_s, double *solve_s, long *solves);
 
 #endif

@@ -15,6 +15,7 @@
 
 #include "reduced.h"
 #include "rotyre/rotyre.h"
+#include "wall_clock.h"
 
 struct rt_transient {
     rt_model *md;
@@ -38,6 +39,9 @@ struct rt_transient {
     N_Vector ewt, ele;           /* scratch: error weights and local error estimate */
     double err_share_sum[RT_ERR_BLOCKS];
     long err_share_n;            /* output times the shares were summed over */
+    double wall_residual;        /* [s] in IDA's residual calls */
+    long residual_calls;
+    double wall_full_jac;        /* [s] in the full path's Jacobian callback */
 };
 
 /* Preconditioner refresh policy (docs/theory.md §9.3): the factorisation is the expensive part,
@@ -54,7 +58,10 @@ static int residual(sunrealtype t, N_Vector y, N_Vector yp, N_Vector r, void *us
     const int n = tr->md->n;
     const double *yv = N_VGetArrayPointer(y), *ypv = N_VGetArrayPointer(yp);
     double *rv = N_VGetArrayPointer(r);
+    const double w0 = rt_wall_seconds();
     int st = rt_model_rhs(tr->md, t, yv, rv);
+    tr->wall_residual += rt_wall_seconds() - w0;
+    tr->residual_calls++;
     tr->rhs_status = st;
     if (st < 0) return -1; /* unrecoverable: the road is undefined there */
     for (int k = 0; k < n; ++k) {
@@ -70,7 +77,9 @@ static int jacobian(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp, N_Ve
     (void)yp, (void)r, (void)t1, (void)t2, (void)t3;
     rt_transient *tr = user;
     rt_jac *J = &tr->J;
+    const double w0 = rt_wall_seconds();
     int st = rt_jac_eval(J, tr->md, t, N_VGetArrayPointer(y), NULL);
+    tr->wall_full_jac += rt_wall_seconds() - w0;
     if (st < 0) return -1;
     sunindextype *cp = SUNSparseMatrix_IndexPointers(A), *ri = SUNSparseMatrix_IndexValues(A);
     sunrealtype *v = SUNSparseMatrix_Data(A);
@@ -199,6 +208,8 @@ void rt_solver_stats_to_run(const rt_solver_stats *ss, rotyre_run_stats *out)
     out->newton_fails = ss->newton_fails, out->error_test_fails = ss->err_fails;
     out->last_step_s = ss->last_step;
     out->krylov_iters = ss->lin_iters, out->krylov_fails = ss->lin_conv_fails;
+    out->wall_residual_s = ss->wall_residual, out->wall_setup_s = ss->wall_setup, out->wall_solve_s = ss->wall_solve;
+    out->residual_calls = ss->residual_calls, out->linear_solves = ss->solves;
     for (int b = 0; b < RT_ERR_BLOCKS; ++b) out->local_error_share[b] = ss->err_share[b];
 }
 
@@ -423,5 +434,9 @@ void rt_transient_stats(const rt_transient *tr, rt_solver_stats *s)
         s->jac_rhs_evals = tr->reduced ? rt_reduced_rhs_evals(tr->LS) : tr->J.nevals;
         if (tr->reduced) s->jac_evals = rt_reduced_setups(tr->LS);
     }
+    s->wall_residual = tr->wall_residual, s->residual_calls = tr->residual_calls;
+    s->wall_setup = tr->wall_full_jac, s->wall_solve = 0.0, s->solves = 0;
+    if (tr->krylov) rt_reduced_wall(tr->PC, &s->wall_setup, &s->wall_solve, &s->solves);
+    else if (tr->reduced) rt_reduced_wall(tr->LS, &s->wall_setup, &s->wall_solve, &s->solves);
 }
 

@@ -22,6 +22,12 @@ typedef struct rt_solver_stats {
     /* per block, its share of the squared weighted norm of IDA's local error estimate, mean
      * over the times the integrator was advanced to (what sets the step, theory §9.5) */
     double err_share[RT_ERR_BLOCKS];
+    /* where the wall time went [s] (theory §9.5): IDA's residual calls; the Newton-matrix /
+     * preconditioner set-ups (sweep, assembly, factorisation; the full path: its Jacobian
+     * only, KLU's factorisation inside SUNDIALS is not timed); the reduced solves (with their
+     * directional differences; 0 on the full path) */
+    double wall_residual, wall_setup, wall_solve;
+    long residual_calls, solves; /* IDA's residual calls; reduced solves */
 } rt_solver_stats;
 
 typedef struct rt_transient rt_transient;

@@ -196,6 +196,13 @@ int main(int argc, char **argv)
             rs.local_error_share[1], rs.local_error_share[2], rs.local_error_share[3], rs.local_error_share[4]);
     CHECK_MSG(fabs(share - 1.0) < 1e-9, "error shares sum to %.12f", share);
     CHECK(rs.krylov_iters > 0 && rs.krylov_fails <= rs.newton_fails);
+    /* the wall-time split is measured inside the run: parts non-negative, within the total;
+     * every GMRES iteration applies the preconditioner (one reduced solve) once */
+    fprintf(stderr, "wall %.3f s: residuals %.3f (%ld calls), set-ups %.3f, solves %.3f (%ld)\n", rs.wall_s,
+            rs.wall_residual_s, rs.residual_calls, rs.wall_setup_s, rs.wall_solve_s, rs.linear_solves);
+    CHECK(rs.wall_residual_s > 0 && rs.wall_setup_s > 0 && rs.wall_solve_s > 0);
+    CHECK(rs.wall_residual_s + rs.wall_setup_s + rs.wall_solve_s <= rs.wall_s);
+    CHECK(rs.residual_calls > 0 && rs.residual_calls <= rs.residual_evals && rs.linear_solves >= rs.krylov_iters);
     rotyre_sim_free(s1), rotyre_sim_free(s2);
 
     double fa[41], fb[41], lo = 1e30, hi = -1e30, d = 0;

@@ -172,6 +172,14 @@ typedef struct rotyre_run_stats {
      *  weighted norm of IDA's local error estimate, mean over the output times; the blocks are
      *  node positions, node velocities, inner friction, bristles, rim. */
     double local_error_share[5];
+    /** Where the transient's wall time went [s] (docs/theory.md §9.5): the integrator's
+     *  residual evaluations (Newton residuals and GMRES products), the set-ups of the Newton
+     *  matrix or preconditioner (coloured sweep, assembly, factorisation), and the reduced
+     *  linear solves (each with its directional difference). The rest of the transient's wall
+     *  time is the integrator's own work (GMRES orthogonalisation, error tests) and output. */
+    double wall_residual_s, wall_setup_s, wall_solve_s;
+    long residual_calls;    /**< the integrator's own residual evaluations (part of residual_evals) */
+    long linear_solves;     /**< reduced linear solves (0 on the full-Jacobian path) */
 } rotyre_run_stats;
 
 /** Static loading on a flat road (or the given road at x = 0). */
