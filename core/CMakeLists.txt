@@ -4,4 +4,4 @@ add_library(rotyre_core STATIC ${CORE_SOURCES})
 target_include_directories(rotyre_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rotyre_core PUBLIC rotyre_roads rotyre_base
   SUNDIALS::ida SUNDIALS::sunlinsolklu SUNDIALS::sunlinsolspgmr SUNDIALS::sunmatrixsparse SUNDIALS::nvecserial
-  ${CHOLMOD_LIB} ${M_LIB})
+  ${CHOLMOD_LIB} ${UMFPACK_LIB} ${M_LIB})

@@ -1,4 +1,4 @@
-/* Nested-dissection ordering through CHOLMOD, handed to KLU as a given permutation. */
+/* Nested-dissection ordering through CHOLMOD, for KLU (a given permutation) and UMFPACK (a column pre-order). */
 #include "fill_ordering.h"
 
 #include <cholmod.h>
@@ -39,13 +39,12 @@ static int symmetric_upper(int64_t n, const int64_t *Ap, const int64_t *Ai, int6
     return 0;
 }
 
-void *rt_klu_analyze_nd(int64_t n, int64_t *Ap, int64_t *Ai, void *common, rt_err *e)
+int rt_nd_ordering(int64_t n, const int64_t *Ap, const int64_t *Ai, int64_t *perm)
 {
-    klu_l_common *kc = common;
-    int64_t *Sp = NULL, *Si = NULL, *perm = malloc((size_t)n * sizeof *perm);
+    int64_t *Sp = NULL, *Si = NULL;
     int64_t *cparent = malloc((size_t)n * sizeof *cparent), *cmember = malloc((size_t)n * sizeof *cmember);
-    klu_l_symbolic *sym = NULL;
-    if (perm && cparent && cmember && !symmetric_upper(n, Ap, Ai, &Sp, &Si)) {
+    SuiteSparse_long ncomp = 0;
+    if (cparent && cmember && !symmetric_upper(n, Ap, Ai, &Sp, &Si)) {
         cholmod_common cm;
         cholmod_l_start(&cm);
         cm.print = 0;
@@ -55,12 +54,21 @@ void *rt_klu_analyze_nd(int64_t n, int64_t *Ap, int64_t *Ai, void *common, rt_er
         A.p = Sp, A.i = Si, A.x = NULL;
         A.stype = 1, A.itype = CHOLMOD_LONG, A.xtype = CHOLMOD_PATTERN, A.dtype = CHOLMOD_DOUBLE;
         A.sorted = 0, A.packed = 1;
-        const SuiteSparse_long ncomp = cholmod_l_nested_dissection(&A, NULL, 0, perm, cparent, cmember, &cm);
+        ncomp = cholmod_l_nested_dissection(&A, NULL, 0, perm, cparent, cmember, &cm);
         cholmod_l_finish(&cm);
-        if (ncomp > 0) sym = klu_l_analyze_given(n, Ap, Ai, perm, perm, kc);
     }
+    free(Sp), free(Si), free(cparent), free(cmember);
+    return ncomp > 0 ? 0 : -1;
+}
+
+void *rt_klu_analyze_nd(int64_t n, int64_t *Ap, int64_t *Ai, void *common, rt_err *e)
+{
+    klu_l_common *kc = common;
+    int64_t *perm = malloc((size_t)n * sizeof *perm);
+    klu_l_symbolic *sym = NULL;
+    if (perm && !rt_nd_ordering(n, Ap, Ai, perm)) sym = klu_l_analyze_given(n, Ap, Ai, perm, perm, kc);
     if (!sym) sym = klu_l_analyze(n, Ap, Ai, kc); /* AMD */
     if (!sym) rt_err_set(e, ROTYRE_E_SOLVER, "sparse LU analysis failed (KLU status %d)", (int)kc->status);
-    free(Sp), free(Si), free(perm), free(cparent), free(cmember);
+    free(perm);
     return sym;
 }

@@ -1,14 +1,13 @@
-/* Reduced linear solver: eliminate velocities and block-diagonal internal states, KLU on positions. */
+/* Reduced linear solver: eliminate velocities and block-diagonal internal states, sparse LU on positions. */
 #include "reduced.h"
 
-#include <klu.h>
 #include <math.h>
 #include <nvector/nvector_serial.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "fill_ordering.h"
 #include "jacobian.h"
+#include "sparse_lu.h"
 #include "wall_clock.h"
 #include "rotyre/rotyre.h"
 
@@ -32,8 +31,7 @@ typedef struct reduced {
     int64_t *Kp, *Ki;
     double *Kx;
     int *mark;
-    void *sym, *num;
-    klu_l_common common;
+    rt_lu lu;           /* UMFPACK, nested-dissection pre-order, no refinement (theory §9.4) */
     double cj, t;
     unsigned long epoch;  /* md->input_epoch of g0 */
     double *y0, *g0, *g1, *yd, *rhs, *tb, *dx;
@@ -265,18 +263,9 @@ static int reduced_setup(reduced *r, double t, const double *y, double cj)
             }
         }
     }
-    klu_l_common *kc = &r->common;
-    if (!r->sym) {
-        rt_err e_nd;
-        r->sym = rt_klu_analyze_nd(r->np, r->Kp, r->Ki, kc, &e_nd);
-        if (!r->sym) return SUNLS_PACKAGE_FAIL_UNREC;
-    }
-    if (r->num && !klu_l_refactor(r->Kp, r->Ki, r->Kx, r->sym, r->num, kc)) {
-        klu_l_free_numeric((klu_l_numeric **)&r->num, kc);
-        r->num = NULL;
-    }
-    if (!r->num) r->num = klu_l_factor(r->Kp, r->Ki, r->Kx, r->sym, kc);
-    if (!r->num || kc->status < 0) return SUNLS_PACKAGE_FAIL_REC;
+    rt_err e;
+    if (rt_lu_factor(&r->lu, r->np, r->Kp, r->Ki, r->Kx, &e))
+        return r->lu.symbolic ? SUNLS_PACKAGE_FAIL_REC : SUNLS_PACKAGE_FAIL_UNREC; /* singular: IDA cuts h */
     return SUNLS_SUCCESS;
 }
 
@@ -341,8 +330,8 @@ static int reduced_solve(reduced *r, const double *b, double *out)
             for (int64_t i = r->as_ptr[c]; i < r->as_ptr[c + 1]; ++i) r->rhs[r->as_p[i]] += J->val[r->as_q[i]] * r->tb[sc];
         }
     }
-    memcpy(r->dx, r->rhs, (size_t)r->np * sizeof *r->dx);
-    if (!klu_l_solve(r->sym, r->num, r->np, 1, r->dx, &r->common)) return SUNLS_PACKAGE_FAIL_REC;
+    rt_err e;
+    if (rt_lu_solve(&r->lu, r->Kx, r->rhs, r->dx, 0, &e)) return SUNLS_PACKAGE_FAIL_REC;
     /* back substitution */
     for (int k = 0; k < r->np; ++k) {
         const int pv = r->vel_of_p[k], px = r->pos_of_p[k];
@@ -370,8 +359,7 @@ static int lsfree(SUNLinearSolver S)
     if (!S) return SUNLS_SUCCESS;
     reduced *r = R_(S);
     if (r) {
-        if (r->num) klu_l_free_numeric((klu_l_numeric **)&r->num, &r->common);
-        if (r->sym) klu_l_free_symbolic((klu_l_symbolic **)&r->sym, &r->common);
+        rt_lu_free(&r->lu);
         rt_jac_free(&r->J);
         free(r->p_of_state), free(r->vel_of_p), free(r->pos_of_p), free(r->blk), free(r->blk_of_state);
         free(r->Kp), free(r->Ki), free(r->Kx), free(r->mark);
@@ -493,8 +481,8 @@ SUNLinearSolver rt_reduced_solver(rt_model *md, void *ida, SUNContext ctx, rt_er
         return NULL;
     }
     if (build_pattern(r) || build_solve_lists(r)) goto oom;
-    klu_l_defaults(&r->common);
-    r->common.ordering = 0; /* AMD */
+    rt_lu_init(&r->lu);
+    r->lu.nested_dissection = 1, r->lu.no_refinement = 1;
     return S;
 oom:
     lsfree(S);

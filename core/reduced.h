@@ -3,7 +3,7 @@
  * J = cj I - dg/dy of the tyre has the structure of a second-order system plus internal
  * states with block-diagonal self-coupling (inner friction per cell, bristles per tread
  * element). Velocities (dv = cj dx - b_x) and internal states (a 2x2 or 3x3 solve each) are
- * eliminated, leaving one sparse KLU system in the positions (and the rim angle). Its
+ * eliminated, leaving one sparse LU system in the positions (and the rim angle). Its
  * matrix is assembled from one combined finite-difference sweep along (dx, dv) = (h, cj h),
  * half the columns of the full Jacobian.
  */
@@ -16,7 +16,7 @@
 
 /**
  * The solver, seen by IDA as a direct solver on a 1x1 stand-in matrix: the IDA Jacobian
- * callback must call rt_reduced_setup_at(t, y, cj) (finite differences, assembly, KLU).
+ * callback must call rt_reduced_setup_at(t, y, cj) (finite differences, assembly, LU).
  */
 SUNLinearSolver rt_reduced_solver(rt_model *md, void *ida, SUNContext ctx, rt_err *e);
 

@@ -1,9 +1,11 @@
 /* UMFPACK behind a small interface (docs/theory.md §15.4). */
 #include "sparse_lu.h"
 
+#include <stdlib.h>
 #include <string.h>
 #include <umfpack.h>
 
+#include "fill_ordering.h"
 #include "rotyre/rotyre.h"
 
 void rt_lu_init(rt_lu *lu) { memset(lu, 0, sizeof *lu); }
@@ -52,8 +54,12 @@ static int factor(rt_lu *lu, int64_t n, const int64_t *Ap, const int64_t *Ai, co
     lu->is_complex = cplx;
     int st;
     if (!lu->symbolic) {
-        st = cplx ? umfpack_zl_symbolic(n, n, Ap, Ai, Ax, NULL, &lu->symbolic, control, info)
-                  : umfpack_dl_symbolic(n, n, Ap, Ai, Ax, &lu->symbolic, control, info);
+        int64_t *perm = lu->nested_dissection ? malloc((size_t)n * sizeof *perm) : NULL;
+        if (perm && rt_nd_ordering(n, Ap, Ai, perm)) free(perm), perm = NULL; /* UMFPACK's own */
+        if (perm) control[UMFPACK_STRATEGY] = UMFPACK_STRATEGY_SYMMETRIC;
+        st = cplx ? umfpack_zl_qsymbolic(n, n, Ap, Ai, Ax, NULL, perm, &lu->symbolic, control, info)
+                  : umfpack_dl_qsymbolic(n, n, Ap, Ai, Ax, perm, &lu->symbolic, control, info);
+        free(perm);
         if (st != UMFPACK_OK) {
             lu->symbolic = NULL;
             return rt_err_set(e, ROTYRE_E_SOLVER, "sparse LU (n = %lld): analysis failed: %s (status %d)", (long long)n,
@@ -92,13 +98,13 @@ int rt_lu_solve(rt_lu *lu, const double *Ax, const double *b, double *x, int tra
     if (transpose == 1) sys = UMFPACK_Aat;
     if (transpose == 2) sys = UMFPACK_At;
     int st;
-    if (lu->is_complex) {
-        umfpack_zl_defaults(control);
+    if (lu->is_complex) umfpack_zl_defaults(control);
+    else umfpack_dl_defaults(control);
+    if (lu->no_refinement) control[UMFPACK_IRSTEP] = 0;
+    if (lu->is_complex)
         st = umfpack_zl_solve(sys, lu->Ap, lu->Ai, Ax, NULL, x, NULL, b, NULL, lu->numeric, control, info);
-    } else {
-        umfpack_dl_defaults(control);
+    else
         st = umfpack_dl_solve(transpose ? UMFPACK_At : UMFPACK_A, lu->Ap, lu->Ai, Ax, x, b, lu->numeric, control, info);
-    }
     if (st != UMFPACK_OK)
         return rt_err_set(e, ROTYRE_E_SOLVER, "sparse LU: solve failed: %s (status %d)", umf_status(st), st);
     return ROTYRE_OK;

@@ -1,10 +1,11 @@
 /*
- * Sparse LU for the Eulerian and linear models (docs/theory.md §15.4): UMFPACK, real or
- * complex (packed re, im pairs). These matrices hold positions, velocities and internal
+ * Sparse LU: UMFPACK, real or complex (packed re, im pairs). Used for the Eulerian and linear
+ * models (docs/theory.md §15.4), whose matrices hold positions, velocities and internal
  * states with transport couplings; their LU has ~20 M entries on the shipped mesh, where
  * UMFPACK's multifrontal BLAS-3 kernel factors in 3 s what KLU's left-looking kernel needs
- * 60 s for (measured, theory §15.4). One symbolic analysis serves every factorisation of
- * the same pattern.
+ * 60 s for (measured, theory §15.4); and for the transient's reduced matrix (§9.4), where
+ * its dense-front solves take 3.1 ms against KLU's 5.2 ms. One symbolic analysis serves
+ * every factorisation of the same pattern.
  */
 #ifndef RT_SPARSE_LU_H
 #define RT_SPARSE_LU_H
@@ -21,6 +22,10 @@ typedef struct rt_lu {
     double flops, lnz, unz;  /* of the last factorisation */
     int factorisations;
     int singular;            /* the last factorisation failed because the matrix is singular */
+    /* options, set after rt_lu_init and before the first factorisation */
+    int nested_dissection;   /* column pre-order by nested dissection (core/fill_ordering.c) with
+                                UMFPACK's symmetric strategy, instead of its own choice */
+    int no_refinement;       /* solves without iterative refinement (a preconditioner's) */
 } rt_lu;
 
 void rt_lu_init(rt_lu *lu);
