@@ -3,6 +3,9 @@ rotyre_add_test(test_shell SOURCES test_shell.c LIBS rotyre_core rotyre_roads ro
 rotyre_add_test(test_energy SOURCES test_energy.c LIBS rotyre_core rotyre_roads rotyre_base)
 # the integrator's error weights: translation, common velocity and rim turn leave them alone
 rotyre_add_test(test_error_weights SOURCES test_error_weights.c LIBS rotyre_core rotyre_roads rotyre_base)
+# the reduced linear solver solves the Newton system it stands for (loaded coarse tyre)
+rotyre_add_test(test_reduced_solve SOURCES test_reduced_solve.c LIBS rotyre_core rotyre_roads rotyre_base
+                ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir)
 rotyre_add_test(test_static SOURCES test_static.c LIBS rotyre_core rotyre_roads rotyre_base)
 set(CORE_TMP ${CMAKE_CURRENT_BINARY_DIR}/core-tmp)
 file(MAKE_DIRECTORY ${CORE_TMP})
