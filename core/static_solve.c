@@ -1,12 +1,10 @@
-/* Newton-KLU static equilibrium. */
+/* Newton static equilibrium on the coloured-FD stiffness and a sparse LU. */
 #include "static_solve.h"
 
-#include <klu.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "fill_ordering.h"
 #include "rotyre/rotyre.h"
 
 /* keep a factorisation while each iteration reduces the largest force at least this much */
@@ -34,8 +32,7 @@ int rt_static_init(rt_static_solver *S, rt_model *md, rt_err *e)
     S->r = malloc((size_t)nx * sizeof *S->r);
     S->dx = malloc((size_t)nx * sizeof *S->dx);
     S->ytrial = malloc((size_t)md->n * sizeof *S->ytrial);
-    S->klu_common = malloc(sizeof(klu_l_common));
-    if (!S->Kp || !S->Ki || !S->Kx || !S->map || !S->g || !S->r || !S->dx || !S->ytrial || !S->klu_common) {
+    if (!S->Kp || !S->Ki || !S->Kx || !S->map || !S->g || !S->r || !S->dx || !S->ytrial) {
         rt_static_free(S);
         return rt_err_set(e, ROTYRE_E_NOMEM, "static solver: out of memory");
     }
@@ -51,20 +48,16 @@ int rt_static_init(rt_static_solver *S, rt_model *md, rt_err *e)
         }
     }
     S->Kp[nx] = k;
-    klu_l_defaults((klu_l_common *)S->klu_common);
+    rt_lu_init(&S->lu);
+    S->lu.nested_dissection = 1, S->lu.no_refinement = 1; /* theory §9.4; Newton corrects the steps */
     return ROTYRE_OK;
 }
 
 void rt_static_free(rt_static_solver *S)
 {
-    klu_l_common *c = S->klu_common;
-    if (c) {
-        if (S->klu_numeric) klu_l_free_numeric((klu_l_numeric **)&S->klu_numeric, c);
-        if (S->klu_symbolic) klu_l_free_symbolic((klu_l_symbolic **)&S->klu_symbolic, c);
-    }
+    rt_lu_free(&S->lu);
     rt_jac_free(&S->J);
     free(S->Kp), free(S->Ki), free(S->Kx), free(S->map), free(S->g), free(S->r), free(S->dx), free(S->ytrial);
-    free(S->klu_common);
     memset(S, 0, sizeof *S);
 }
 
@@ -72,26 +65,16 @@ void rt_static_free(rt_static_solver *S)
 static int static_factor(rt_static_solver *S, rt_model *md, double t, const double *y, rt_err *e)
 {
     const int nx = S->nx;
-    klu_l_common *kc = S->klu_common;
     int st = rt_jac_eval(&S->J, md, t, y, S->g);
     if (st < 0) return rt_err_set(e, st, "static solve: Jacobian evaluation failed");
     for (int64_t k = 0; k < S->Kp[nx]; ++k) S->Kx[k] = S->J.val[S->map[k]];
-    if (!S->klu_symbolic) {
-        S->klu_symbolic = rt_klu_analyze_nd(nx, S->Kp, S->Ki, kc, e);
-        if (!S->klu_symbolic) return rt_err_prefix(e, ROTYRE_E_SOLVER, "static solve");
-    }
-    if (S->klu_numeric) {
-        if (!klu_l_refactor(S->Kp, S->Ki, S->Kx, S->klu_symbolic, S->klu_numeric, kc)) {
-            klu_l_free_numeric((klu_l_numeric **)&S->klu_numeric, kc);
-            S->klu_numeric = NULL;
-        }
-    }
-    if (!S->klu_numeric) S->klu_numeric = klu_l_factor(S->Kp, S->Ki, S->Kx, S->klu_symbolic, kc);
-    if (!S->klu_numeric || kc->status < 0)
+    if (rt_lu_factor(&S->lu, nx, S->Kp, S->Ki, S->Kx, e)) {
+        if (!S->lu.singular) return rt_err_prefix(e, ROTYRE_E_SOLVER, "static solve at t = %g s", t);
         return rt_err_set(e, ROTYRE_E_SOLVER,
-                          "static solve at t = %g s: the stiffness matrix is singular (KLU status %d): the tyre "
-                          "has an unconstrained motion or a collapsed cell",
-                          t, (int)kc->status);
+                          "static solve at t = %g s: the stiffness matrix is singular: the tyre has an "
+                          "unconstrained motion or a collapsed cell",
+                          t);
+    }
     S->factorisations++;
     return ROTYRE_OK;
 }
@@ -117,7 +100,6 @@ int rt_static_equilibrium(rt_static_solver *S, rt_model *md, double t, double *y
                           rt_err *e)
 {
     const int nx = S->nx;
-    klu_l_common *kc = S->klu_common;
     /* statics: everything at rest */
     memset(&y[md->off_v], 0, (size_t)nx * sizeof *y);
     if (md->off_rim > md->off_ef) memset(&y[md->off_ef], 0, (size_t)(md->off_rim - md->off_ef) * sizeof *y);
@@ -128,17 +110,16 @@ int rt_static_equilibrium(rt_static_solver *S, rt_model *md, double t, double *y
      * previous load step) is kept while it reduces the force by at least RT_STATIC_REUSE_RATIO
      * per iteration; otherwise a fresh Jacobian is taken (docs/theory.md §10) */
     int it = 0, fresh = 0, attempts = 0;
-    double ratio = S->klu_numeric ? 0.0 : 1.0;
+    double ratio = S->lu.numeric ? 0.0 : 1.0;
     while (it < maxit && fmax > tol && attempts < 2 * maxit + 2) {
         ++attempts;
-        if (ratio > RT_STATIC_REUSE_RATIO || !S->klu_numeric) {
+        if (ratio > RT_STATIC_REUSE_RATIO || !S->lu.numeric) {
             st = static_factor(S, md, t, y, e);
             if (st) return st;
             fresh = 1;
         }
-        for (int k = 0; k < nx; ++k) S->dx[k] = -S->r[k];
-        if (!klu_l_solve(S->klu_symbolic, S->klu_numeric, nx, 1, S->dx, kc))
-            return rt_err_set(e, ROTYRE_E_SOLVER, "static solve: KLU solve failed");
+        for (int k = 0; k < nx; ++k) S->r[k] = -S->r[k];
+        if (rt_lu_solve(&S->lu, S->Kx, S->r, S->dx, 0, e)) return rt_err_prefix(e, ROTYRE_E_SOLVER, "static solve");
         /* backtracking on the force norm with a fresh Jacobian (a full step may overshoot near
          * contact changes); with a reused one a poor step only asks for a fresh Jacobian */
         double lam = 1.0, fnew = 0.0;

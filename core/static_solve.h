@@ -1,6 +1,6 @@
 /*
  * Static equilibrium of the tyre at fixed rim kinematics: Newton on the free node positions
- * (velocities, bristles and inner friction at rest) with the coloured-FD stiffness and KLU,
+ * (velocities, bristles and inner friction at rest) with the coloured-FD stiffness and UMFPACK,
  * with backtracking on the force norm (docs/theory.md §10).
  */
 #ifndef RT_STATIC_SOLVE_H
@@ -8,6 +8,7 @@
 
 #include "jacobian.h"
 #include "model.h"
+#include "sparse_lu.h"
 
 typedef struct rt_static_solver {
     rt_jac J;
@@ -15,7 +16,7 @@ typedef struct rt_static_solver {
     int64_t *Kp, *Ki;   /* CSC of dA/dx (accelerations by positions), nx x nx */
     double *Kx;
     int64_t *map;       /* position in J.val of each K entry */
-    void *klu_symbolic, *klu_numeric, *klu_common;
+    rt_lu lu;           /* of K; kept across calls while it still converges (modified Newton) */
     double *g, *r, *dx, *ytrial;
     int newton_total, factorisations;
 } rt_static_solver;
