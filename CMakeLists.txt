@@ -43,9 +43,9 @@ pkg_check_modules(FFTW3   REQUIRED IMPORTED_TARGET fftw3)
 pkg_check_modules(MATIO   REQUIRED IMPORTED_TARGET matio)
 pkg_check_modules(ARPACK  REQUIRED IMPORTED_TARGET arpack)
 find_library(M_LIB m REQUIRED)
-# CHOLMOD (libsuitesparse-dev): nested-dissection fill ordering for the KLU factorisations
+# CHOLMOD (libsuitesparse-dev): nested-dissection fill ordering for the sparse LU factorisations
 find_library(CHOLMOD_LIB cholmod REQUIRED)
-# UMFPACK (libsuitesparse-dev): multifrontal LU for the Eulerian / linear-model matrices
+# UMFPACK (libsuitesparse-dev): multifrontal LU (transient, statics, Eulerian and linear models)
 find_library(UMFPACK_LIB umfpack REQUIRED)
 
 set(ROTYRE_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,11 +1,8 @@
-/* Nested-dissection ordering through CHOLMOD, for KLU (a given permutation) and UMFPACK (a column pre-order). */
+/* Nested-dissection ordering through CHOLMOD, UMFPACK's column pre-order (core/sparse_lu.c). */
 #include "fill_ordering.h"
 
 #include <cholmod.h>
-#include <klu.h>
 #include <stdlib.h>
-
-#include "rotyre/rotyre.h"
 
 /* upper triangle of pattern(A + A^T), CSC without duplicates, for CHOLMOD's symmetric
  * (stype = 1) input: the transpose gives, per column c, the rows r < c of row c of A */
@@ -59,16 +56,4 @@ int rt_nd_ordering(int64_t n, const int64_t *Ap, const int64_t *Ai, int64_t *per
     }
     free(Sp), free(Si), free(cparent), free(cmember);
     return ncomp > 0 ? 0 : -1;
-}
-
-void *rt_klu_analyze_nd(int64_t n, int64_t *Ap, int64_t *Ai, void *common, rt_err *e)
-{
-    klu_l_common *kc = common;
-    int64_t *perm = malloc((size_t)n * sizeof *perm);
-    klu_l_symbolic *sym = NULL;
-    if (perm && !rt_nd_ordering(n, Ap, Ai, perm)) sym = klu_l_analyze_given(n, Ap, Ai, perm, perm, kc);
-    if (!sym) sym = klu_l_analyze(n, Ap, Ai, kc); /* AMD */
-    if (!sym) rt_err_set(e, ROTYRE_E_SOLVER, "sparse LU analysis failed (KLU status %d)", (int)kc->status);
-    free(perm);
-    return sym;
 }

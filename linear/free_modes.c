@@ -2,25 +2,23 @@
 #include "free_modes.h"
 
 #include <arpack.h>
-#include <klu.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "sparse_lu.h"
+
 typedef struct shift_invert {
     int n;
     int64_t *Bp, *Bi;
-    double *Bx;
-    klu_l_symbolic *sym;
-    klu_l_numeric *num;
-    klu_l_common kc;
+    double *Bx, *rhs;
+    rt_lu lu; /* nested-dissection pre-order, UMFPACK's refinement kept (the modes' accuracy) */
 } shift_invert;
 
 static void shift_invert_free(shift_invert *si)
 {
-    if (si->num) klu_l_free_numeric(&si->num, &si->kc);
-    if (si->sym) klu_l_free_symbolic(&si->sym, &si->kc);
-    free(si->Bx);
+    rt_lu_free(&si->lu);
+    free(si->Bx), free(si->rhs);
 }
 
 /* B = A + sigma I with A = d(acceleration)/dx = -M^-1 K from the static solver's Jacobian */
@@ -31,7 +29,8 @@ static int shift_invert_factor(shift_invert *si, rt_static_solver *S, double sig
     si->n = n;
     si->Bp = S->Kp, si->Bi = S->Ki;
     si->Bx = malloc((size_t)S->Kp[n] * sizeof *si->Bx);
-    if (!si->Bx) return rt_err_set(e, ROTYRE_E_NOMEM, "free modes: out of memory");
+    si->rhs = malloc((size_t)n * sizeof *si->rhs);
+    if (!si->Bx || !si->rhs) return rt_err_set(e, ROTYRE_E_NOMEM, "free modes: out of memory");
     int diag = 0;
     for (int c = 0; c < n; ++c)
         for (int64_t q = S->Kp[c]; q < S->Kp[c + 1]; ++q) {
@@ -39,19 +38,19 @@ static int shift_invert_factor(shift_invert *si, rt_static_solver *S, double sig
             if (S->Ki[q] == c) si->Bx[q] += sigma, ++diag;
         }
     if (diag != n) return rt_err_set(e, ROTYRE_E_SOLVER, "free modes: stiffness pattern lacks %d diagonal entries", n - diag);
-    klu_l_defaults(&si->kc);
-    si->sym = klu_l_analyze(n, si->Bp, si->Bi, &si->kc);
-    if (si->sym) si->num = klu_l_factor(si->Bp, si->Bi, si->Bx, si->sym, &si->kc);
-    if (!si->sym || !si->num)
-        return rt_err_set(e, ROTYRE_E_SOLVER, "free modes: K - sigma M is singular (KLU status %d)", (int)si->kc.status);
+    rt_lu_init(&si->lu);
+    si->lu.nested_dissection = 1;
+    if (rt_lu_factor(&si->lu, n, si->Bp, si->Bi, si->Bx, e))
+        return rt_err_prefix(e, ROTYRE_E_SOLVER, "free modes: K - sigma M%s", si->lu.singular ? " is singular" : "");
     return ROTYRE_OK;
 }
 
 /* y = (K - sigma M)^-1 M x = -(A + sigma I)^-1 x */
 static int shift_invert_apply(shift_invert *si, const double *x, double *y)
 {
-    for (int k = 0; k < si->n; ++k) y[k] = -x[k];
-    return klu_l_solve(si->sym, si->num, si->n, 1, y, &si->kc) ? 0 : -1;
+    for (int k = 0; k < si->n; ++k) si->rhs[k] = -x[k];
+    rt_err e;
+    return rt_lu_solve(&si->lu, si->Bx, si->rhs, y, 0, &e) ? -1 : 0;
 }
 
 typedef struct eig_pair {
