@@ -1,4 +1,4 @@
-/* UMFPACK behind a small interface (docs/theory.md §15.4). */
+/* UMFPACK behind a small interface (docs/theory.md §9.4, §15.4). */
 #include "sparse_lu.h"
 
 #include <stdlib.h>
