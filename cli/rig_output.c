@@ -167,7 +167,8 @@ void cli_json_stats(FILE *f, const rotyre_run_stats *st, int last)
             st->states, st->steps, st->residual_evals, st->jacobian_evals, st->newton_iters, st->newton_fails,
             st->error_test_fails, st->krylov_iters, st->krylov_fails, st->local_error_share[0],
             st->local_error_share[1], st->local_error_share[2], st->local_error_share[3], st->local_error_share[4],
-            st->preload_wall_s, st->wall_residual_s, st->wall_setup_s, st->wall_solve_s, st->simulated_s, st->wall_s, st->simulated_s > 0 ? st->wall_s / st->simulated_s : 0.0, last ? "" : ",");
+            st->preload_wall_s, st->wall_residual_s, st->wall_setup_s, st->wall_solve_s, st->simulated_s, st->wall_s,
+            st->simulated_s > 0 ? st->wall_s / st->simulated_s : 0.0, last ? "" : ",");
 }
 
 FILE *cli_summary_open(const char *dir, const char *job, int status, const char *message)

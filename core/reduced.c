@@ -47,6 +47,13 @@ typedef struct reduced {
 
 static reduced *R_(SUNLinearSolver S) { return (reduced *)S->content; }
 
+/* a velocity-like state (node velocity or rim spin): paired with a position, not the position */
+static int velocity_row(const reduced *r, int row)
+{
+    const int p = r->p_of_state[row];
+    return p >= 0 && row != r->pos_of_p[p];
+}
+
 /* "direct" for IDA: it then calls the Jacobian function (which assembles and factors the
  * reduced matrix, see transient.c) before every setup, with t, y and cj, and scales the
  * solution itself when cj has changed since */
@@ -147,11 +154,11 @@ static int build_pattern(reduced *r)
                     const int sc = bl->off + s;
                     for (int64_t q2 = J->colptr[sc]; q2 < J->colptr[sc + 1]; ++q2) {
                         const int row2 = (int)J->rowidx[q2];
-                        if (r->blk_of_state[row2] < 0 && r->p_of_state[row2] >= 0 && row2 != r->pos_of_p[r->p_of_state[row2]])
+                        if (velocity_row(r, row2))
                             ADD(r->p_of_state[row2]);
                     }
                 }
-            } else if (r->p_of_state[row] >= 0 && row != r->pos_of_p[r->p_of_state[row]]) {
+            } else if (velocity_row(r, row)) {
                 ADD(r->p_of_state[row]); /* a velocity-like row */
             }
         }
@@ -235,7 +242,7 @@ static int reduced_setup(reduced *r, double t, const double *y, double cj)
             const int row = (int)J->rowidx[q];
             const int b = r->blk_of_state[row];
             if (b < 0) {
-                if (r->p_of_state[row] >= 0 && row != r->pos_of_p[r->p_of_state[row]])
+                if (velocity_row(r, row))
                     Kadd(r, r->p_of_state[row], k, -J->val[q]);
                 continue;
             }
@@ -256,8 +263,7 @@ static int reduced_setup(reduced *r, double t, const double *y, double cj)
                 const int sc = bl->off + s;
                 for (int64_t q2 = J->colptr[sc]; q2 < J->colptr[sc + 1]; ++q2) {
                     const int row2 = (int)J->rowidx[q2];
-                    if (r->blk_of_state[row2] >= 0 || r->p_of_state[row2] < 0) continue;
-                    if (row2 == r->pos_of_p[r->p_of_state[row2]]) continue;
+                    if (!velocity_row(r, row2)) continue;
                     Kadd(r, r->p_of_state[row2], k, -J->val[q2] * tv[s]);
                 }
             }
@@ -394,8 +400,7 @@ static int build_solve_lists(reduced *r)
             const int sc = r->blk[0].off + c;
             for (int64_t q = J->colptr[sc]; q < J->colptr[sc + 1]; ++q) {
                 const int row = (int)J->rowidx[q];
-                if (r->blk_of_state[row] >= 0 || r->p_of_state[row] < 0) continue;
-                if (row == r->pos_of_p[r->p_of_state[row]]) continue;
+                if (!velocity_row(r, row)) continue;
                 if (pass) r->as_q[na] = q, r->as_p[na] = r->p_of_state[row];
                 ++na;
             }
