@@ -1,0 +1,12 @@
+# Out of memory (issue 21): the failing allocator of tests/fail_alloc.c replaces malloc, calloc,
+# realloc, free, strdup and strndup of the test and of rotyre's static libraries (GNU ld
+# --wrap; shared libraries keep the real ones), and each test fails every allocation of a
+# library call in turn. Under ROTYRE_SANITIZE, LeakSanitizer checks the shared libraries too.
+set(ROTYRE_OOM_WRAP "-Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free,--wrap=strdup,--wrap=strndup")
+function(rotyre_add_oom_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;ARGS" ${ARGN})
+  rotyre_add_test(${name} SOURCES ${T_SOURCES} fail_alloc.c oom_sweep.c LIBS ${T_LIBS} ARGS ${T_ARGS})
+  target_link_options(${name} PRIVATE ${ROTYRE_OOM_WRAP})
+endfunction()
+
+rotyre_add_oom_test(test_oom_tir SOURCES test_oom_tir.c LIBS rotyre_core rotyre_roads rotyre_base ARGS ${ROTYRE_SOURCE_DIR})
