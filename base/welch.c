@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "libguard.h"
 #include "rotyre/rotyre.h"
 
 struct rt_welch {
@@ -67,6 +68,7 @@ int rt_welch_new(const rt_welch_opts *o, rt_welch **out, rt_err *e)
     w->u = 0.0;
     for (size_t j = 0; j < q.nwin; ++j) w->u += w->win[j] * w->win[j];
     /* FFTW_ESTIMATE: no measuring, so buffers need not be filled and results are reproducible */
+    rt_fftw_planner_safe();
     w->plan_x = fftw_plan_dft_r2c_1d((int)q.nfft, w->buf, w->X, FFTW_ESTIMATE);
     w->plan_y = fftw_plan_dft_r2c_1d((int)q.nfft, w->buf, w->Y, FFTW_ESTIMATE);
     if (!w->plan_x || !w->plan_y) {

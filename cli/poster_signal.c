@@ -6,6 +6,8 @@
 #include <stdint.h>
 #include <stdlib.h>
 
+#include "libguard.h"
+
 /* xorshift64*: a reproducible stream per seed (no global state) */
 static double uniform(uint64_t *s)
 {
@@ -42,6 +44,7 @@ double *poster_signal(const signal_opts *o, int *n_out)
             free(z);
             return NULL;
         }
+        rt_fftw_planner_safe();
         fftw_plan pl = fftw_plan_dft_c2r_1d(n, Z, z, FFTW_ESTIMATE);
         uint64_t s = 0x9E3779B97F4A7C15ull ^ (uint64_t)o->seed;
         for (int k = 0; k < nf; ++k) {

@@ -2,6 +2,8 @@
 #include "fill_ordering.h"
 
 #include <cholmod.h>
+
+#include "libguard.h"
 #include <stdlib.h>
 
 /* upper triangle of pattern(A + A^T), CSC without duplicates, for CHOLMOD's symmetric
@@ -51,7 +53,12 @@ int rt_nd_ordering(int64_t n, const int64_t *Ap, const int64_t *Ai, int64_t *per
         A.p = Sp, A.i = Si, A.x = NULL;
         A.stype = 1, A.itype = CHOLMOD_LONG, A.xtype = CHOLMOD_PATTERN, A.dtype = CHOLMOD_DOUBLE;
         A.sorted = 0, A.packed = 1;
+        /* METIS seeds and draws libc rand(): keep the host's generator and other tyres' draws
+         * out of it, so the ordering is the same on every thread and the host's sequence too */
+        rt_rand_guard g;
+        rt_libc_rand_enter(&g);
         ncomp = cholmod_l_nested_dissection(&A, NULL, 0, perm, cparent, cmember, &cm);
+        rt_libc_rand_leave(&g);
         cholmod_l_finish(&cm);
     }
     free(Sp), free(Si), free(cparent), free(cmember);

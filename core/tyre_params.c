@@ -138,7 +138,8 @@ static int read_zones_list(rt_teim *t, const char *sub, unsigned *mask, rt_err *
     int st = rt_teim_string(t, "PLIES", sub, "ZONES", REQ, NULL, list, sizeof list, e);
     if (st) return st;
     *mask = 0;
-    for (char *tok = strtok(list, " ,;\t"); tok; tok = strtok(NULL, " ,;\t")) {
+    char *save = NULL; /* strtok_r: tyres are loaded on several threads (strtok's state is global) */
+    for (char *tok = strtok_r(list, " ,;\t", &save); tok; tok = strtok_r(NULL, " ,;\t", &save)) {
         int z = -1;
         for (int i = 0; i < RT_NZONES; ++i)
             if (!strcasecmp(tok, RT_ZONE_NAMES[i])) z = i;

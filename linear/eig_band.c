@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "libguard.h"
 #include "rotyre/rotyre.h"
 #include "wall_clock.h"
 
@@ -332,6 +333,7 @@ static int arpack_run(zop *zo, double complex sigma, double tol, uint64_t seed, 
     iparam[2] = EIG_MAXIT; /* restarts */
     iparam[6] = 3;         /* shift-invert: OP = (A - sigma I)^-1, zneupd maps back */
     int ido = 0, info = 1; /* info 1: resid is the start vector (deterministic) */
+    rt_arpack_lock(); /* ARPACK's SAVE state: one loop at a time per process */
     for (;;) {
         znaupd_c(&ido, "I", n, "LM", nev, tol, resid, ncv, v, n, iparam, ipntr, workd, workl, lworkl, rwork, &info);
         if (ido != -1 && ido != 1) break;
@@ -339,28 +341,30 @@ static int arpack_run(zop *zo, double complex sigma, double tol, uint64_t seed, 
         double complex *y = &workd[ipntr[1] - 1];
         if (rt_lu_solve(&zo->lu, zo->Bz, (const double *)x, (double *)y, 0, e)) {
             status = rt_err_prefix(e, ROTYRE_E_SOLVER, "eig band: solve at shift %g + %g i", creal(sigma), cimag(sigma));
-            goto done;
+            goto unlock;
         }
     }
     st->arpack_iters += iparam[2];
     st->op_applies += iparam[8];
     if (info == 1 || info == 3) {
         status = 1;
-        goto done;
+        goto unlock;
     }
     if (info < 0) {
         status = rt_err_set(e, ROTYRE_E_SOLVER, "eig band: ARPACK znaupd error %d at shift %g + %g i (nev %d, ncv %d, n %d)",
                             info, creal(sigma), cimag(sigma), nev, ncv, n);
-        goto done;
+        goto unlock;
     }
     zneupd_c(1, "A", select, ar->d, ar->z, n, sigma, workev, "I", n, "LM", nev, tol, resid, ncv, v, n, iparam, ipntr,
              workd, workl, lworkl, rwork, &info);
     if (info) {
         status = rt_err_set(e, ROTYRE_E_SOLVER, "eig band: ARPACK zneupd error %d at shift %g + %g i (nev %d, ncv %d)",
                             info, creal(sigma), cimag(sigma), nev, ncv);
-        goto done;
+        goto unlock;
     }
     ar->nconv = iparam[4] < nev ? iparam[4] : nev;
+unlock:
+    rt_arpack_unlock();
 done:
     free(resid), free(v), free(workd), free(workl), free(workev), free(rwork), free(select);
     return status;

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "libguard.h"
 #include "sparse_lu.h"
 
 typedef struct shift_invert {
@@ -84,6 +85,7 @@ static int arpack_run(shift_invert *si, const double *mass, int nev, double sigm
     iparam[6] = 3;    /* shift-invert, generalised (B = M) */
     int ido = 0, info = 0, st = ROTYRE_OK;
     const double tol = 1e-10;
+    rt_arpack_lock(); /* ARPACK's SAVE state: one loop at a time per process */
     for (;;) {
         dsaupd_c(&ido, "G", n, "LM", nev, tol, resid, ncv, v, n, iparam, ipntr, workd, workl, lworkl, &info);
         double *xin = &workd[ipntr[0] - 1], *yout = &workd[ipntr[1] - 1];
@@ -107,6 +109,7 @@ static int arpack_run(shift_invert *si, const double *mass, int nev, double sigm
         if (info < 0) st = rt_err_set(e, ROTYRE_E_SOLVER, "free modes: ARPACK dseupd error %d", info);
         *nconv = iparam[4];
     }
+    rt_arpack_unlock();
     free(resid), free(v), free(workd), free(workl), free(select);
     return st;
 }

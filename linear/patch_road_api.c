@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "libguard.h"
 #include "linear_handle.h"
 #include "patch_road.h"
 #include "road.h"
@@ -116,6 +117,7 @@ int rotyre_linear_road_spectrum(rotyre_linear *m, const rotyre_tf_opts *opts, co
         goto done;
     }
     if ((st = rt_patch_lane_signals(road, &L, s0, y0, dt, nsteps, z, e))) goto done;
+    rt_fftw_planner_safe();
     plan = fftw_plan_dft_r2c_1d((int)N, lane, Z, FFTW_ESTIMATE);
     if (!plan) {
         st = rt_err_set(e, ROTYRE_E_NOMEM, "rotyre_linear_road_spectrum: no FFT plan for %ld samples", N);

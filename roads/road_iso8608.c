@@ -23,6 +23,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "libguard.h"
 #include "road_internal.h"
 #include "rotyre/rotyre.h"
 
@@ -193,6 +194,7 @@ static int synth_two_track(const rt_iso8608 *p, rt_grid *g, double rms[2], rt_er
     fftw_complex *ZL = fftw_malloc(nf * sizeof *ZL), *ZR = fftw_malloc(nf * sizeof *ZR);
     double *zl = fftw_malloc(N * sizeof *zl), *zr = fftw_malloc(N * sizeof *zr);
     fftw_plan plan = NULL;
+    rt_fftw_planner_safe(); /* tyres may be initialised on several threads */
     if (ZL && ZR && zl && zr) plan = fftw_plan_dft_c2r_1d((int)N, ZL, zl, FFTW_ESTIMATE);
     if (!plan) {
         fftw_free(ZL), fftw_free(ZR), fftw_free(zl), fftw_free(zr);
@@ -245,6 +247,7 @@ static int synth_grid(const rt_iso8608 *p, rt_grid *g, double rms[2], rt_err *e)
     double *out = fftw_malloc(Ny * Nx * sizeof *out), *wt = malloc(Ny * sizeof *wt);
     fftw_plan plan = NULL;
     /* rows = lateral index (two-sided m), columns = longitudinal (one-sided n) */
+    rt_fftw_planner_safe();
     if (Z && out && wt) plan = fftw_plan_dft_c2r_2d((int)Ny, (int)Nx, Z, out, FFTW_ESTIMATE);
     if (!plan) {
         fftw_free(Z), fftw_free(out), free(wt);

@@ -45,3 +45,24 @@ if(ROTYRE_FORTRAN_TESTS AND NOT ROTYRE_STI_LEN_AFTER_EACH)
     message(STATUS "no Fortran compiler: test_sti_f77 is not built")
   endif()
 endif()
+# several tyres on several host threads (tests/test_sti_stress.c): 4 threads x 4 tyres, each
+# cycle init / start / steps / end, bit-identical to the sequential run (FFTW's planner, METIS's
+# rand(), ARPACK's SAVE state, strtok); the host's random() sequence untouched by a tyre start.
+# In CI a few cycles; `make stress` runs issue 21's 40 cycles, 20 runs in a row (label stress).
+rotyre_add_test(test_sti_stress_iso SOURCES test_sti_stress.c sti_host_abi.c
+                LIBS rotyre_linear rotyre_core rotyre_roads rotyre_base ${CMAKE_DL_LIBS} Threads::Threads
+                ARGS $<TARGET_FILE:rotyre_sti> ${ROTYRE_SOURCE_DIR} ${STI_TMP} iso 6 1)
+add_dependencies(test_sti_stress_iso rotyre_sti)
+if(ROTYRE_STI_LEN_AFTER_EACH)
+  target_compile_definitions(test_sti_stress_iso PRIVATE ROTYRE_STI_LEN_AFTER_EACH)
+endif()
+function(rotyre_sti_stress name)
+  add_test(NAME ${name} COMMAND test_sti_stress_iso $<TARGET_FILE:rotyre_sti> ${ROTYRE_SOURCE_DIR} ${STI_TMP} ${ARGN}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "${ROTYRE_TEST_ENV}")
+endfunction()
+rotyre_sti_stress(test_sti_stress_modal modal 3 1)
+rotyre_sti_stress(test_sti_stress_random random)
+rotyre_sti_stress(test_sti_stress_iso_full iso 40 20)
+rotyre_sti_stress(test_sti_stress_modal_full modal 40 20)
+set_tests_properties(test_sti_stress_iso_full test_sti_stress_modal_full PROPERTIES LABELS stress TIMEOUT 43200)
