@@ -43,7 +43,8 @@ int rt_nd_ordering(int64_t n, const int64_t *Ap, const int64_t *Ai, int64_t *per
     int64_t *Sp = NULL, *Si = NULL;
     int64_t *cparent = malloc((size_t)n * sizeof *cparent), *cmember = malloc((size_t)n * sizeof *cmember);
     SuiteSparse_long ncomp = 0;
-    if (cparent && cmember && !symmetric_upper(n, Ap, Ai, &Sp, &Si)) {
+    int oom = !cparent || !cmember || symmetric_upper(n, Ap, Ai, &Sp, &Si);
+    if (!oom) {
         cholmod_common cm;
         cholmod_l_start(&cm);
         cm.print = 0;
@@ -59,8 +60,9 @@ int rt_nd_ordering(int64_t n, const int64_t *Ap, const int64_t *Ai, int64_t *per
         rt_libc_rand_enter(&g);
         ncomp = cholmod_l_nested_dissection(&A, NULL, 0, perm, cparent, cmember, &cm);
         rt_libc_rand_leave(&g);
+        oom = cm.status == CHOLMOD_OUT_OF_MEMORY;
         cholmod_l_finish(&cm);
     }
     free(Sp), free(Si), free(cparent), free(cmember);
-    return ncomp > 0 ? 0 : -1;
+    return ncomp > 0 ? RT_ND_OK : oom ? RT_ND_NO_MEMORY : RT_ND_FAILED;
 }

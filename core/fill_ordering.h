@@ -9,9 +9,12 @@
 #include <stdint.h>
 
 
+enum { RT_ND_OK = 0, RT_ND_FAILED = -1, RT_ND_NO_MEMORY = -2 };
+
 /**
  * Nested-dissection permutation of the n x n CSC pattern (symmetrised): perm[k] is the k-th
- * row/column. Returns 0, or -1 when the partitioner fails (perm then undefined).
+ * row/column. Returns RT_ND_OK, RT_ND_NO_MEMORY, or RT_ND_FAILED when the partitioner fails
+ * otherwise (perm then undefined).
  */
 int rt_nd_ordering(int64_t n, const int64_t *Ap, const int64_t *Ai, int64_t *perm);
 

@@ -44,6 +44,39 @@ static const char *umf_status(double s)
     }
 }
 
+/* UMFPACK's failures as a status: out of memory is ROTYRE_E_NOMEM, the rest a solver failure */
+static int umf_rotyre_status(int st) { return st == UMFPACK_ERROR_out_of_memory ? ROTYRE_E_NOMEM : ROTYRE_E_SOLVER; }
+
+/* the symbolic analysis, in the nested-dissection pre-order when asked (UMFPACK's own when the
+ * partitioner fails; out of memory for the permutation is an error, not another ordering) */
+static int analyse(rt_lu *lu, int64_t n, const int64_t *Ap, const int64_t *Ai, const double *Ax, int cplx,
+                   double *control, rt_err *e)
+{
+    double info[UMFPACK_INFO];
+    int64_t *perm = NULL;
+    if (lu->nested_dissection) {
+        if (!(perm = malloc((size_t)n * sizeof *perm)))
+            return rt_err_set(e, ROTYRE_E_NOMEM, "sparse LU (n = %lld): out of memory for the ordering", (long long)n);
+        const int nd = rt_nd_ordering(n, Ap, Ai, perm);
+        if (nd == RT_ND_NO_MEMORY) {
+            free(perm);
+            return rt_err_set(e, ROTYRE_E_NOMEM, "sparse LU (n = %lld): out of memory for the ordering", (long long)n);
+        }
+        if (nd) free(perm), perm = NULL;
+    }
+    if (perm) control[UMFPACK_STRATEGY] = UMFPACK_STRATEGY_SYMMETRIC;
+    const int st = cplx ? umfpack_zl_qsymbolic(n, n, Ap, Ai, Ax, NULL, perm, &lu->symbolic, control, info)
+                        : umfpack_dl_qsymbolic(n, n, Ap, Ai, Ax, perm, &lu->symbolic, control, info);
+    free(perm);
+    if (st != UMFPACK_OK) {
+        lu->symbolic = NULL;
+        return rt_err_set(e, umf_rotyre_status(st), "sparse LU (n = %lld): analysis failed: %s (status %d)",
+                          (long long)n, umf_status(st), st);
+    }
+    lu->n = n, lu->Ap = Ap, lu->Ai = Ai;
+    return ROTYRE_OK;
+}
+
 static int factor(rt_lu *lu, int64_t n, const int64_t *Ap, const int64_t *Ai, const double *Ax, int cplx, rt_err *e)
 {
     if (lu->symbolic && (lu->n != n || lu->Ap != Ap || lu->Ai != Ai || lu->is_complex != cplx)) drop_symbolic(lu);
@@ -53,27 +86,14 @@ static int factor(rt_lu *lu, int64_t n, const int64_t *Ap, const int64_t *Ai, co
     else umfpack_dl_defaults(control);
     lu->is_complex = cplx;
     int st;
-    if (!lu->symbolic) {
-        int64_t *perm = lu->nested_dissection ? malloc((size_t)n * sizeof *perm) : NULL;
-        if (perm && rt_nd_ordering(n, Ap, Ai, perm)) free(perm), perm = NULL; /* UMFPACK's own */
-        if (perm) control[UMFPACK_STRATEGY] = UMFPACK_STRATEGY_SYMMETRIC;
-        st = cplx ? umfpack_zl_qsymbolic(n, n, Ap, Ai, Ax, NULL, perm, &lu->symbolic, control, info)
-                  : umfpack_dl_qsymbolic(n, n, Ap, Ai, Ax, perm, &lu->symbolic, control, info);
-        free(perm);
-        if (st != UMFPACK_OK) {
-            lu->symbolic = NULL;
-            return rt_err_set(e, ROTYRE_E_SOLVER, "sparse LU (n = %lld): analysis failed: %s (status %d)", (long long)n,
-                              umf_status(st), st);
-        }
-        lu->n = n, lu->Ap = Ap, lu->Ai = Ai;
-    }
+    if (!lu->symbolic && (st = analyse(lu, n, Ap, Ai, Ax, cplx, control, e))) return st;
     st = cplx ? umfpack_zl_numeric(Ap, Ai, Ax, NULL, lu->symbolic, &lu->numeric, control, info)
               : umfpack_dl_numeric(Ap, Ai, Ax, lu->symbolic, &lu->numeric, control, info);
     lu->singular = st == UMFPACK_WARNING_singular_matrix;
     if (st != UMFPACK_OK) {
         drop_numeric(lu);
-        return rt_err_set(e, ROTYRE_E_SOLVER, "sparse LU (n = %lld): factorisation failed: %s (status %d)", (long long)n,
-                          umf_status(st), st);
+        return rt_err_set(e, umf_rotyre_status(st), "sparse LU (n = %lld): factorisation failed: %s (status %d)",
+                          (long long)n, umf_status(st), st);
     }
     lu->flops = info[UMFPACK_FLOPS], lu->lnz = info[UMFPACK_LNZ], lu->unz = info[UMFPACK_UNZ];
     ++lu->factorisations;
@@ -106,6 +126,6 @@ int rt_lu_solve(rt_lu *lu, const double *Ax, const double *b, double *x, int tra
     else
         st = umfpack_dl_solve(transpose ? UMFPACK_At : UMFPACK_A, lu->Ap, lu->Ai, Ax, x, b, lu->numeric, control, info);
     if (st != UMFPACK_OK)
-        return rt_err_set(e, ROTYRE_E_SOLVER, "sparse LU: solve failed: %s (status %d)", umf_status(st), st);
+        return rt_err_set(e, umf_rotyre_status(st), "sparse LU: solve failed: %s (status %d)", umf_status(st), st);
     return ROTYRE_OK;
 }
