@@ -101,6 +101,33 @@ static int check_wheel_state(rotyre_sim *sim, const rotyre_wheel_state *k, const
     return ROTYRE_OK;
 }
 
+/*
+ * The rim is rigid and has no contact of its own: a pose that puts its lowest point (at the
+ * radius where the tyre meets it, in the wheel plane) into the road is outside what the shell
+ * tyre describes (the tread would have to pass through the rim), and its forces would be
+ * nonsense. Refused, so a host hears it instead of getting forces.
+ */
+static int check_rim_clear(rotyre_sim *sim, double t, const rotyre_wheel_state *k, const rt_ground_state *gs,
+                           const char *who)
+{
+    const rt_model *md = &sim->rig.md;
+    const double *ya = &k->R[3]; /* the spin axis in world components */
+    /* downwards in the wheel plane: -(e_z - (e_z . y) y), normalised */
+    double d[3] = {ya[2] * ya[0], ya[2] * ya[1], ya[2] * ya[2] - 1.0};
+    const double dn = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    if (dn < 1e-6 || !md->road) return ROTYRE_OK; /* spin axis vertical: no lowest point */
+    const double rb = md->p->bead_radius;
+    const double p[3] = {k->c[0] + rb * d[0] / dn, k->c[1] + rb * d[1] / dn, k->c[2] + rb * d[2] / dn};
+    rt_contact_sample c;
+    if (rt_road_contact(md->road, gs, t, p, NULL, &c) != ROTYRE_OK || c.gap >= 0.0)
+        return ROTYRE_OK; /* clear, or no road there (the contact reports that) */
+    return rt_err_set(&sim->obj.err, ROTYRE_E_ARG,
+                      "%s: the wheel centre at (%.4f, %.4f, %.4f) m puts the rim %.1f mm into the road at t = %.9g s "
+                      "(its lowest point at the bead radius %.4f m): the shell tyre cannot be carried by a rim in the "
+                      "road",
+                      who, k->c[0], k->c[1], k->c[2], -1e3 * c.gap, t, rb);
+}
+
 /* outputs of the model's last evaluation */
 static void collect(const rotyre_sim *sim, double t, rotyre_wheel_output *o)
 {
@@ -193,6 +220,7 @@ int rotyre_sim_start(rotyre_sim *s, rotyre_tyre *tyre, rotyre_road *road, double
     st = rt_rig_init(&s->rig, tyre, road, 1, e);
     if (st) return st;
     s->started = 1;
+    if ((st = check_rim_clear(s, t0, k0, s->ground_set ? &s->g_next : NULL, "rotyre_sim_start"))) return st;
     rt_model *md = &s->rig.md;
     md->carrier = sim_carrier, md->carrier_user = s;
     if (s->ground_set) {
@@ -277,6 +305,7 @@ int rotyre_sim_advance(rotyre_sim *s, double t, const rotyre_wheel_state *k, rot
     if (!isfinite(t) || t < s->t_acc)
         return rt_err_set(e, ROTYRE_E_STATE, "rotyre_sim_advance: t = %.9g s is before the last accepted time %.9g s",
                           t, s->t_acc);
+    if ((st = check_rim_clear(s, t, k, s->ground_set ? &s->g_next : NULL, "rotyre_sim_advance"))) return st;
     if (s->pending && t == s->t_pend && same_state(k, &s->k_pend) &&
         (!s->ground_set || !memcmp(&s->g_pend, &s->g_next, sizeof s->g_pend))) {
         if (out) *out = s->out_pend;
@@ -335,6 +364,8 @@ int rotyre_sim_evaluate(rotyre_sim *s, const rotyre_wheel_state *k, rotyre_wheel
     rt_model *md = &s->rig.md;
     const double t = s->pending ? s->t_pend : s->t_acc;
     const double *y = s->pending ? s->y_pend : s->y_acc;
+    const rt_ground_state *gs = !s->ground_set ? NULL : s->pending ? &s->g_pend : &s->g_acc;
+    if ((st = check_rim_clear(s, t, k, gs, "rotyre_sim_evaluate"))) return st;
     /* the road-search warm starts are the only thing an evaluation writes that a later step
      * reads: keep them */
     memcpy(s->hint_save, md->hints, (size_t)md->mesh.ntread * sizeof *s->hint_save);

@@ -34,13 +34,34 @@ void sti_engine_free(sti_instance *inst)
     inst->sim = NULL, inst->lstep = NULL, inst->lin = NULL;
 }
 
+/* a simulation or a stepper for the mode, not started */
+static int new_engine(int linear, rotyre_sim **sim, rotyre_linear_stepper **lstep)
+{
+    *sim = linear ? NULL : rotyre_sim_new();
+    *lstep = linear ? rotyre_linear_stepper_new() : NULL;
+    return *sim || *lstep ? 0 : -1;
+}
+
 int sti_engine_renew(sti_instance *inst)
 {
+    rotyre_sim *sim;
+    rotyre_linear_stepper *lstep;
+    if (new_engine(inst->linear, &sim, &lstep)) return -1; /* the instance keeps what it had */
     rotyre_sim_free(inst->sim);
     rotyre_linear_stepper_free(inst->lstep);
-    inst->sim = NULL, inst->lstep = NULL;
-    if (inst->linear) return (inst->lstep = rotyre_linear_stepper_new()) ? 0 : -1;
-    return (inst->sim = rotyre_sim_new()) ? 0 : -1;
+    inst->sim = sim, inst->lstep = lstep;
+    return 0;
+}
+
+int sti_engine_replace(sti_instance *inst, int linear, rotyre_linear *lin)
+{
+    rotyre_sim *sim;
+    rotyre_linear_stepper *lstep;
+    if (new_engine(linear, &sim, &lstep)) return -1;
+    sti_engine_free(inst);
+    inst->linear = linear;
+    inst->sim = sim, inst->lstep = lstep, inst->lin = lin;
+    return 0;
 }
 
 /* the host's forward speed: the wheel-centre velocity along the carrier's x axis */
@@ -49,32 +70,30 @@ static double forward_speed(const rotyre_wheel_state *k)
     return k->v[0] * k->R[0] + k->v[1] * k->R[1] + k->v[2] * k->R[2];
 }
 
-int sti_engine_load_model(sti_instance *inst)
+int sti_engine_read_model(const char *lin_file, int free_rim, rotyre_linear **out, char *why, size_t why_size)
 {
-    inst->engine_msg[0] = 0;
-    if (!inst->linear || !inst->lin_file[0]) return ROTYRE_OK;
+    *out = NULL;
     rotyre_linear *m = rotyre_linear_new();
     if (!m) {
-        engine_msg(inst, "out of memory");
+        snprintf(why, why_size, "out of memory");
         return ROTYRE_E_NOMEM;
     }
-    const int driven = !inst->free_rim;
-    int st = rotyre_linear_load(m, inst->lin_file);
+    const int driven = !free_rim;
+    int st = rotyre_linear_load(m, lin_file);
     rotyre_linear_info in;
     if (st < 0) {
-        engine_msg(inst, "[LINEARISATION] MODEL_FILE: %s", rotyre_last_error(m));
+        snprintf(why, why_size, "[LINEARISATION] MODEL_FILE: %s", rotyre_last_error(m));
     } else if (rotyre_linear_get_info(m, &in) >= 0 && in.rim_driven != driven) {
-        engine_msg(inst, "MODEL_FILE %s has a %s rim, ISWTCH (units digit) selects a %s rim: linearise with --rim %s",
-                   inst->lin_file, in.rim_driven ? "driven" : "free", driven ? "driven" : "free",
-                   driven ? "driven" : "free");
+        snprintf(why, why_size,
+                 "MODEL_FILE %s has a %s rim, ISWTCH (units digit) selects a %s rim: linearise with --rim %s", lin_file,
+                 in.rim_driven ? "driven" : "free", driven ? "driven" : "free", driven ? "driven" : "free");
         st = ROTYRE_E_INPUT;
     }
     if (st < 0) {
         rotyre_linear_free(m);
         return st;
     }
-    rotyre_linear_free(inst->lin);
-    inst->lin = m;
+    *out = m;
     return ROTYRE_OK;
 }
 

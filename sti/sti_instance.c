@@ -32,6 +32,9 @@
 #include "sti_internal.h"
 
 #define STI_ROTATION_TOL 1e-6
+/* the longest simulated time one call may integrate [s]: a host step is micro- to milliseconds,
+ * and 1 s of the shell tyre is minutes of wall time (docs/sti.md "Job flags and time") */
+#define STI_MAX_CALL_SPAN 1.0
 
 /* snprintf that may cut the text (messages are cut at STI_MSG_MAX on purpose) */
 static void textf(char *dst, size_t size, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
@@ -217,6 +220,13 @@ static int advance(sti_instance *inst, double t, const rotyre_wheel_state *k, st
                 t, ta);
         return -1;
     }
+    if (t - ta > STI_MAX_CALL_SPAN) {
+        set_msg(r, ROTYRE_STI_ERROR,
+                "t = %.9g s is %.6g s after the last accepted time %.9g s: one call integrates at most %g s (a host "
+                "step, not a jump in time)",
+                t, t - ta, ta, STI_MAX_CALL_SPAN);
+        return -1;
+    }
     if (inst->pending && !inst->explicit_accept && t > inst->t_pending) {
         sti_engine_accept(inst); /* the host moved on: it kept the pending step */
         inst->pending = 0;
@@ -315,6 +325,7 @@ static void do_init(sti_instance *inst, const sti_call *c, sti_result *r)
     }
     rotyre_tyre *tyre = rotyre_tyre_new();
     rotyre_road *road = rotyre_road_new();
+    rotyre_linear *lin = NULL;
     char *json = NULL;
     if (!tyre || !road) {
         set_msg(r, ROTYRE_STI_FATAL, "out of memory");
@@ -369,24 +380,30 @@ static void do_init(sti_instance *inst, const sti_call *c, sti_result *r)
         }
         if (st > 0 && !warn[0]) textf(warn, sizeof warn, "road file %s: %s", c->road, rotyre_warnings(road));
     }
+    /* linear mode's MODEL_FILE, read before the live model is touched */
+    if (linear && lin_file[0]) {
+        char why[STI_MSG_MAX];
+        if (sti_engine_read_model(lin_file, rim_digit == 2, &lin, why, sizeof why) < 0) {
+            set_msg(r, ROTYRE_STI_FATAL, "property file %s: %s", c->tir, why);
+            goto fail;
+        }
+    }
     /* all read: replace the instance's model (a failed init above leaves it as it was) */
-    sti_engine_free(inst);
+    if (sti_engine_replace(inst, linear, lin)) {
+        set_msg(r, ROTYRE_STI_FATAL, "out of memory");
+        goto fail;
+    }
+    lin = NULL;
     rotyre_road_free(inst->road);
     rotyre_tyre_free(inst->tyre);
     inst->tyre = tyre;
     inst->road = road;
-    inst->linear = linear;
+    tyre = NULL, road = NULL;
     snprintf(inst->lin_file, sizeof inst->lin_file, "%s", lin_file);
     inst->lin_load = json_number(json, "linear_load_N", 0.0);
     inst->lin_speed = json_number(json, "linear_speed_mps", -1.0);
     inst->lin_step = json_number(json, "linear_time_step_s", 0.0);
     inst->lin_modal = json_string_is(json, "linear_integrator", "MODAL");
-    tyre = NULL, road = NULL;
-    if (sti_engine_renew(inst)) {
-        set_msg(r, ROTYRE_STI_FATAL, "out of memory");
-        inst->loaded = 0;
-        goto fail;
-    }
     inst->loaded = 1;
     snprintf(inst->tir_path, sizeof inst->tir_path, "%s", c->tir);
     snprintf(inst->road_path, sizeof inst->road_path, "%s", is_flat(c->road) && !host_road ? "" : c->road);
@@ -396,11 +413,6 @@ static void do_init(sti_instance *inst, const sti_call *c, sti_result *r)
     inst->unloaded_radius = json_number(json, "unloaded_radius_m", 0.0);
     inst->started = inst->pending = inst->explicit_accept = inst->have_last = 0;
     inst->ground_set = inst->ground_dirty = 0;
-    if (sti_engine_load_model(inst) < 0) { /* linear mode's MODEL_FILE */
-        set_msg(r, ROTYRE_STI_FATAL, "property file %s: %s", c->tir, inst->engine_msg);
-        inst->loaded = 0;
-        goto fail;
-    }
     const char *mesh = strstr(json, "\"mesh\":");
     const int nc = mesh ? (int)json_number(mesh, "nc", 0) : 0, nl = mesh ? (int)json_number(mesh, "nl", 0) : 0;
     if (linear)
@@ -420,6 +432,7 @@ static void do_init(sti_instance *inst, const sti_call *c, sti_result *r)
     return;
 fail:
     free(json);
+    rotyre_linear_free(lin);
     rotyre_road_free(road);
     rotyre_tyre_free(tyre);
 }
@@ -448,13 +461,21 @@ static void do_model_call(sti_instance *inst, const sti_call *c, sti_result *r)
             do_init(inst, c, r); /* other files: read them */
             if (r->ierr >= ROTYRE_STI_ERROR) return;
         }
+        /* check the call before the accepted state is given up: a refused re-init changes nothing */
+        const int deferred = c->tramat && all_zero(c->tramat, 9);
+        if (!isfinite(c->time)) {
+            set_msg(r, ROTYRE_STI_ERROR, "TIME is %g: not re-initialised, the tyre goes on from t = %.9g s", c->time,
+                    sti_engine_time(inst));
+            return;
+        }
+        if (!deferred && kinematics(c, &k, r)) return;
         if (renew_sim(inst, r)) return;
         /* start now if the pose is given; otherwise at the next call that needs forces */
-        if (c->tramat && all_zero(c->tramat, 9)) {
+        if (deferred) {
             set_msg(r, ROTYRE_STI_OK, "%s: re-initialised, starts at the next evaluation", inst->model_desc);
             return;
         }
-        if (kinematics(c, &k, r) || start(inst, c->time, &k, r)) return;
+        if (start(inst, c->time, &k, r)) return;
         if (!r->ierr) set_msg(r, ROTYRE_STI_OK, "%s: re-initialised at t = %.9g s", inst->model_desc, c->time);
         return;
     }
@@ -476,8 +497,10 @@ static void do_model_call(sti_instance *inst, const sti_call *c, sti_result *r)
             set_msg(r, ROTYRE_STI_WARNING, "JOBFLG 4 with %s: accepted the pending state at t = %.9g s",
                     valid ? "a TIME before the accepted one" : "an invalid pose", inst->t_pending);
         } else {
+            /* nothing pending and nothing this call can be: say so, the accepted state stays */
             last_output(inst, r);
-            set_msg(r, ROTYRE_STI_OK, "%s", inst->model_desc);
+            set_msg(r, ROTYRE_STI_WARNING, "JOBFLG 4 with %s and nothing pending: nothing accepted, the tyre stays at t = %.9g s",
+                    valid ? "a TIME before the accepted one" : "an invalid pose", sti_engine_time(inst));
             return;
         }
         sti_engine_accept(inst);

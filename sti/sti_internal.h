@@ -123,10 +123,21 @@ int sti_host_road_event(sti_instance *inst, int jflag, double t, double x, doubl
 
 /* ---- the tyre behind an instance: the SHELL simulation or the linear stepper (sti_engine.c) ---- */
 
-/** A fresh simulation of the instance's mode (the linear model itself is kept); -1: out of memory. */
+/** A fresh simulation of the instance's mode (the linear model itself is kept); -1: out of memory,
+ * and the instance keeps its simulation. */
 int sti_engine_renew(sti_instance *inst);
-/** Linear mode with [LINEARISATION] MODEL_FILE: read it (at init, so that a bad file is fatal there). */
-int sti_engine_load_model(sti_instance *inst);
+/**
+ * The new model of a successful init: a fresh simulation of the mode `linear` and the linear
+ * model `lin` (NULL: none yet; the instance takes it) replace the instance's engine. -1: out
+ * of memory, nothing changed (the caller still owns lin).
+ */
+int sti_engine_replace(sti_instance *inst, int linear, rotyre_linear *lin);
+/**
+ * Linear mode with [LINEARISATION] MODEL_FILE: read it and check its rim against ISWTCH (at
+ * init, so that a bad file is fatal there, before the live model is touched). *out is the new
+ * model, or NULL with why set.
+ */
+int sti_engine_read_model(const char *lin_file, int free_rim, rotyre_linear **out, char *why, size_t why_size);
 /** Free the simulation, the stepper and the linear model. */
 void sti_engine_free(sti_instance *inst);
 /** rotyre_sim_start or, in linear mode, the linear model (read or linearised once) and its start. */

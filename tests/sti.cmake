@@ -3,7 +3,7 @@
 set(STI_TMP ${CMAKE_CURRENT_BINARY_DIR}/sti-tmp)
 file(MAKE_DIRECTORY ${STI_TMP})
 # the C host: one program, one ctest per part (compare, difference, multi, threads, errors,
-# poster, poster_rig, host_road)
+# poster, poster_rig, host_road, hardening)
 find_package(Threads REQUIRED)
 rotyre_add_test(test_sti_host SOURCES test_sti_host.c sti_host_abi.c LIBS rotyre_core rotyre_roads rotyre_base ${CMAKE_DL_LIBS} Threads::Threads
                 ARGS compare $<TARGET_FILE:rotyre_sti> ${ROTYRE_SOURCE_DIR} ${STI_TMP})
@@ -11,7 +11,7 @@ add_dependencies(test_sti_host rotyre_sti)
 if(ROTYRE_STI_LEN_AFTER_EACH)
   target_compile_definitions(test_sti_host PRIVATE ROTYRE_STI_LEN_AFTER_EACH)
 endif()
-foreach(part difference multi threads errors poster poster_rig host_road)
+foreach(part difference multi threads errors poster poster_rig host_road hardening)
   add_test(NAME test_sti_${part} COMMAND test_sti_host ${part} $<TARGET_FILE:rotyre_sti> ${ROTYRE_SOURCE_DIR} ${STI_TMP}
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(test_sti_${part} PROPERTIES ENVIRONMENT "${ROTYRE_TEST_ENV}")

@@ -532,6 +532,80 @@ static void test_errors(host *H)
 }
 
 
+/* ---- what a careless host does (issue 21): each refused call leaves the tyre as it was ----- */
+
+static void test_hardening(host *H)
+{
+    result r;
+    wheel w;
+    char linear_tir[4096 + 48];
+    snprintf(linear_tir, sizeof linear_tir, "%s/sti_hardening_missing_model.tir", scratch);
+    CHECK(write_file(linear_tir, tir_a, "MODEL",
+                     "MODEL              = 'LINEAR'\n") == 0);
+    char tmp[4096 + 64];
+    snprintf(tmp, sizeof tmp, "%s.tmp", linear_tir);
+    CHECK(write_file(tmp, linear_tir, "FD_REL_STEP",
+                     "FD_REL_STEP        = 1.0e-6\nMODEL_FILE         = 'no_such_model.mat'\n") == 0);
+    CHECK(rename(tmp, linear_tir) == 0);
+    roll_case flat = CASE_A;
+    flat.x0 = 0;
+    const seq_opts o = {0, 0, 0};
+    static series clean, s;
+    /* the reference: a start and four steps with nothing else */
+    CHECK(sti_init(H, 3, tir_a, "") == 0);
+    CHECK(sti_first(H, 3, &flat, &clean) == 0);
+    for (int i = 1; i <= 4; ++i) CHECK(sti_step(H, 3, &flat, i, &o, &clean) == 0);
+    call(H, ROTYRE_STI_END, 3, 1, 0.0, NULL, NULL, NULL, &r);
+
+    CHECK(sti_init(H, 3, tir_a, "") == 0);
+    CHECK(sti_first(H, 3, &flat, &s) == 0);
+    CHECK(sti_step(H, 3, &flat, 1, &o, &s) == 0);
+    fprintf(stderr, "hardening:\n");
+    /* item 4: an absurd TIME is refused at once, not integrated */
+    wheel_at(&flat, 1e300, &w);
+    double t0 = rt_wall_seconds();
+    call(H, ROTYRE_STI_NORMAL, 3, 1, 1e300, &w, NULL, NULL, &r);
+    EXPECT(r, ROTYRE_STI_ERROR, "one call integrates at most 1 s");
+    CHECK_MSG(rt_wall_seconds() - t0 < 1.0, "TIME 1e300 took %.1f s", rt_wall_seconds() - t0);
+    call(H, ROTYRE_STI_STEP_ACCEPTED, 3, 1, 1e300, &w, NULL, NULL, &r);
+    EXPECT(r, ROTYRE_STI_ERROR, "one call integrates at most 1 s");
+    /* JOBFLG 4 with nothing pending and no usable TIME: said, nothing accepted */
+    wheel_at(&flat, 0.5 * DT, &w);
+    call(H, ROTYRE_STI_STEP_ACCEPTED, 3, 1, 0.5 * DT, &w, NULL, NULL, &r);
+    EXPECT(r, ROTYRE_STI_WARNING, "nothing pending: nothing accepted, the tyre stays at t = 0.001 s");
+    wheel_at(&flat, DT, &w);
+    call(H, ROTYRE_STI_STEP_ACCEPTED, 3, 1, NAN, &w, NULL, NULL, &r);
+    EXPECT(r, ROTYRE_STI_WARNING, "an invalid pose and nothing pending: nothing accepted");
+    /* JOBFLG 3 with a NaN TIME is refused before the accepted state is given up */
+    wheel_at(&flat, DT, &w);
+    call(H, ROTYRE_STI_REINIT, 3, 1, NAN, &w, NULL, NULL, &r);
+    EXPECT(r, ROTYRE_STI_ERROR, "TIME is nan: not re-initialised, the tyre goes on from t = 0.001 s");
+    w.dis[2] = NAN;
+    call(H, ROTYRE_STI_REINIT, 3, 1, DT, &w, NULL, NULL, &r);
+    EXPECT(r, ROTYRE_STI_ERROR, "DIS(3) is nan");
+    /* the wheel centre so low that the rim is in the road: refused, no forces */
+    wheel_at(&flat, 2 * DT, &w);
+    w.dis[2] = 0.10;
+    call(H, ROTYRE_STI_NORMAL, 3, 1, 2 * DT, &w, NULL, NULL, &r);
+    EXPECT(r, ROTYRE_STI_ERROR, "puts the rim 115.0 mm into the road");
+    CHECK(r.F[2] == 0.0);
+    call(H, ROTYRE_STI_DIFFERENCING, 3, 1, DT, &w, NULL, NULL, &r);
+    EXPECT(r, ROTYRE_STI_ERROR, "into the road");
+    call(H, ROTYRE_STI_INIT, 4, 1, 0.0, NULL, tir_a, "", &r);
+    w.dis[2] = -0.05;
+    call(H, ROTYRE_STI_NORMAL, 4, 1, 0.0, &w, NULL, NULL, &r);
+    EXPECT(r, ROTYRE_STI_ERROR, "puts the rim 265.0 mm into the road");
+    call(H, ROTYRE_STI_END, 4, 1, 0.0, NULL, NULL, NULL, &r);
+    /* item 6: a failed re-init (JOBFLG 2, a LINEAR file without its model) keeps the live tyre */
+    call(H, ROTYRE_STI_INIT, 3, 1, 0.0, NULL, linear_tir, "", &r);
+    EXPECT(r, ROTYRE_STI_FATAL, "no_such_model.mat");
+    /* the tyre goes on as if none of these calls had been made */
+    for (int i = 2; i <= 4; ++i) CHECK(sti_step(H, 3, &flat, i, &o, &s) == 0);
+    CHECK_MSG(same(&s, &clean), "refused calls changed the tyre (relative %.3g)", rel_diff(&s, &clean));
+    call(H, ROTYRE_STI_END, 3, 1, 0.0, NULL, NULL, NULL, &r);
+    CHECK(H->count() == 0);
+}
+
 /* ---- poster: the ground moves, through the extended entry ------------------------------- */
 
 #define P_H 0.300     /* axle height [m] */
@@ -874,6 +948,8 @@ int main(int argc, char **argv)
         test_poster_rig(&H);
     else if (!strcmp(argv[1], "host_road"))
         test_host_road(&H);
+    else if (!strcmp(argv[1], "hardening"))
+        test_hardening(&H);
     else
         return 2;
     fprintf(stderr, "%s: %.1f s\n", argv[1], rt_wall_seconds() - t0);
