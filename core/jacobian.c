@@ -149,7 +149,7 @@ static int column_rows(ctx *cx, int col, rowset *s)
 void rt_jac_free(rt_jac *J)
 {
     free(J->colptr), free(J->rowidx), free(J->val), free(J->diag), free(J->colour_ptr), free(J->colour_cols);
-    free(J->ext_ptr), free(J->ext_rows), free(J->ext_val), free(J->h), free(J->hc), free(J->y1), free(J->g0), free(J->g1), free(J->rf0), free(J->rf1);
+    free(J->ext_ptr), free(J->ext_rows), free(J->ext_val), free(J->h), free(J->hc), free(J->y1), free(J->g0), free(J->g1), free(J->rf0), free(J->rf1), free(J->rr);
     memset(J, 0, sizeof *J);
 }
 
@@ -176,11 +176,178 @@ static int folded(const rt_model *md, int combo, int col)
     return md->spin == RT_SPIN_FREE && col == md->off_rim + 1;
 }
 
+/* the build's scratch: row sets, rim ranks, tread elements per cell, the colouring */
+typedef struct build_work {
+    ctx cx;
+    rowset s;
+    int *colour;   /* per column, -1 for a folded one */
+    int *rows;     /* one column's state rows, sorted (room for the longest) */
+    char **used;   /* per colour: flag per extended row (NULL for a rim-state colour) */
+    int ncol, capc;
+} build_work;
+
+static void work_free(build_work *w)
+{
+    for (int c = 0; c < w->ncol; ++c) free(w->used[c]);
+    free(w->used), free(w->colour), free(w->rows);
+    free(w->cx.rim_rank), free(w->cx.elems_of_cell_ptr), free(w->cx.elems_of_cell), free(w->s.rows), free(w->s.mark);
+}
+
+/* rim ranks and the tread elements of each cell */
+static int work_init(build_work *w, const rt_model *md, int next, int n)
+{
+    const rt_mesh *m = &md->mesh;
+    memset(w, 0, sizeof *w);
+    w->cx.md = md;
+    w->cx.rim_rank = malloc((size_t)m->nall * sizeof *w->cx.rim_rank);
+    w->cx.elems_of_cell_ptr = calloc((size_t)m->ncells + 1, sizeof *w->cx.elems_of_cell_ptr);
+    w->cx.elems_of_cell = malloc(((size_t)m->ntread + 1) * sizeof *w->cx.elems_of_cell);
+    w->s.mark = calloc((size_t)next, sizeof(int));
+    w->colour = malloc((size_t)n * sizeof *w->colour);
+    int *fill = calloc((size_t)m->ncells + 1, sizeof *fill);
+    if (!w->cx.rim_rank || !w->cx.elems_of_cell_ptr || !w->cx.elems_of_cell || !w->s.mark || !w->colour || !fill) {
+        free(fill);
+        return -1;
+    }
+    int rk = 0;
+    for (int id = 0; id < m->nall; ++id) w->cx.rim_rank[id] = m->free_of_node[id] < 0 ? rk++ : -1;
+    for (int k = 0; k < m->ntread; ++k) w->cx.elems_of_cell_ptr[m->tread[k].cell + 1]++;
+    for (int c = 0; c < m->ncells; ++c) w->cx.elems_of_cell_ptr[c + 1] += w->cx.elems_of_cell_ptr[c];
+    for (int k = 0; k < m->ntread; ++k) {
+        const int c = m->tread[k].cell;
+        w->cx.elems_of_cell[w->cx.elems_of_cell_ptr[c] + fill[c]++] = k;
+    }
+    free(fill);
+    return 0;
+}
+
+/* pass 1: entries per column (state rows, rim-node rows), and room for the longest column */
+static int count_entries(rt_jac *J, const rt_model *md, build_work *w)
+{
+    int64_t nnz = 0, next_nnz = 0;
+    int longest = 0;
+    for (int col = 0; col < J->ncols; ++col) {
+        J->colptr[col] = nnz, J->ext_ptr[col] = (int)next_nnz;
+        if (folded(md, J->combo, col)) continue;
+        if (column_rows(&w->cx, col, &w->s)) return -1;
+        int ne = 0, ni = 0;
+        for (int k = 0; k < w->s.n; ++k) {
+            if (w->s.rows[k] >= J->n) ++ne;
+            else ++ni;
+        }
+        if (ne && J->rim_row >= 0 && w->s.mark[J->rim_row] != w->s.stamp) ++ni;
+        nnz += ni, next_nnz += ne;
+        if (w->s.n > longest) longest = w->s.n;
+    }
+    J->colptr[J->ncols] = nnz, J->ext_ptr[J->ncols] = (int)next_nnz;
+    J->nnz = nnz;
+    w->rows = malloc(((size_t)longest + 1) * sizeof *w->rows);
+    J->rowidx = malloc((size_t)nnz * sizeof *J->rowidx);
+    J->val = calloc((size_t)nnz, sizeof *J->val);
+    J->ext_rows = malloc(((size_t)next_nnz + 1) * sizeof *J->ext_rows);
+    J->ext_val = calloc((size_t)next_nnz + 1, sizeof *J->ext_val);
+    return w->rows && J->rowidx && J->val && J->ext_rows && J->ext_val ? 0 : -1;
+}
+
+/* column col's rows (w->s from column_rows) into the pattern: state rows sorted, plus the
+ * spindle-moment row when it touches a rim node; rim-node rows into ext_rows */
+static void store_column(rt_jac *J, build_work *w, int col)
+{
+    const rowset *s = &w->s;
+    int ni = 0, ne = 0, has_rim = 0;
+    for (int k = 0; k < s->n; ++k) {
+        if (s->rows[k] >= J->n) J->ext_rows[J->ext_ptr[col] + ne++] = s->rows[k] - J->n;
+        else w->rows[ni++] = s->rows[k];
+    }
+    for (int k = 0; k < ni; ++k) has_rim |= w->rows[k] == J->rim_row;
+    if (ne && J->rim_row >= 0 && !has_rim) w->rows[ni++] = J->rim_row;
+    qsort(w->rows, (size_t)ni, sizeof *w->rows, cmp_int);
+    for (int k = 0; k < ni; ++k) {
+        J->rowidx[J->colptr[col] + k] = w->rows[k];
+        if (w->rows[k] == col) J->diag[col] = J->colptr[col] + k;
+    }
+}
+
+/* greedy colouring on the row sets (rim row excluded): rim-state columns alone, the others
+ * in the first colour none of whose columns shares one of their rows */
+static int colour_column(rt_jac *J, build_work *w, int col, int rim_state, int next)
+{
+    const rowset *s = &w->s;
+    int chosen = -1;
+    if (!rim_state)
+        for (int c = 0; c < w->ncol && chosen < 0; ++c) {
+            if (!w->used[c]) continue;
+            int ok = 1;
+            for (int k = 0; k < s->n && ok; ++k)
+                if (s->rows[k] != J->rim_row && w->used[c][s->rows[k]]) ok = 0;
+            if (ok) chosen = c;
+        }
+    if (chosen < 0) {
+        if (w->ncol == w->capc) {
+            const int cap = w->capc ? 2 * w->capc : 64;
+            char **u2 = realloc(w->used, (size_t)cap * sizeof *u2);
+            if (!u2) return -1;
+            w->used = u2, w->capc = cap;
+        }
+        w->used[w->ncol] = rim_state ? NULL : calloc((size_t)next, 1);
+        if (!rim_state && !w->used[w->ncol]) return -1;
+        chosen = w->ncol++;
+    }
+    if (w->used[chosen])
+        for (int k = 0; k < s->n; ++k)
+            if (s->rows[k] != J->rim_row) w->used[chosen][s->rows[k]] = 1;
+    w->colour[col] = chosen;
+    return 0;
+}
+
+/* pass 2: rows, steps and colours */
+static int fill_and_colour(rt_jac *J, rt_model *md, build_work *w, int next)
+{
+    for (int col = 0; col < J->ncols; ++col) {
+        J->h[col] = 1e-7 * typical(md, col);
+        if (folded(md, J->combo, col)) {
+            w->colour[col] = -1;
+            J->diag[col] = -1;
+            continue;
+        }
+        if (column_rows(&w->cx, col, &w->s)) return -1;
+        store_column(J, w, col);
+        if (colour_column(J, w, col, column_info(md, col).kind == K_RIM, next)) return -1;
+    }
+    return 0;
+}
+
+/* the columns grouped by colour, and the evaluation's work arrays */
+static int colour_lists(rt_jac *J, const build_work *w)
+{
+    const int n = J->ncols, ncol = w->ncol;
+    J->ncolours = ncol;
+    J->colour_ptr = calloc((size_t)ncol + 1, sizeof *J->colour_ptr);
+    J->colour_cols = malloc((size_t)n * sizeof *J->colour_cols);
+    J->y1 = malloc((size_t)J->n * sizeof *J->y1);
+    J->g0 = malloc((size_t)J->n * sizeof *J->g0);
+    J->g1 = malloc((size_t)J->n * sizeof *J->g1);
+    J->rf0 = malloc((size_t)J->nrim * 3 * sizeof *J->rf0);
+    J->rf1 = malloc((size_t)J->nrim * 3 * sizeof *J->rf1);
+    J->rr = malloc((size_t)J->nrim * 3 * sizeof *J->rr);
+    int *fill = calloc((size_t)ncol + 1, sizeof *fill);
+    if (!J->colour_ptr || !J->colour_cols || !J->y1 || !J->g0 || !J->g1 || !J->rf0 || !J->rf1 || !J->rr || !fill) {
+        free(fill);
+        return -1;
+    }
+    for (int col = 0; col < n; ++col)
+        if (w->colour[col] >= 0) J->colour_ptr[w->colour[col] + 1]++;
+    for (int c = 0; c < ncol; ++c) J->colour_ptr[c + 1] += J->colour_ptr[c];
+    for (int col = 0; col < n; ++col)
+        if (w->colour[col] >= 0) J->colour_cols[J->colour_ptr[w->colour[col]] + fill[w->colour[col]]++] = col;
+    free(fill);
+    return 0;
+}
+
 static int jac_build(rt_jac *J, rt_model *md, int ncols, int combo, rt_err *e)
 {
     memset(J, 0, sizeof *J);
     J->combo = combo;
-    const rt_mesh *m = &md->mesh;
     const int nrow = md->n;
     const int n = ncols > 0 && ncols < nrow ? ncols : nrow;
     J->n = nrow;
@@ -188,140 +355,16 @@ static int jac_build(rt_jac *J, rt_model *md, int ncols, int combo, rt_err *e)
     J->nrim = rt_model_rim_node_count(md);
     J->rim_row = md->spin == RT_SPIN_FREE ? md->off_rim + 1 : -1;
     const int next = nrow + 3 * J->nrim;
-    ctx cx = {md, NULL, NULL, NULL};
-    cx.rim_rank = malloc((size_t)m->nall * sizeof *cx.rim_rank);
-    cx.elems_of_cell_ptr = calloc((size_t)m->ncells + 1, sizeof *cx.elems_of_cell_ptr);
-    cx.elems_of_cell = malloc(((size_t)m->ntread + 1) * sizeof *cx.elems_of_cell);
-    rowset s = {NULL, 0, 0, calloc((size_t)next, sizeof(int)), 0};
+    build_work w;
     J->colptr = malloc(((size_t)n + 1) * sizeof *J->colptr);
     J->ext_ptr = malloc(((size_t)n + 1) * sizeof *J->ext_ptr);
     J->h = malloc((size_t)n * sizeof *J->h);
     J->hc = malloc((size_t)n * sizeof *J->hc);
     J->diag = malloc((size_t)n * sizeof *J->diag);
-    int *colour = malloc((size_t)n * sizeof *colour);
-    if (!cx.rim_rank || !cx.elems_of_cell_ptr || !cx.elems_of_cell || !s.mark || !J->colptr || !J->ext_ptr || !J->h || !J->hc ||
-        !J->diag || !colour)
-        goto oom;
-    int rk = 0;
-    for (int id = 0; id < m->nall; ++id) cx.rim_rank[id] = m->free_of_node[id] < 0 ? rk++ : -1;
-    for (int k = 0; k < m->ntread; ++k) cx.elems_of_cell_ptr[m->tread[k].cell + 1]++;
-    for (int c = 0; c < m->ncells; ++c) cx.elems_of_cell_ptr[c + 1] += cx.elems_of_cell_ptr[c];
-    {
-        int *fill = calloc((size_t)m->ncells, sizeof *fill);
-        if (!fill) goto oom;
-        for (int k = 0; k < m->ntread; ++k) {
-            const int c = m->tread[k].cell;
-            cx.elems_of_cell[cx.elems_of_cell_ptr[c] + fill[c]++] = k;
-        }
-        free(fill);
-    }
-    /* pass 1: counts */
-    int64_t nnz = 0, next_nnz = 0;
-    for (int col = 0; col < n; ++col) {
-        if (folded(md, combo, col)) {
-            J->colptr[col] = nnz, J->ext_ptr[col] = (int)next_nnz;
-            continue;
-        }
-        if (column_rows(&cx, col, &s)) goto oom;
-        int ne = 0, ni = 0, touches_ext = 0;
-        for (int k = 0; k < s.n; ++k) {
-            if (s.rows[k] >= nrow) ++ne, touches_ext = 1;
-            else ++ni;
-        }
-        if (touches_ext && J->rim_row >= 0 && s.mark[J->rim_row] != s.stamp) ++ni;
-        J->colptr[col] = nnz, J->ext_ptr[col] = (int)next_nnz;
-        nnz += ni, next_nnz += ne;
-    }
-    J->colptr[n] = nnz, J->ext_ptr[n] = (int)next_nnz;
-    J->nnz = nnz;
-    J->rowidx = malloc((size_t)nnz * sizeof *J->rowidx);
-    J->val = calloc((size_t)nnz, sizeof *J->val);
-    J->ext_rows = malloc(((size_t)next_nnz + 1) * sizeof *J->ext_rows);
-    J->ext_val = calloc((size_t)next_nnz + 1, sizeof *J->ext_val);
-    if (!J->rowidx || !J->val || !J->ext_rows || !J->ext_val) goto oom;
-    /* pass 2: rows, and greedy colouring on the row sets (rim row excluded) */
-    int ncol = 0, capc = 0;
-    char **used = NULL; /* per colour: flag per extended row */
-    for (int col = 0; col < n; ++col) {
-        J->h[col] = 1e-7 * typical(md, col);
-        if (folded(md, combo, col)) {
-            colour[col] = -1;
-            J->diag[col] = -1;
-            continue;
-        }
-        if (column_rows(&cx, col, &s)) goto oom;
-        int *tmp = malloc(((size_t)s.n + 1) * sizeof *tmp);
-        if (!tmp) goto oom;
-        int ni = 0, ne = 0, touches_ext = 0;
-        for (int k = 0; k < s.n; ++k) {
-            if (s.rows[k] >= nrow) {
-                J->ext_rows[J->ext_ptr[col] + ne++] = s.rows[k] - nrow;
-                touches_ext = 1;
-            } else {
-                tmp[ni++] = s.rows[k];
-            }
-        }
-        int has_rim = 0;
-        for (int k = 0; k < ni; ++k) has_rim |= tmp[k] == J->rim_row;
-        if (touches_ext && J->rim_row >= 0 && !has_rim) tmp[ni++] = J->rim_row;
-        qsort(tmp, (size_t)ni, sizeof *tmp, cmp_int);
-        for (int k = 0; k < ni; ++k) {
-            J->rowidx[J->colptr[col] + k] = tmp[k];
-            if (tmp[k] == col) J->diag[col] = J->colptr[col] + k;
-        }
-        free(tmp);
-        /* colour: rim-state columns alone; others must not share any (non-rim) row */
-        const colinfo ci = column_info(md, col);
-        int chosen = -1;
-        if (ci.kind != K_RIM)
-            for (int c = 0; c < ncol && chosen < 0; ++c) {
-                if (!used[c]) continue;
-                int ok = 1;
-                for (int k = 0; k < s.n && ok; ++k)
-                    if (s.rows[k] != J->rim_row && used[c][s.rows[k]]) ok = 0;
-                if (ok) chosen = c;
-            }
-        if (chosen < 0) {
-            if (ncol == capc) {
-                capc = capc ? 2 * capc : 64;
-                char **u2 = realloc(used, (size_t)capc * sizeof *u2);
-                if (!u2) goto oom;
-                used = u2;
-            }
-            used[ncol] = ci.kind == K_RIM ? NULL : calloc((size_t)next, 1);
-            if (ci.kind != K_RIM && !used[ncol]) goto oom;
-            chosen = ncol++;
-        }
-        if (used[chosen])
-            for (int k = 0; k < s.n; ++k)
-                if (s.rows[k] != J->rim_row) used[chosen][s.rows[k]] = 1;
-        colour[col] = chosen;
-    }
-    for (int c = 0; c < ncol; ++c) free(used[c]);
-    free(used);
-    J->ncolours = ncol;
-    J->colour_ptr = calloc((size_t)ncol + 1, sizeof *J->colour_ptr);
-    J->colour_cols = malloc((size_t)n * sizeof *J->colour_cols);
-    J->y1 = malloc((size_t)nrow * sizeof *J->y1);
-    J->g0 = malloc((size_t)nrow * sizeof *J->g0);
-    J->g1 = malloc((size_t)nrow * sizeof *J->g1);
-    J->rf0 = malloc((size_t)J->nrim * 3 * sizeof *J->rf0);
-    J->rf1 = malloc((size_t)J->nrim * 3 * sizeof *J->rf1);
-    if (!J->colour_ptr || !J->colour_cols || !J->y1 || !J->g0 || !J->g1 || !J->rf0 || !J->rf1) goto oom;
-    for (int col = 0; col < n; ++col)
-        if (colour[col] >= 0) J->colour_ptr[colour[col] + 1]++;
-    for (int c = 0; c < ncol; ++c) J->colour_ptr[c + 1] += J->colour_ptr[c];
-    {
-        int *fill = calloc((size_t)ncol, sizeof *fill);
-        if (!fill) goto oom;
-        for (int col = 0; col < n; ++col)
-            if (colour[col] >= 0) J->colour_cols[J->colour_ptr[colour[col]] + fill[colour[col]]++] = col;
-        free(fill);
-    }
-    free(colour), free(cx.rim_rank), free(cx.elems_of_cell_ptr), free(cx.elems_of_cell), free(s.rows), free(s.mark);
-    return ROTYRE_OK;
-oom:
-    free(colour), free(cx.rim_rank), free(cx.elems_of_cell_ptr), free(cx.elems_of_cell), free(s.rows), free(s.mark);
+    const int ok = !work_init(&w, md, next, n) && J->colptr && J->ext_ptr && J->h && J->hc && J->diag &&
+                   !count_entries(J, md, &w) && !fill_and_colour(J, md, &w, next) && !colour_lists(J, &w);
+    work_free(&w);
+    if (ok) return ROTYRE_OK;
     rt_jac_free(J);
     return rt_err_set(e, ROTYRE_E_NOMEM, "jacobian: out of memory");
 }
@@ -357,8 +400,7 @@ static int jac_eval(rt_jac *J, rt_model *md, double t, const double *y, const do
     rt_model_rim_forces(md, J->rf0);
     double ey[3] = {md->rim.R[3], md->rim.R[4], md->rim.R[5]};
     const double *c = md->rim.c;
-    double *rr = malloc((size_t)J->nrim * 3 * sizeof *rr);
-    if (!rr) return ROTYRE_E_NOMEM;
+    double *rr = J->rr;
     {
         const rt_mesh *m = &md->mesh;
         int k = 0;
@@ -383,10 +425,7 @@ static int jac_eval(rt_jac *J, rt_model *md, double t, const double *y, const do
         }
         st = rt_model_rhs(md, t, J->y1, J->g1);
         J->nevals++;
-        if (st < 0) {
-            free(rr);
-            return st;
-        }
+        if (st < 0) return st;
         rt_model_rim_forces(md, J->rf1);
         for (int k = J->colour_ptr[cl]; k < J->colour_ptr[cl + 1]; ++k) {
             const int col = J->colour_cols[k];
@@ -420,7 +459,6 @@ static int jac_eval(rt_jac *J, rt_model *md, double t, const double *y, const do
             if (pc >= 0) J->y1[pc] = y[pc];
         }
     }
-    free(rr);
     /* leave the model's "last evaluation" outputs at the unperturbed state */
     return rt_model_rhs(md, t, y, J->g1);
 }

@@ -29,6 +29,8 @@ typedef struct rt_jac {
     double *h;                     /* finite-difference step per column */
     double *hc;                    /* step used in the last evaluation */
     double *y1, *g0, *g1, *rf0, *rf1;
+    double *rr;                    /* rim-node positions from the centre (the evaluation's, made here
+                                    * so that an evaluation cannot run out of memory) */
     int nrim;                      /* rim-attached nodes */
     long nevals;                   /* rhs evaluations spent on Jacobians */
     int combo;                     /* columns are position+cj*velocity directions (reduced solver) */

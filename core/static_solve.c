@@ -66,10 +66,10 @@ static int static_factor(rt_static_solver *S, rt_model *md, double t, const doub
 {
     const int nx = S->nx;
     int st = rt_jac_eval(&S->J, md, t, y, S->g);
-    if (st < 0) return rt_err_set(e, st, "static solve: Jacobian evaluation failed");
+    if (st < 0) return rt_err_set(e, st, "static solve at t = %g s: the road could not be evaluated for the Jacobian", t);
     for (int64_t k = 0; k < S->Kp[nx]; ++k) S->Kx[k] = S->J.val[S->map[k]];
-    if (rt_lu_factor(&S->lu, nx, S->Kp, S->Ki, S->Kx, e)) {
-        if (!S->lu.singular) return rt_err_prefix(e, ROTYRE_E_SOLVER, "static solve at t = %g s", t);
+    if ((st = rt_lu_factor(&S->lu, nx, S->Kp, S->Ki, S->Kx, e))) {
+        if (!S->lu.singular) return rt_err_prefix(e, st, "static solve at t = %g s", t);
         return rt_err_set(e, ROTYRE_E_SOLVER,
                           "static solve at t = %g s: the stiffness matrix is singular: the tyre has an "
                           "unconstrained motion or a collapsed cell",
@@ -119,7 +119,7 @@ int rt_static_equilibrium(rt_static_solver *S, rt_model *md, double t, double *y
             fresh = 1;
         }
         for (int k = 0; k < nx; ++k) S->r[k] = -S->r[k];
-        if (rt_lu_solve(&S->lu, S->Kx, S->r, S->dx, 0, e)) return rt_err_prefix(e, ROTYRE_E_SOLVER, "static solve");
+        if ((st = rt_lu_solve(&S->lu, S->Kx, S->r, S->dx, 0, e))) return rt_err_prefix(e, st, "static solve");
         /* backtracking on the force norm with a fresh Jacobian (a full step may overshoot near
          * contact changes); with a reused one a poor step only asks for a fresh Jacobian */
         double lam = 1.0, fnew = 0.0;
