@@ -3,6 +3,8 @@
 
 #include <math.h>
 #include <nvector/nvector_serial.h>
+#include <stdarg.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -43,9 +45,43 @@ typedef struct reduced {
      * rows of the position columns); q indexes J.val */
     int64_t *as_ptr, *as_q, *cp_ptr, *cp_q;
     int *as_p, *cp_row;
+    /* the last call's flag (SUNLinSolLastFlag), and the last failure since
+     * rt_reduced_clear_failure: its status (ROTYRE_*, 0: none) and message */
+    int last_flag, fail_status;
+    rt_err err;
 } reduced;
 
 static reduced *R_(SUNLinearSolver S) { return (reduced *)S->content; }
+
+/* a failed call: its SUNLinearSolver flag is returned, status and message kept for the caller */
+static int fail(reduced *r, int flag, int status, const char *fmt, ...) __attribute__((format(printf, 4, 5)));
+static int fail(reduced *r, int flag, int status, const char *fmt, ...)
+{
+    char why[RT_ERR_LEN];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(why, sizeof why, fmt, ap);
+    va_end(ap);
+    rt_err_set(&r->err, status, "reduced solver: %s", why);
+    r->last_flag = flag, r->fail_status = status;
+    return flag;
+}
+
+/* a failed sparse LU call (its message in r->err): out of memory stops the integrator, a
+ * singular matrix lets it cut the step (h is in the matrix), another failure does not */
+static int lu_failed(reduced *r, int status, int recoverable)
+{
+    rt_err_prefix(&r->err, status, "reduced solver");
+    r->fail_status = status;
+    r->last_flag = status == ROTYRE_E_NOMEM ? SUNLS_MEM_FAIL : recoverable ? SUNLS_PACKAGE_FAIL_REC : SUNLS_PACKAGE_FAIL_UNREC;
+    return r->last_flag;
+}
+
+static int succeeded(reduced *r)
+{
+    r->last_flag = SUNLS_SUCCESS;
+    return SUNLS_SUCCESS;
+}
 
 /* a velocity-like state (node velocity or rim spin): paired with a position, not the position */
 static int velocity_row(const reduced *r, int row)
@@ -216,10 +252,13 @@ static int reduced_setup(reduced *r, double t, const double *y, double cj)
     rt_model *md = r->md;
     r->cj = cj, r->t = t;
     memcpy(r->y0, y, (size_t)r->n * sizeof *r->y0);
-    if (rt_model_rhs(md, t, r->y0, r->g0) < 0) return SUNLS_PACKAGE_FAIL_UNREC;
+    int st = rt_model_rhs(md, t, r->y0, r->g0);
+    if (st < 0)
+        return fail(r, SUNLS_PACKAGE_FAIL_UNREC, st, "set-up at t = %.9g s: the model cannot be evaluated (the road)", t);
     r->epoch = md->input_epoch;
     const long ev0 = r->J.nevals;
-    if (rt_jac_eval_combo(&r->J, md, t, r->y0, r->g0, cj) < 0) return SUNLS_PACKAGE_FAIL_REC;
+    if ((st = rt_jac_eval_combo(&r->J, md, t, r->y0, r->g0, cj)) < 0)
+        return fail(r, SUNLS_PACKAGE_FAIL_REC, st, "set-up at t = %.9g s: the Jacobian cannot be evaluated (the road)", t);
     r->rhs_evals += r->J.nevals - ev0 + 2;
     r->setups++;
     /* blocks: M = cj I - D(s, s) */
@@ -229,7 +268,10 @@ static int reduced_setup(reduced *r, double t, const double *y, double cj)
         for (int i = 0; i < bl->size; ++i)
             for (int j = 0; j < bl->size; ++j)
                 M[i * bl->size + j] = (i == j ? cj : 0.0) - Dval(&r->J, bl->off + i, bl->off + j);
-        if (small_inverse(bl->size, M, bl->Minv)) return SUNLS_PACKAGE_FAIL_REC;
+        if (small_inverse(bl->size, M, bl->Minv))
+            return fail(r, SUNLS_PACKAGE_FAIL_REC, ROTYRE_E_SOLVER,
+                        "set-up at t = %.9g s: singular internal-state block (states %d..%d)", t, bl->off,
+                        bl->off + bl->size - 1);
     }
     /* K = cj^2 I - D(V, P) - A_s Minv C with C = D(S, P), A_s = D(V, S) */
     memset(r->Kx, 0, (size_t)r->Kp[r->np] * sizeof *r->Kx);
@@ -269,10 +311,8 @@ static int reduced_setup(reduced *r, double t, const double *y, double cj)
             }
         }
     }
-    rt_err e;
-    if (rt_lu_factor(&r->lu, r->np, r->Kp, r->Ki, r->Kx, &e))
-        return r->lu.symbolic ? SUNLS_PACKAGE_FAIL_REC : SUNLS_PACKAGE_FAIL_UNREC; /* singular: IDA cuts h */
-    return SUNLS_SUCCESS;
+    if ((st = rt_lu_factor(&r->lu, r->np, r->Kp, r->Ki, r->Kx, &r->err))) return lu_failed(r, st, r->lu.symbolic != NULL);
+    return succeeded(r);
 }
 
 /* Solve J x = b, J = cj I - dg/dy at the set-up point (docs/theory.md §9.2). */
@@ -303,8 +343,10 @@ static int reduced_solve(reduced *r, const double *b, double *out)
     memset(r->g1, 0, (size_t)n * sizeof *r->g1);
     /* the host replaced the rim / ground motion since the set-up: the difference below must
      * see the same motion on both sides, so re-evaluate the set-up point once */
+    int st;
     if (bmax > 0 && r->epoch != md->input_epoch) {
-        if (rt_model_rhs(md, r->t, r->y0, r->g0) < 0) return SUNLS_PACKAGE_FAIL_REC;
+        if ((st = rt_model_rhs(md, r->t, r->y0, r->g0)) < 0)
+            return fail(r, SUNLS_PACKAGE_FAIL_REC, st, "solve at t = %.9g s: the model cannot be evaluated (the road)", r->t);
         r->rhs_evals++;
         r->epoch = md->input_epoch;
     }
@@ -312,7 +354,8 @@ static int reduced_solve(reduced *r, const double *b, double *out)
         const double eps = 1e-7 / bmax;
         memcpy(r->yd, r->y0, (size_t)n * sizeof *r->yd);
         for (int k = 0; k < r->np; ++k) r->yd[r->vel_of_p[k]] += eps * b[r->pos_of_p[k]];
-        if (rt_model_rhs(md, r->t, r->yd, r->g1) < 0) return SUNLS_PACKAGE_FAIL_REC;
+        if ((st = rt_model_rhs(md, r->t, r->yd, r->g1)) < 0)
+            return fail(r, SUNLS_PACKAGE_FAIL_REC, st, "solve at t = %.9g s: the model cannot be evaluated (the road)", r->t);
         r->rhs_evals++;
         for (int k = 0; k < n; ++k) r->g1[k] = (r->g1[k] - r->g0[k]) / eps; /* = D_v b_x */
     }
@@ -336,8 +379,7 @@ static int reduced_solve(reduced *r, const double *b, double *out)
             for (int64_t i = r->as_ptr[c]; i < r->as_ptr[c + 1]; ++i) r->rhs[r->as_p[i]] += J->val[r->as_q[i]] * r->tb[sc];
         }
     }
-    rt_err e;
-    if (rt_lu_solve(&r->lu, r->Kx, r->rhs, r->dx, 0, &e)) return SUNLS_PACKAGE_FAIL_REC;
+    if ((st = rt_lu_solve(&r->lu, r->Kx, r->rhs, r->dx, 0, &r->err))) return lu_failed(r, st, 1);
     /* back substitution */
     for (int k = 0; k < r->np; ++k) {
         const int pv = r->vel_of_p[k], px = r->pos_of_p[k];
@@ -357,7 +399,7 @@ static int reduced_solve(reduced *r, const double *b, double *out)
             out[bl->off + i] = s;
         }
     }
-    return SUNLS_SUCCESS;
+    return succeeded(r);
 }
 
 static int lsfree(SUNLinearSolver S)
@@ -376,6 +418,22 @@ static int lsfree(SUNLinearSolver S)
     S->content = NULL;
     SUNLinSolFreeEmpty(S);
     return SUNLS_SUCCESS;
+}
+
+static sunindextype lslastflag(SUNLinearSolver S) { return R_(S)->last_flag; }
+
+int rt_reduced_failure(SUNLinearSolver S, const char **msg)
+{
+    const reduced *r = R_(S);
+    if (msg) *msg = r->fail_status ? r->err.msg : "";
+    return r->fail_status;
+}
+
+void rt_reduced_clear_failure(SUNLinearSolver S)
+{
+    reduced *r = R_(S);
+    r->fail_status = 0;
+    rt_err_clear(&r->err);
 }
 
 long rt_reduced_rhs_evals(SUNLinearSolver S) { return R_(S)->rhs_evals; }
@@ -425,15 +483,15 @@ static int build_solve_lists(reduced *r)
     return 0;
 }
 
-SUNLinearSolver rt_reduced_solver(rt_model *md, void *ida, SUNContext ctx, rt_err *e)
+int rt_reduced_solver(SUNLinearSolver *out, rt_model *md, void *ida, SUNContext ctx, rt_err *e)
 {
+    *out = NULL;
     SUNLinearSolver S = SUNLinSolNewEmpty(ctx);
     reduced *r = calloc(1, sizeof *r);
     if (!S || !r) {
         free(r);
         if (S) SUNLinSolFreeEmpty(S);
-        rt_err_set(e, ROTYRE_E_NOMEM, "reduced solver: out of memory");
-        return NULL;
+        return rt_err_set(e, ROTYRE_E_NOMEM, "reduced solver: out of memory");
     }
     S->content = r;
     S->ops->gettype = lstype;
@@ -441,6 +499,7 @@ SUNLinearSolver rt_reduced_solver(rt_model *md, void *ida, SUNContext ctx, rt_er
     S->ops->initialize = lsinit;
     S->ops->setup = lssetup;
     S->ops->solve = lssolve;
+    S->ops->lastflag = lslastflag;
     S->ops->free = lsfree;
     r->md = md, r->ida = ida;
     const rt_mesh *m = &md->mesh;
@@ -481,16 +540,17 @@ SUNLinearSolver rt_reduced_solver(rt_model *md, void *ida, SUNContext ctx, rt_er
         r->blk[b].off = md->off_zb + 2 * k, r->blk[b].size = 2;
         for (int i = 0; i < 2; ++i) r->blk_of_state[md->off_zb + 2 * k + i] = b;
     }
-    if (rt_jac_build_combo(&r->J, md, e)) {
+    const int st = rt_jac_build_combo(&r->J, md, e);
+    if (st) {
         lsfree(S);
-        return NULL;
+        return st;
     }
     if (build_pattern(r) || build_solve_lists(r)) goto oom;
     rt_lu_init(&r->lu);
     r->lu.nested_dissection = 1, r->lu.no_refinement = 1;
-    return S;
+    *out = S;
+    return ROTYRE_OK;
 oom:
     lsfree(S);
-    rt_err_set(e, ROTYRE_E_NOMEM, "reduced solver: out of memory");
-    return NULL;
+    return rt_err_set(e, ROTYRE_E_NOMEM, "reduced solver: out of memory");
 }

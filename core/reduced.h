@@ -15,14 +15,24 @@
 #include "model.h"
 
 /**
- * The solver, seen by IDA as a direct solver on a 1x1 stand-in matrix: the IDA Jacobian
+ * The solver (*out), seen by IDA as a direct solver on a 1x1 stand-in matrix: the IDA Jacobian
  * callback must call rt_reduced_setup_at(t, y, cj) (finite differences, assembly, LU).
+ * Returns a status (e says why).
  */
-SUNLinearSolver rt_reduced_solver(rt_model *md, void *ida, SUNContext ctx, rt_err *e);
+int rt_reduced_solver(SUNLinearSolver *out, rt_model *md, void *ida, SUNContext ctx, rt_err *e);
 
 /** Set up at (t, y) with the given cj, and solve J x = b (also used by tests; ida may be NULL). */
 int rt_reduced_setup_at(SUNLinearSolver S, double t, const double *y, double cj);
 int rt_reduced_solve(SUNLinearSolver S, const double *b, double *x);
+
+/**
+ * Set-up and solve return SUNLinearSolver flags, and SUNLinSolLastFlag(S) is the last one; a
+ * failure also keeps its ROTYRE_* status and message "reduced solver: ..." (the LU's reason
+ * included) until rt_reduced_clear_failure: rt_reduced_failure returns that status (0: none
+ * since) and sets *msg (may be NULL).
+ */
+int rt_reduced_failure(SUNLinearSolver S, const char **msg);
+void rt_reduced_clear_failure(SUNLinearSolver S);
 
 /** rhs evaluations spent by the solver (Jacobian sweeps and directional derivatives). */
 long rt_reduced_rhs_evals(SUNLinearSolver S);

@@ -341,7 +341,7 @@ int rotyre_sim_advance(rotyre_sim *s, double t, const rotyre_wheel_state *k, rot
         if (st) return st;
     }
     s->at_pending = 0;
-    rt_transient_set_stop(s->tr, t);
+    if ((st = rt_transient_set_stop(s->tr, t, e))) return st;
     st = rt_transient_advance(s->tr, t, e);
     s->at_pending = 1; /* even on failure the integrator has left the accepted state */
     if (st) return st;

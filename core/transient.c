@@ -42,6 +42,8 @@ struct rt_transient {
     double wall_residual;        /* [s] in IDA's residual calls */
     long residual_calls;
     double wall_full_jac;        /* [s] in the full path's Jacobian callback */
+    int full_jac_status;         /* the full path's last failed Jacobian (0: none since the advance began) */
+    double full_jac_t;
 };
 
 /* Preconditioner refresh policy (docs/theory.md §9.3): the factorisation is the expensive part,
@@ -80,7 +82,10 @@ static int jacobian(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp, N_Ve
     const double w0 = rt_wall_seconds();
     int st = rt_jac_eval(J, tr->md, t, N_VGetArrayPointer(y), NULL);
     tr->wall_full_jac += rt_wall_seconds() - w0;
-    if (st < 0) return -1;
+    if (st < 0) {
+        tr->full_jac_status = st, tr->full_jac_t = t;
+        return -1;
+    }
     sunindextype *cp = SUNSparseMatrix_IndexPointers(A), *ri = SUNSparseMatrix_IndexValues(A);
     sunrealtype *v = SUNSparseMatrix_Data(A);
     for (int c = 0; c <= J->ncols; ++c) cp[c] = (sunindextype)J->colptr[c];
@@ -92,13 +97,15 @@ static int jacobian(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp, N_Ve
     return 0;
 }
 
+/* a SUNLinearSolver flag as IDA's callbacks return it: 0, > 0 recoverable (IDA cuts the step), < 0 not */
+static int ida_flag(int ls_flag) { return ls_flag == SUNLS_SUCCESS ? 0 : ls_flag > 0 ? 1 : -1; }
+
 static int jacobian_reduced(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp, N_Vector r, SUNMatrix A,
                             void *user, N_Vector t1, N_Vector t2, N_Vector t3)
 {
     (void)yp, (void)r, (void)A, (void)t1, (void)t2, (void)t3;
     rt_transient *tr = user;
-    const int st = rt_reduced_setup_at(tr->LS, t, N_VGetArrayPointer(y), cj);
-    return st == SUNLS_SUCCESS ? 0 : (st == SUNLS_PACKAGE_FAIL_REC ? 1 : -1);
+    return ida_flag(rt_reduced_setup_at(tr->LS, t, N_VGetArrayPointer(y), cj));
 }
 
 static int precond_setup(sunrealtype t, N_Vector y, N_Vector yp, N_Vector r, sunrealtype cj, void *user)
@@ -114,7 +121,7 @@ static int precond_setup(sunrealtype t, N_Vector y, N_Vector yp, N_Vector r, sun
     const int st = rt_reduced_setup_at(tr->PC, t, N_VGetArrayPointer(y), cj);
     if (st != SUNLS_SUCCESS) {
         tr->pc_ready = 0;
-        return st == SUNLS_PACKAGE_FAIL_REC ? 1 : -1;
+        return ida_flag(st);
     }
     tr->pc_ready = 1, tr->pc_nst = nst, tr->pc_ncfn = ncfn, tr->pc_cj = cj;
     return 0;
@@ -125,8 +132,7 @@ static int precond_solve(sunrealtype t, N_Vector y, N_Vector yp, N_Vector r, N_V
 {
     (void)t, (void)y, (void)yp, (void)r, (void)cj, (void)delta;
     rt_transient *tr = user;
-    const int st = rt_reduced_solve(tr->PC, N_VGetArrayPointer(rv), N_VGetArrayPointer(zv));
-    return st == SUNLS_SUCCESS ? 0 : 1;
+    return ida_flag(rt_reduced_solve(tr->PC, N_VGetArrayPointer(rv), N_VGetArrayPointer(zv)));
 }
 
 static void error_handler(int code, const char *module, const char *function, char *msg, void *user)
@@ -222,84 +228,137 @@ void rt_transient_error_weights(const rt_transient *tr, const double *y, double 
     if (wv) N_VDestroy(wv);
 }
 
-int rt_transient_init(rt_transient **out, rt_model *md, double t0, const double *y0, rt_err *e)
+/* ROTYRE_LINEAR_SOLVER: krylov (the default, also when unset or empty), reduced or full; any
+ * other value is an error, so that a misspelt reference run does not quietly use another */
+static int choose_linear_solver(rt_transient *tr, rt_err *e)
 {
-    *out = NULL;
-    rt_transient *tr = calloc(1, sizeof *tr);
-    if (!tr) return rt_err_set(e, ROTYRE_E_NOMEM, "transient: out of memory");
-    tr->md = md;
-    tr->t = t0;
-    const int n = md->n;
-    /* linear solver: "krylov" (default), "reduced" (direct, positions only) or "full" (KLU on
-     * the whole Jacobian, the reference the others are tested against) */
     const char *ls = getenv("ROTYRE_LINEAR_SOLVER");
-    tr->krylov = !ls || !strcmp(ls, "krylov");
-    tr->reduced = !ls || strcmp(ls, "full");
-    int st = tr->reduced ? ROTYRE_OK : rt_jac_build(&tr->J, md, 0, e);
-    if (st) {
-        free(tr);
-        return st;
-    }
+    if (!ls || !ls[0] || !strcmp(ls, "krylov")) tr->krylov = tr->reduced = 1;
+    else if (!strcmp(ls, "reduced")) tr->reduced = 1;
+    else if (strcmp(ls, "full"))
+        return rt_err_set(e, ROTYRE_E_ARG,
+                          "transient: ROTYRE_LINEAR_SOLVER = '%.64s' is not a linear solver: krylov (the default), "
+                          "reduced or full",
+                          ls);
+    return ROTYRE_OK;
+}
+
+/* a failed SUNDIALS set-up call as a located error, with IDA's own message when it gave one
+ * (mem_fail: the flag that call returns when out of memory) */
+static int sundials_check(rt_transient *tr, int flag, int mem_fail, const char *call, rt_err *e)
+{
+    if (flag == 0) return ROTYRE_OK;
+    return rt_err_set(e, flag == mem_fail ? ROTYRE_E_NOMEM : ROTYRE_E_SOLVER, "transient: %s failed (flag %d)%s%s", call,
+                      flag, tr->ida_msg[0] ? ": " : "", tr->ida_msg);
+}
+
+static int ida_check(rt_transient *tr, int flag, const char *call, rt_err *e)
+{
+    return sundials_check(tr, flag, IDA_MEM_FAIL, call, e);
+}
+
+static int idals_check(rt_transient *tr, int flag, const char *call, rt_err *e)
+{
+    return sundials_check(tr, flag, IDALS_MEM_FAIL, call, e);
+}
+
+static int out_of_memory(rt_err *e) { return rt_err_set(e, ROTYRE_E_NOMEM, "transient: out of memory"); }
+
+static int make_vectors(rt_transient *tr, int n, rt_err *e)
+{
     tr->g = malloc((size_t)n * sizeof *tr->g);
-    if (!tr->g || SUNContext_Create(NULL, &tr->ctx)) goto fail;
+    if (!tr->g || SUNContext_Create(NULL, &tr->ctx)) return out_of_memory(e);
     tr->y = N_VNew_Serial(n, tr->ctx);
     tr->yp = N_VNew_Serial(n, tr->ctx);
     tr->atol = N_VNew_Serial(n, tr->ctx);
     tr->ewt = N_VNew_Serial(n, tr->ctx);
     tr->ele = N_VNew_Serial(n, tr->ctx);
-    if (!tr->y || !tr->yp || !tr->atol || !tr->ewt || !tr->ele) goto fail;
-    memcpy(N_VGetArrayPointer(tr->y), y0, (size_t)n * sizeof *y0);
-    st = rt_model_rhs(md, t0, y0, N_VGetArrayPointer(tr->yp));
-    if (st < 0) {
-        rt_transient_free(tr);
-        return rt_err_set(e, st, "transient: the initial state cannot be evaluated (road undefined)");
-    }
-    set_atol(tr);
-    tr->ida = IDACreate(tr->ctx);
-    if (!tr->ida) goto fail;
-    IDASetErrHandlerFn(tr->ida, error_handler, tr);
-    if (IDAInit(tr->ida, residual, t0, tr->y, tr->yp) || IDAWFtolerances(tr->ida, error_weights) ||
-        IDASetUserData(tr->ida, tr))
-        goto fail;
-    if (tr->krylov) {
-        tr->PC = rt_reduced_solver(md, NULL, tr->ctx, e);
-        if (!tr->PC) {
-            rt_transient_free(tr);
-            return ROTYRE_E_SOLVER;
-        }
-        tr->LS = SUNLinSol_SPGMR(tr->y, SUN_PREC_LEFT, KRYLOV_MAXL, tr->ctx);
-        if (!tr->LS || IDASetLinearSolver(tr->ida, tr->LS, NULL) ||
-            IDASetPreconditioner(tr->ida, precond_setup, precond_solve))
-            goto fail;
-    } else if (tr->reduced) {
-        /* the reduced solver as IDA's direct solver */
-        tr->LS = rt_reduced_solver(md, tr->ida, tr->ctx, e);
-        if (!tr->LS) {
-            rt_transient_free(tr);
-            return ROTYRE_E_SOLVER;
-        }
-        tr->A = SUNDenseMatrix(1, 1, tr->ctx);
-        if (!tr->A || IDASetLinearSolver(tr->ida, tr->LS, tr->A) || IDASetJacFn(tr->ida, jacobian_reduced)) goto fail;
-    } else {
-        tr->A = SUNSparseMatrix(n, n, tr->J.nnz, CSC_MAT, tr->ctx);
-        if (!tr->A) goto fail;
-        tr->LS = SUNLinSol_KLU(tr->y, tr->A, tr->ctx);
-        if (!tr->LS || IDASetLinearSolver(tr->ida, tr->LS, tr->A) || IDASetJacFn(tr->ida, jacobian)) goto fail;
-        SUNLinSol_KLUSetOrdering(tr->LS, 0); /* AMD: less fill than COLAMD on this grid */
-    }
-    IDASetMaxNumSteps(tr->ida, md->p->max_steps);
-    if (md->p->max_step > 0) IDASetMaxStep(tr->ida, md->p->max_step);
-    IDASetInitStep(tr->ida, 1e-6);
+    return tr->y && tr->yp && tr->atol && tr->ewt && tr->ele ? ROTYRE_OK : out_of_memory(e);
+}
+
+static int make_ida(rt_transient *tr, double t0, rt_err *e)
+{
+    if (!(tr->ida = IDACreate(tr->ctx))) return out_of_memory(e);
+    int st = ida_check(tr, IDASetErrHandlerFn(tr->ida, error_handler, tr), "IDASetErrHandlerFn", e);
+    if (!st) st = ida_check(tr, IDAInit(tr->ida, residual, t0, tr->y, tr->yp), "IDAInit", e);
+    if (!st) st = ida_check(tr, IDAWFtolerances(tr->ida, error_weights), "IDAWFtolerances", e);
+    if (!st) st = ida_check(tr, IDASetUserData(tr->ida, tr), "IDASetUserData", e);
+    return st;
+}
+
+/* GMRES on the exact Newton matrix, the reduced solver as its preconditioner */
+static int attach_krylov(rt_transient *tr, rt_model *md, rt_err *e)
+{
+    int st = rt_reduced_solver(&tr->PC, md, NULL, tr->ctx, e);
+    if (st) return st;
+    if (!(tr->LS = SUNLinSol_SPGMR(tr->y, SUN_PREC_LEFT, KRYLOV_MAXL, tr->ctx))) return out_of_memory(e);
+    st = idals_check(tr, IDASetLinearSolver(tr->ida, tr->LS, NULL), "IDASetLinearSolver", e);
+    if (!st) st = idals_check(tr, IDASetPreconditioner(tr->ida, precond_setup, precond_solve), "IDASetPreconditioner", e);
+    return st;
+}
+
+/* the reduced solver as IDA's direct solver */
+static int attach_reduced(rt_transient *tr, rt_model *md, rt_err *e)
+{
+    int st = rt_reduced_solver(&tr->LS, md, tr->ida, tr->ctx, e);
+    if (st) return st;
+    if (!(tr->A = SUNDenseMatrix(1, 1, tr->ctx))) return out_of_memory(e);
+    st = idals_check(tr, IDASetLinearSolver(tr->ida, tr->LS, tr->A), "IDASetLinearSolver", e);
+    if (!st) st = idals_check(tr, IDASetJacFn(tr->ida, jacobian_reduced), "IDASetJacFn", e);
+    return st;
+}
+
+/* KLU on the whole coloured-FD Jacobian (the reference) */
+static int attach_full(rt_transient *tr, int n, rt_err *e)
+{
+    if (!(tr->A = SUNSparseMatrix(n, n, tr->J.nnz, CSC_MAT, tr->ctx))) return out_of_memory(e);
+    if (!(tr->LS = SUNLinSol_KLU(tr->y, tr->A, tr->ctx))) return out_of_memory(e);
+    int st = idals_check(tr, IDASetLinearSolver(tr->ida, tr->LS, tr->A), "IDASetLinearSolver", e);
+    if (!st) st = idals_check(tr, IDASetJacFn(tr->ida, jacobian), "IDASetJacFn", e);
+    /* AMD: less fill than COLAMD on this grid */
+    if (!st) st = sundials_check(tr, SUNLinSol_KLUSetOrdering(tr->LS, 0), SUNLS_MEM_FAIL, "SUNLinSol_KLUSetOrdering", e);
+    return st;
+}
+
+static int set_options(rt_transient *tr, const rt_tyre_params *p, rt_err *e)
+{
+    int st = ida_check(tr, IDASetMaxNumSteps(tr->ida, p->max_steps), "IDASetMaxNumSteps", e);
+    if (!st) st = ida_check(tr, IDASetMaxStep(tr->ida, p->max_step), "IDASetMaxStep", e); /* 0: no limit */
+    if (!st) st = ida_check(tr, IDASetInitStep(tr->ida, 1e-6), "IDASetInitStep", e);
     /* contact and friction states are strongly nonlinear: a few more modified-Newton
      * iterations are far cheaper than a new finite-difference Jacobian */
-    IDASetMaxNonlinIters(tr->ida, 8);
+    if (!st) st = ida_check(tr, IDASetMaxNonlinIters(tr->ida, 8), "IDASetMaxNonlinIters", e);
+    return st;
+}
+
+int rt_transient_init(rt_transient **out, rt_model *md, double t0, const double *y0, rt_err *e)
+{
+    *out = NULL;
+    rt_transient *tr = calloc(1, sizeof *tr);
+    if (!tr) return out_of_memory(e);
+    tr->md = md;
+    tr->t = t0;
+    const int n = md->n;
+    int st = choose_linear_solver(tr, e);
+    if (!st && !tr->reduced) st = rt_jac_build(&tr->J, md, 0, e);
+    if (!st) st = make_vectors(tr, n, e);
+    if (!st) {
+        memcpy(N_VGetArrayPointer(tr->y), y0, (size_t)n * sizeof *y0);
+        if ((st = rt_model_rhs(md, t0, y0, N_VGetArrayPointer(tr->yp))) < 0)
+            st = rt_err_set(e, st, "transient: the initial state cannot be evaluated (road undefined)");
+    }
+    if (!st) {
+        set_atol(tr);
+        st = make_ida(tr, t0, e);
+    }
+    if (!st) st = tr->krylov ? attach_krylov(tr, md, e) : tr->reduced ? attach_reduced(tr, md, e) : attach_full(tr, n, e);
+    if (!st) st = set_options(tr, md->p, e);
+    if (st) {
+        rt_transient_free(tr);
+        return st;
+    }
     *out = tr;
     return ROTYRE_OK;
-fail:;
-    char msg[512];
-    snprintf(msg, sizeof msg, "%s", tr->ida_msg);
-    rt_transient_free(tr);
-    return rt_err_set(e, ROTYRE_E_SOLVER, "transient: IDA/KLU set-up failed%s%s", msg[0] ? ": " : "", msg);
 }
 
 /* Each block's share of the squared weighted rms norm of IDA's local error estimate of the
@@ -328,22 +387,53 @@ static double error_shares(rt_transient *tr, double share[RT_ERR_BLOCKS])
     return sqrt(sum / md->n);
 }
 
+/* the linear solver's last failure during the current IDASolve: its status (0: none) and why */
+static int linear_solver_failure(const rt_transient *tr, char *why, size_t size)
+{
+    why[0] = '\0';
+    if (tr->reduced) {
+        const char *msg = "";
+        const int st = rt_reduced_failure(tr->krylov ? tr->PC : tr->LS, &msg);
+        snprintf(why, size, "%s", msg);
+        return st;
+    }
+    if (tr->full_jac_status)
+        snprintf(why, size, "full Jacobian at t = %.9g s: the model cannot be evaluated (the road)", tr->full_jac_t);
+    return tr->full_jac_status;
+}
+
+static void clear_linear_solver_failure(rt_transient *tr)
+{
+    if (tr->reduced) rt_reduced_clear_failure(tr->krylov ? tr->PC : tr->LS);
+    tr->full_jac_status = 0;
+}
+
+/* IDASolve failed: the road, else the linear solver's reason and IDA's (out of memory: E_NOMEM) */
+static int advance_failed(rt_transient *tr, int flag, double tret, rt_err *e)
+{
+    if (tr->rhs_status < 0)
+        return rt_err_set(e, ROTYRE_E_SOLVER, "transient: stopped at t = %.6g s: the road is undefined under a tread "
+                                              "element (outside a road whose border mode is 'error')",
+                          tret);
+    char why[RT_ERR_LEN];
+    const int ls = linear_solver_failure(tr, why, sizeof why);
+    /* the linear solver's reason first: IDA's only says that its set-up or solve failed */
+    return rt_err_set(e, ls == ROTYRE_E_NOMEM ? ROTYRE_E_NOMEM : ROTYRE_E_SOLVER,
+                      "transient: IDA failed at t = %.6g s (flag %d): %s%s%s", tret, flag, why, ls ? "; " : "",
+                      tr->ida_msg[0] ? tr->ida_msg : "no message");
+}
+
 int rt_transient_advance(rt_transient *tr, double tout, rt_err *e)
 {
     if (tout <= tr->t) return ROTYRE_OK;
     sunrealtype tret = tr->t;
+    tr->ida_msg[0] = '\0';
+    clear_linear_solver_failure(tr);
     /* IDA steps past tout and interpolates (no fixed step); a stop time is set only when the
      * caller's input changes there (rt_transient_set_stop) */
     int flag = IDASolve(tr->ida, tout, &tret, tr->y, tr->yp, IDA_NORMAL);
     tr->t = tret;
-    if (flag < 0) {
-        if (tr->rhs_status < 0)
-            return rt_err_set(e, ROTYRE_E_SOLVER, "transient: stopped at t = %.6g s: the road is undefined under a tread "
-                                                  "element (outside a road whose border mode is 'error')",
-                              tret);
-        return rt_err_set(e, ROTYRE_E_SOLVER, "transient: IDA failed at t = %.6g s (flag %d): %s", tret, flag,
-                          tr->ida_msg[0] ? tr->ida_msg : "no message");
-    }
+    if (flag < 0) return advance_failed(tr, flag, tret, e);
     /* outputs of the model at the returned state */
     rt_model_rhs(tr->md, tr->t, N_VGetArrayPointer(tr->y), tr->g);
     double share[RT_ERR_BLOCKS];
@@ -384,15 +474,17 @@ int rt_transient_reset(rt_transient *tr, double t, const double *y, rt_err *e)
     memcpy(N_VGetArrayPointer(tr->y), y, (size_t)tr->md->n * sizeof *y);
     if (rt_model_rhs(tr->md, t, y, N_VGetArrayPointer(tr->yp)) < 0)
         return rt_err_set(e, ROTYRE_E_SOLVER, "transient reset at t = %g s: the state cannot be evaluated", t);
+    tr->ida_msg[0] = '\0';
     if (IDAReInit(tr->ida, t, tr->y, tr->yp))
         return rt_err_set(e, ROTYRE_E_SOLVER, "transient reset: IDAReInit failed: %s", tr->ida_msg);
     tr->t = t;
     return ROTYRE_OK;
 }
 
-int rt_transient_set_stop(rt_transient *tr, double tstop)
+int rt_transient_set_stop(rt_transient *tr, double tstop, rt_err *e)
 {
-    return IDASetStopTime(tr->ida, tstop) ? ROTYRE_E_SOLVER : ROTYRE_OK;
+    tr->ida_msg[0] = '\0';
+    return ida_check(tr, IDASetStopTime(tr->ida, tstop), "IDASetStopTime", e);
 }
 
 double rt_transient_time(const rt_transient *tr) { return tr->t; }

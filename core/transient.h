@@ -32,13 +32,15 @@ typedef struct rt_solver_stats {
 
 typedef struct rt_transient rt_transient;
 
-/** Create the integrator for model md from (t0, y0). */
+/** Create the integrator for model md from (t0, y0); the linear solver from the environment's
+ *  ROTYRE_LINEAR_SOLVER (krylov, the default; reduced; full; another value is an error). */
 int rt_transient_init(rt_transient **out, rt_model *md, double t0, const double *y0, rt_err *e);
 void rt_transient_free(rt_transient *tr);
 
 /**
- * Integrate to tout. On failure returns ROTYRE_E_SOLVER with the time reached and IDA's
- * reason; the state stays at the last successful step.
+ * Integrate to tout. On failure returns ROTYRE_E_SOLVER (ROTYRE_E_NOMEM when the linear solver
+ * ran out of memory) with the time reached, IDA's reason and the linear solver's last failure;
+ * the state stays at the last successful step.
  */
 int rt_transient_advance(rt_transient *tr, double tout, rt_err *e);
 
@@ -55,8 +57,9 @@ int rt_transient_restart(rt_transient *tr, double t, const double *y, double h0,
 /** The step size IDA would try next. */
 double rt_transient_next_step(const rt_transient *tr);
 
-/** Do not step past tstop (an input changes there, e.g. the next STI call). */
-int rt_transient_set_stop(rt_transient *tr, double tstop);
+/** Do not step past tstop (an input changes there, e.g. the next STI call); an error if IDA
+ *  refuses it (a tstop behind its current time). */
+int rt_transient_set_stop(rt_transient *tr, double tstop, rt_err *e);
 
 double rt_transient_time(const rt_transient *tr);
 const double *rt_transient_state(const rt_transient *tr);

@@ -10,3 +10,6 @@ function(rotyre_add_oom_test name)
 endfunction()
 
 rotyre_add_oom_test(test_oom_tir SOURCES test_oom_tir.c LIBS rotyre_core rotyre_roads rotyre_base ARGS ${ROTYRE_SOURCE_DIR})
+# the reduced solver's kept failure (its LU out of memory) in the transient's message
+rotyre_add_oom_test(test_reduced_failure SOURCES test_reduced_failure.c LIBS rotyre_core rotyre_roads rotyre_base
+                    ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir)

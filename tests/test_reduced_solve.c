@@ -53,8 +53,8 @@ int main(int argc, char **argv)
 
     SUNContext ctx;
     CHECK(SUNContext_Create(NULL, &ctx) == 0);
-    SUNLinearSolver S = rt_reduced_solver(md, NULL, ctx, &e);
-    CHECK_MSG(S != NULL, "%s", e.msg);
+    SUNLinearSolver S = NULL;
+    CHECK_MSG(rt_reduced_solver(&S, md, NULL, ctx, &e) == ROTYRE_OK && S, "%s", e.msg);
     const double cj = 1e4;
     CHECK(rt_reduced_setup_at(S, 0.0, y, cj) == 0);
 
