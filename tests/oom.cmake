@@ -10,6 +10,12 @@ function(rotyre_add_oom_test name)
 endfunction()
 
 rotyre_add_oom_test(test_oom_tir SOURCES test_oom_tir.c LIBS rotyre_core rotyre_roads rotyre_base ARGS ${ROTYRE_SOURCE_DIR})
+rotyre_add_oom_test(test_oom_build SOURCES test_oom_build.c LIBS rotyre_core rotyre_roads rotyre_base
+                    ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir)
+# every allocation, and the public entry points (minutes; under ASan: ctest -R oom in that build)
+add_test(NAME test_oom_build_every COMMAND test_oom_build ${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir --every
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(test_oom_build_every PROPERTIES LABELS validation TIMEOUT 7200 ENVIRONMENT "${ROTYRE_TEST_ENV}")
 # the reduced solver's kept failure (its LU out of memory) in the transient's message
 rotyre_add_oom_test(test_reduced_failure SOURCES test_reduced_failure.c LIBS rotyre_core rotyre_roads rotyre_base
                     ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir)
