@@ -19,3 +19,10 @@ set_tests_properties(test_oom_build_every PROPERTIES LABELS validation TIMEOUT 7
 # the reduced solver's kept failure (its LU out of memory) in the transient's message
 rotyre_add_oom_test(test_reduced_failure SOURCES test_reduced_failure.c LIBS rotyre_core rotyre_roads rotyre_base
                     ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir)
+# the linearisation from the coarse tyre's steady rolling at 10 m/s (solved once, outside the count)
+rotyre_add_oom_test(test_oom_linearise SOURCES test_oom_linearise.c LIBS rotyre_linear rotyre_core rotyre_roads rotyre_base
+                    ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir 10)
+set_tests_properties(test_oom_linearise PROPERTIES TIMEOUT 900)
+add_test(NAME test_oom_linearise_every COMMAND test_oom_linearise ${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir 10 --every
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(test_oom_linearise_every PROPERTIES LABELS validation TIMEOUT 10800 ENVIRONMENT "${ROTYRE_TEST_ENV}")
