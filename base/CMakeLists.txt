@@ -1,7 +1,7 @@
 # base: error text, the TeimOrbit file syntax shared by roads (.rdf) and core (.tir), and
 # the Welch spectral estimator (FFTW) and spectral peak picking used by roads, linear and
 # the validation jobs.
-add_library(rotyre_base STATIC rt_error.c rt_file.c teim.c api_common.c welch.c spectrum_peak.c resonance_peaks.c
+add_library(rotyre_base STATIC rt_error.c rt_file.c teim.c name_set.c api_common.c welch.c spectrum_peak.c resonance_peaks.c
             libguard.c)
 target_include_directories(rotyre_base PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # libfftw3_threads: fftw_make_planner_thread_safe (libguard.c); Threads: the guards' mutexes

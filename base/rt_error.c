@@ -7,13 +7,58 @@
 
 #include "rotyre/rotyre.h"
 
+/* length of the UTF-8 sequence of a printable character at p (1..4), 0 if there is none:
+   invalid or overlong bytes, surrogates, C1 controls */
+static size_t utf8_printable(const unsigned char *p)
+{
+    const unsigned char c = p[0];
+    if (c < 0x80) return c >= 0x20 && c != 0x7f;
+    size_t n;
+    unsigned lo = 0x80, hi = 0xbf; /* the allowed range of the second byte */
+    if (c >= 0xc2 && c <= 0xdf) n = 2, lo = c == 0xc2 ? 0xa0 : 0x80; /* C2 80..9F: C1 controls */
+    else if (c >= 0xe0 && c <= 0xef) n = 3, lo = c == 0xe0 ? 0xa0 : 0x80, hi = c == 0xed ? 0x9f : 0xbf;
+    else if (c >= 0xf0 && c <= 0xf4) n = 4, lo = c == 0xf0 ? 0x90 : 0x80, hi = c == 0xf4 ? 0x8f : 0xbf;
+    else return 0;
+    if (p[1] < lo || p[1] > hi) return 0;
+    for (size_t k = 2; k < n; ++k)
+        if ((p[k] & 0xc0) != 0x80) return 0;
+    return n;
+}
+
+/* escape from *p on into out (cap > 0) while whole characters and escapes fit; *p advances */
+static size_t escape_some(const unsigned char **p, char *out, size_t cap)
+{
+    static const char hex[] = "0123456789abcdef";
+    size_t k = 0;
+    while (**p) {
+        const size_t n = utf8_printable(*p);
+        if (n) {
+            if (k + n >= cap) break;
+            memcpy(out + k, *p, n), k += n, *p += n;
+        } else {
+            if (k + 4 >= cap) break;
+            out[k++] = '\\', out[k++] = 'x', out[k++] = hex[**p >> 4], out[k++] = hex[**p & 15], ++*p;
+        }
+    }
+    out[k] = '\0';
+    return k;
+}
+
+size_t rt_escape_text(const char *s, char *out, size_t cap)
+{
+    const unsigned char *p = (const unsigned char *)s;
+    return escape_some(&p, out, cap);
+}
+
 int rt_err_set(rt_err *e, int status, const char *fmt, ...)
 {
     if (!e) return status;
+    char raw[RT_ERR_LEN];
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(e->msg, sizeof e->msg, fmt, ap);
+    vsnprintf(raw, sizeof raw, fmt, ap);
     va_end(ap);
+    rt_escape_text(raw, e->msg, sizeof e->msg);
     return status;
 }
 
@@ -23,8 +68,9 @@ int rt_err_prefix(rt_err *e, int status, const char *fmt, ...)
     char head[RT_ERR_LEN], old[RT_ERR_LEN];
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(head, sizeof head, fmt, ap);
+    vsnprintf(old, sizeof old, fmt, ap);
     va_end(ap);
+    rt_escape_text(old, head, sizeof head);
     memcpy(old, e->msg, sizeof old);
     /* compose "head: old", truncated to the buffer (truncation is acceptable here) */
     size_t nh = strnlen(head, sizeof head), no = strnlen(old, sizeof old), cap = sizeof e->msg - 1, k = 0;
@@ -83,6 +129,16 @@ void rt_buf_printf(rt_buf *b, const char *fmt, ...)
     va_start(ap, fmt);
     rt_buf_vprintf(b, fmt, ap);
     va_end(ap);
+}
+
+void rt_buf_escaped(rt_buf *b, const char *s)
+{
+    const unsigned char *p = (const unsigned char *)s;
+    char part[256];
+    while (*p && !b->oom) {
+        escape_some(&p, part, sizeof part);
+        rt_buf_printf(b, "%s", part);
+    }
 }
 
 void rt_buf_json_string(rt_buf *b, const char *s)

@@ -20,6 +20,15 @@ int rt_err_prefix(rt_err *e, int status, const char *fmt, ...) __attribute__((fo
 
 void rt_err_clear(rt_err *e);
 
+/**
+ * s with every byte a terminal could act on written as \xHH: C0 controls (tab and newline
+ * too), DEL, bytes that are no UTF-8 and C1 controls (U+0080..U+009F; a lone 0x9b is CSI
+ * to an 8-bit terminal). Valid UTF-8 text is kept. Into out (cap > 0 bytes, NUL-terminated,
+ * an escape never cut); returns the length written. rt_err_set applies it to every message,
+ * since messages quote file content.
+ */
+size_t rt_escape_text(const char *s, char *out, size_t cap);
+
 /** Growable text buffer (warnings, JSON, tables). Never fails silently: on OOM it sets oom. */
 typedef struct rt_buf {
     char *s;
@@ -32,6 +41,8 @@ void rt_buf_free(rt_buf *b);
 void rt_buf_clear(rt_buf *b);
 void rt_buf_printf(rt_buf *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 void rt_buf_vprintf(rt_buf *b, const char *fmt, va_list ap);
+/** Append s escaped as rt_escape_text does (file content quoted in a warning). */
+void rt_buf_escaped(rt_buf *b, const char *s);
 /** Append s as a JSON string literal (quoted, escaped). */
 void rt_buf_json_string(rt_buf *b, const char *s);
 /** Append a double as JSON (null for non-finite), %.10g. */

@@ -9,11 +9,13 @@
 #include <string.h>
 #include <strings.h>
 
+#include "name_set.h"
 #include "rotyre/rotyre.h"
 #include "rt_file.h"
 
 #define MAX_LINE 4096
 #define MAX_COLS 64
+#define MAX_UNUSED_WARNINGS 50 /* listed one by one; the rest are counted */
 
 static char *dup_upper(const char *s, size_t n)
 {
@@ -63,9 +65,9 @@ static int parse_number(const char *tok, size_t n, double *v)
             return -1;
     }
     char *end;
-    errno = 0;
     double x = strtod(buf, &end);
-    if (end != buf + n || errno == ERANGE) return -1;
+    /* overflow gives an infinity; ERANGE alone is no error: strtod sets it for subnormals */
+    if (end != buf + n || !isfinite(x)) return -1;
     *v = x;
     return 0;
 }
@@ -172,6 +174,7 @@ typedef struct parser {
     rt_err *e;
     char *block, *sub;      /* current (owned by the block list) */
     rt_ttable *table;       /* open table or NULL */
+    rt_name_set blocks, keys, tables; /* what is defined, for the duplicate checks */
 } parser;
 
 static int add_block(parser *p, const char *name, size_t n, int is_sub, int line)
@@ -190,14 +193,14 @@ static int add_block(parser *p, const char *name, size_t n, int is_sub, int line
     if (!b->name || !b->sub) return rt_err_set(p->e, ROTYRE_E_NOMEM, "%s:%d: out of memory", t->path, line);
     b->line = line;
     /* duplicate block: error (second definition would silently shadow) */
-    for (int i = 0; i < t->nblocks; ++i)
-        if (!strcmp(t->blocks[i].name, b->name) && !strcmp(t->blocks[i].sub, b->sub)) {
-            int first = t->blocks[i].line;
-            if (is_sub) free(b->sub);
-            else free(b->name);
-            return rt_err_set(p->e, ROTYRE_E_INPUT, "%s:%d: %s%.*s%s: block defined twice (first at line %d)",
-                              t->path, line, is_sub ? "(" : "[", (int)n, name, is_sub ? ")" : "]", first);
-        }
+    const int dup = rt_name_set_find(&p->blocks, b->name, b->sub, "");
+    if (dup >= 0 || rt_name_set_add(&p->blocks, b->name, b->sub, "", t->nblocks)) {
+        if (is_sub) free(b->sub);
+        else free(b->name);
+        if (dup < 0) return rt_err_set(p->e, ROTYRE_E_NOMEM, "%s:%d: out of memory", t->path, line);
+        return rt_err_set(p->e, ROTYRE_E_INPUT, "%s:%d: %s%.*s%s: block defined twice (first at line %d)", t->path,
+                          line, is_sub ? "(" : "[", (int)n, name, is_sub ? ")" : "]", t->blocks[dup].line);
+    }
     t->nblocks++;
     if (is_sub) p->sub = b->sub;
     else {
@@ -254,16 +257,12 @@ static int handle_key(parser *p, char *s, int line)
         k.str = dup_n(v, vn);
     }
     if (!st && !k.str) st = rt_err_set(p->e, ROTYRE_E_NOMEM, "%s:%d: out of memory", t->path, line);
-    if (!st)
-        for (int i = 0; i < t->nkeys; ++i) {
-            const rt_tkey *o = &t->keys[i];
-            if (!strcmp(o->name, k.name) && !strcmp(o->block, k.block) && !strcmp(o->sub, k.sub)) {
-                st = rt_err_set(p->e, ROTYRE_E_INPUT, "%s:%d: %s: key given twice in [%s] (first at line %d)",
-                                t->path, line, k.name, k.block, o->line);
-                break;
-            }
-        }
-    if (!st && grow((void **)&t->keys, &t->capkeys, t->nkeys + 1, sizeof *t->keys))
+    const int dup = st ? -1 : rt_name_set_find(&p->keys, k.block, k.sub, k.name);
+    if (dup >= 0)
+        st = rt_err_set(p->e, ROTYRE_E_INPUT, "%s:%d: %s: key given twice in [%s] (first at line %d)", t->path, line,
+                        k.name, k.block, t->keys[dup].line);
+    if (!st && (grow((void **)&t->keys, &t->capkeys, t->nkeys + 1, sizeof *t->keys) ||
+                rt_name_set_add(&p->keys, k.block, k.sub, k.name, t->nkeys)))
         st = rt_err_set(p->e, ROTYRE_E_NOMEM, "%s:%d: out of memory", t->path, line);
     if (st) {
         free(k.name);
@@ -282,11 +281,12 @@ static int open_table(parser *p, char *s, int line)
     if (!end) return rt_err_set(p->e, ROTYRE_E_INPUT, "%s:%d: {table header}: missing '}'", t->path, line);
     if (end[1]) return rt_err_set(p->e, ROTYRE_E_INPUT, "%s:%d: {table header}: text after '}'", t->path, line);
     if (!p->block) return rt_err_set(p->e, ROTYRE_E_INPUT, "%s:%d: {table header}: table outside any [BLOCK]", t->path, line);
-    for (int i = 0; i < t->ntables; ++i)
-        if (!strcmp(t->tables[i].block, p->block) && !strcmp(t->tables[i].sub, p->sub))
-            return rt_err_set(p->e, ROTYRE_E_INPUT, "%s:%d: {table header}: second table in [%s] (first at line %d)",
-                              t->path, line, p->block, t->tables[i].line);
-    if (grow((void **)&t->tables, &t->captables, t->ntables + 1, sizeof *t->tables))
+    const int dup = rt_name_set_find(&p->tables, p->block, p->sub, "");
+    if (dup >= 0)
+        return rt_err_set(p->e, ROTYRE_E_INPUT, "%s:%d: {table header}: second table in [%s] (first at line %d)",
+                          t->path, line, p->block, t->tables[dup].line);
+    if (grow((void **)&t->tables, &t->captables, t->ntables + 1, sizeof *t->tables) ||
+        rt_name_set_add(&p->tables, p->block, p->sub, "", t->ntables))
         return rt_err_set(p->e, ROTYRE_E_NOMEM, "%s:%d: out of memory", t->path, line);
     rt_ttable *tb = &t->tables[t->ntables++];
     memset(tb, 0, sizeof *tb);
@@ -404,15 +404,16 @@ int rt_teim_parse(const char *text, size_t len, const char *name, rt_teim **out,
         free(t);
         return rt_err_set(e, ROTYRE_E_NOMEM, "%s: out of memory", name);
     }
-    parser p = {t, e, NULL, NULL, NULL};
+    parser p = {t, e, NULL, NULL, NULL, {0}, {0}, {0}};
     char line[MAX_LINE + 1];
-    size_t pos = 0;
+    /* a UTF-8 byte-order mark (some Windows editors write one) is no part of the text */
+    size_t pos = len >= 3 && !memcmp(text, "\xEF\xBB\xBF", 3) ? 3 : 0;
     int lineno = 0, st = 0;
     while (pos < len && !st) {
         size_t n = 0;
         ++lineno;
         int too_long = 0;
-        while (pos < len && text[pos] != '\n') {
+        while (pos < len && text[pos] != '\n' && text[pos] != '\r') {
             char c = text[pos++];
             if (c == '\0') {
                 st = rt_err_set(e, ROTYRE_E_INPUT, "%s:%d: NUL byte in a text file", name, lineno);
@@ -421,18 +422,19 @@ int rt_teim_parse(const char *text, size_t len, const char *name, rt_teim **out,
             if (n < MAX_LINE) line[n++] = c;
             else too_long = 1;
         }
-        if (pos < len) ++pos; /* newline */
+        /* LF, CR LF or a lone CR (classic Mac) ends the line */
+        if (pos < len && text[pos++] == '\r' && pos < len && text[pos] == '\n') ++pos;
         if (st) break;
         if (too_long) {
             st = rt_err_set(e, ROTYRE_E_INPUT, "%s:%d: line longer than %d characters", name, lineno, MAX_LINE);
             break;
         }
-        if (n && line[n - 1] == '\r') --n;
         line[n] = '\0';
         strip_line(line);
         st = parse_line(&p, line, lineno);
     }
     t->nlines = lineno;
+    rt_name_set_free(&p.blocks), rt_name_set_free(&p.keys), rt_name_set_free(&p.tables);
     if (st) {
         rt_teim_free(t);
         return st;
@@ -664,6 +666,20 @@ int rt_teim_check_blocks(const rt_teim *t, const char *const *allowed, rt_err *e
     return ROTYRE_OK;
 }
 
+/* one warning line, file content escaped; only the first MAX_UNUSED_WARNINGS are listed */
+static void unused_warning(rt_buf *w, int n, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+static void unused_warning(rt_buf *w, int n, const char *fmt, ...)
+{
+    if (n >= MAX_UNUSED_WARNINGS) return;
+    char line[1024];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(line, sizeof line, fmt, ap);
+    va_end(ap);
+    rt_buf_escaped(w, line);
+    rt_buf_printf(w, "\n");
+}
+
 int rt_teim_unused_warnings(const rt_teim *t, rt_buf *w)
 {
     int n = 0;
@@ -672,16 +688,18 @@ int rt_teim_unused_warnings(const rt_teim *t, rt_buf *w)
         if (k->used || !strcmp(k->block, "MDI_HEADER")) continue;
         char wh[160];
         where(t, k->block, k->sub, wh, sizeof wh);
-        rt_buf_printf(w, "%s:%d: %s: unknown key in %s (ignored)\n", t->path, k->line, k->name, wh);
-        ++n;
+        unused_warning(w, n++, "%s:%d: %s: unknown key in %s (ignored)", t->path, k->line, k->name, wh);
     }
     for (int i = 0; i < t->ntables; ++i) {
         const rt_ttable *tb = &t->tables[i];
         if (tb->used || !strcmp(tb->block, "MDI_HEADER")) continue;
         char wh[160];
         where(t, tb->block, tb->sub, wh, sizeof wh);
-        rt_buf_printf(w, "%s:%d: {%s ...}: table not used in %s (ignored)\n", t->path, tb->line, tb->cols[0], wh);
-        ++n;
+        unused_warning(w, n++, "%s:%d: {%s ...}: table not used in %s (ignored)", t->path, tb->line, tb->cols[0], wh);
+    }
+    if (n > MAX_UNUSED_WARNINGS) {
+        rt_buf_escaped(w, t->path);
+        rt_buf_printf(w, ": %d more unknown keys or unused tables (ignored, not listed)\n", n - MAX_UNUSED_WARNINGS);
     }
     return n;
 }

@@ -12,6 +12,7 @@
 
 #include "road_internal.h"
 #include "rotyre/rotyre.h"
+#include "rt_file.h"
 
 /* ---- surface life cycle ---- */
 
@@ -186,8 +187,9 @@ typedef enum file_kind { FILE_RDF, FILE_CRG, FILE_RGD } file_kind;
 
 static int detect(const char *path, file_kind *k, rt_err *e)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f) return rt_err_set(e, ROTYRE_E_IO, "%s: cannot open: %s", path, strerror(errno));
+    FILE *f;
+    const int st = rt_open_regular(path, &f, NULL, e); /* a FIFO must not block the open */
+    if (st) return st;
     char head[4097];
     size_t n = fread(head, 1, sizeof head - 1, f);
     int err = ferror(f);

@@ -12,6 +12,7 @@
 
 #include "road_internal.h"
 #include "rotyre/rotyre.h"
+#include "rt_file.h"
 
 #define RGD_MAGIC "ROTYRE_RGD"
 #define RGD_MAX_VALUES ((size_t)1 << 28) /* 2 GiB of doubles: a sane upper bound */
@@ -160,8 +161,9 @@ static int read_all(const char *path, unsigned char **buf, size_t *len, rt_err *
 {
     *buf = NULL;
     *len = 0;
-    FILE *f = fopen(path, "rb");
-    if (!f) return rt_err_set(e, ROTYRE_E_IO, "%s: cannot open: %s", path, strerror(errno));
+    FILE *f;
+    const int st = rt_open_regular(path, &f, NULL, e);
+    if (st) return st;
     size_t cap = 1 << 16, n = 0;
     unsigned char *b = malloc(cap);
     while (b) {
@@ -212,9 +214,8 @@ static int hdr_real(const char *path, const hdr_key *k, int data_line, int requi
         return ROTYRE_OK;
     }
     char *end;
-    errno = 0;
-    double v = strtod(k->val, &end);
-    if (end == k->val || *end || errno == ERANGE)
+    double v = strtod(k->val, &end); /* ERANGE is not checked: it is set for subnormals too */
+    if (end == k->val || *end)
         return rt_err_set(e, ROTYRE_E_INPUT, "%s:%d: %s: '%s' is not a number", path, k->line, k->name, k->val);
     if (!isfinite(v)) return rt_err_set(e, ROTYRE_E_INPUT, "%s:%d: %s: value is not finite", path, k->line, k->name);
     *out = v;
@@ -398,12 +399,11 @@ int rt_grid_read(const char *path, rt_grid **out, rt_err *e)
                 break;
             }
             char *end;
-            errno = 0;
-            double v = strtod(tok, &end);
+            double v = strtod(tok, &end); /* overflow is infinite; subnormals (ERANGE too) are numbers */
             if (end == tok || *end || (pos - b) >= sizeof tok)
                 st = rt_err_set(e, ROTYRE_E_INPUT, "%s:%d: DATA: '%s' is not a number (value %zu: ix %zu, iy %zu)",
                                 path, l, tok, k, k % (size_t)nx, k / (size_t)nx);
-            else if (!isfinite(v) || errno == ERANGE)
+            else if (!isfinite(v))
                 st = rt_err_set(e, ROTYRE_E_INPUT,
                                 "%s:%d: DATA: '%s' is not finite (value %zu: ix %zu, iy %zu; NaN/Inf not allowed)",
                                 path, l, tok, k, k % (size_t)nx, k / (size_t)nx);
