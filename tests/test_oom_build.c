@@ -10,8 +10,8 @@
  * gives the clean run's state to the bit.
  * In CI k runs over the first and the last allocation of each call-stack context (116 of
  * them; 91 with full), the reference solvers' with the k-th allocation alone. With --every
- * (label validation): every k, both ways, each solver, and the public rotyre_sim_start and
- * rotyre_static_run too (a fresh tyre each; the clean run's forces to the bit).
+ * (label validation): every k, both ways, each solver; and the public rotyre_sim_start and
+ * rotyre_static_run by contexts (a fresh tyre each; the clean run's forces to the bit).
  * Usage: test_oom_build TYRE.tir [--every]
  */
 #include <stdio.h>
@@ -177,7 +177,7 @@ static int sweep_public(const char *path, int sim)
     CHECK_MSG(!bad, "%s: %s", sim ? "rotyre_sim_start" : "rotyre_static_run", msg);
     for (int all_after = 0; all_after < 2; ++all_after) {
         const oom_call call = {sim ? "rotyre_sim_start" : "rotyre_static_run", run_public, after_public, &c};
-        const oom_opts o = {1, all_after};
+        const oom_opts o = {0, all_after}; /* by contexts: each run takes the whole preload */
         bad += oom_sweep(&call, &o);
     }
     rotyre_tyre_free(c.t);
