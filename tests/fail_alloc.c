@@ -57,7 +57,8 @@ static void set_grow(void)
 {
     uintptr_t *old = fa.slot;
     const size_t oldcap = fa.cap;
-    fa.cap = oldcap ? 2 * oldcap : 4096;
+    /* twice as large when half full of live blocks, else the same size without the freed slots */
+    fa.cap = !oldcap ? 4096 : 4 * fa.live > oldcap ? 2 * oldcap : oldcap;
     fa.slot = __real_calloc(fa.cap, sizeof *fa.slot);
     if (!fa.slot) {
         fputs("fail_alloc: no memory for the table of live blocks\n", stderr);
