@@ -87,6 +87,7 @@ int rotyre_tyre_load(rotyre_tyre *t, const char *path)
     rt_buf_init(&warn);
     int st = (!p || !d) ? rt_err_set(&t->obj.err, ROTYRE_E_NOMEM, "%s: out of memory", path) : ROTYRE_OK;
     if (!st) st = rt_tyre_params_read(path, p, &warn, &t->obj.err);
+    if (!st && warn.oom) st = rt_err_set(&t->obj.err, ROTYRE_E_NOMEM, "%s: out of memory for the warnings", path);
     rt_cross_section cs = {0};
     if (!st) {
         st = rt_tyre_derive(p, &cs, d, &t->obj.err);
