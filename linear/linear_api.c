@@ -243,12 +243,12 @@ int rotyre_linearise(rotyre_linear *m, rotyre_tyre *t, const rotyre_linearise_op
         op_add(m, "patch_x_m", in->patch_x), op_add(m, "patch_y_m", in->patch_y);
         op_add(m, "steady_residual", residual), op_add(m, "inner_friction_states", lo.inner_friction);
         op_add(m, "grid_phases", K);
-        if (t->p.source[0]) {
-            m->tyre_file = malloc(strlen(t->p.source) + 1);
-            if (m->tyre_file) strcpy(m->tyre_file, t->p.source);
-        }
-        if (K == 1) adopt(m, &L[0]);
-        else st = adopt_bank(m, L, K, e);
+        /* the tyre file goes into model.mat: without it the model would be saved incomplete */
+        if (t->p.source[0] && !(m->tyre_file = malloc(strlen(t->p.source) + 1)))
+            st = rt_err_set(e, ROTYRE_E_NOMEM, "out of memory");
+        if (m->tyre_file) strcpy(m->tyre_file, t->p.source);
+        if (!st && K == 1) adopt(m, &L[0]);
+        else if (!st) st = adopt_bank(m, L, K, e);
         in->nnz_A = st ? 0 : m->sys.A.p[m->sys.nx];
     }
     for (int k = 0; k < done; ++k) rt_linear_free(&L[k]);
