@@ -50,13 +50,51 @@ int cli_parse(const char *job, int argc, char **argv, const cli_optdef *defs, in
 int cli_double(const char *job, const char *opt, const char *s, double *out)
 {
     char *end;
-    errno = 0;
-    double v = strtod(s, &end);
-    if (end == s || *end || errno || !isfinite(v)) {
+    double v = strtod(s, &end); /* not errno: ERANGE comes with subnormals, overflow is infinite */
+    if (end == s || *end || !isfinite(v)) {
         fprintf(stderr, "rotyre %s: %s: '%s' is not a number\n", job, opt, s);
         return -1;
     }
     *out = v;
+    return 0;
+}
+
+int cli_record_ok(const char *job, double duration, double rate, double settle)
+{
+    if (!(duration > 0 && duration <= CLI_MAX_DURATION_S)) {
+        fprintf(stderr, "rotyre %s: --duration %g s: give 0 < S <= %g s\n", job, duration, CLI_MAX_DURATION_S);
+        return -1;
+    }
+    if (!(rate > 0 && rate <= CLI_MAX_RATE_HZ)) {
+        fprintf(stderr, "rotyre %s: --rate %g Hz: give 0 < HZ <= %g Hz\n", job, rate, CLI_MAX_RATE_HZ);
+        return -1;
+    }
+    if (!(duration * rate <= CLI_MAX_SAMPLES)) {
+        fprintf(stderr, "rotyre %s: --duration %g s at --rate %g Hz: %.3g samples, at most %g\n", job, duration, rate,
+                duration * rate, CLI_MAX_SAMPLES);
+        return -1;
+    }
+    if (!(settle >= 0 && settle <= CLI_MAX_DURATION_S)) {
+        fprintf(stderr, "rotyre %s: --settle %g s: give 0 <= S <= %g s\n", job, settle, CLI_MAX_DURATION_S);
+        return -1;
+    }
+    return 0;
+}
+
+int cli_load_ok(const char *job, const char *opt, double load)
+{
+    if (isnan(load) || load > 0) return 0; /* cli_double gives finite numbers only */
+    fprintf(stderr, "rotyre %s: %s %g: a load must be > 0 N\n", job, opt, load);
+    return -1;
+}
+
+int cli_seed(const char *job, double seed, unsigned *out)
+{
+    if (!(seed >= 0 && seed <= 4294967295.0 && seed == floor(seed))) {
+        fprintf(stderr, "rotyre %s: --seed %g: a whole number 0 to 4294967295\n", job, seed);
+        return -1;
+    }
+    *out = (unsigned)seed;
     return 0;
 }
 

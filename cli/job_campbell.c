@@ -37,10 +37,84 @@ static int parse_speeds(const char *s, double *v, int *n)
     return *n > 0 && !*p ? 0 : -1;
 }
 
+/* the lowest named fore-aft and the lowest named vertical mode (a higher in-plane mode of
+   harmonic 0 or 1 can carry the same name); NAN: not found */
+static void tracked(const rotyre_modes_result *r, const rotyre_mode **fa, const rotyre_mode **vert)
+{
+    *fa = *vert = NULL;
+    for (int k = 0; k < r->n; ++k) {
+        const rotyre_mode *m = &r->modes[k];
+        if (!*fa && !strcmp(m->name, "fore-aft")) *fa = m;
+        if (!*vert && !strcmp(m->name, "vertical")) *vert = m;
+    }
+}
+
+/* campbell.csv, campbell_tracked.csv (the plot's lines) and the table on stdout */
+static void write_tables(const char *out, const double *speeds, int ns, const rotyre_modes_result *res, cli_result *r)
+{
+    cli_file csv, tr;
+    if (cli_result_open(r, &csv, "campbell", out, "campbell.csv") ||
+        cli_result_open(r, &tr, "campbell", out, "campbell_tracked.csv")) {
+        cli_result_close(r, &csv);
+        return;
+    }
+    cli_file_puts(&csv, "speed_mps,freq_Hz,damping_ratio,name\n");
+    cli_file_puts(&tr, "speed_mps,fore_aft_Hz,vertical_Hz\n");
+    for (int s = 0; s < ns; ++s) {
+        const rotyre_modes_result *m = &res[s];
+        if (!m->modes) continue;
+        printf("%5.1f m/s (spin %.4g rad/s, RRC %.4f):", speeds[s], m->steady.omega0, m->steady.rolling_resistance);
+        for (int k = 0; k < m->n; ++k)
+            cli_file_printf(&csv, "%g,%.6g,%.6g,%s\n", speeds[s], m->modes[k].freq_hz, m->modes[k].damping_ratio,
+                            m->modes[k].name);
+        const rotyre_mode *fa, *vert;
+        tracked(m, &fa, &vert);
+        for (int q = 0; q < 2; ++q) {
+            const rotyre_mode *x = q ? vert : fa;
+            if (x) printf("  %s %.2f Hz (zeta %.3f)", x->name, x->freq_hz, x->damping_ratio);
+        }
+        cli_file_printf(&tr, "%g,%.6g,%.6g\n", speeds[s], fa ? fa->freq_hz : NAN, vert ? vert->freq_hz : NAN);
+        printf("  [%d modes]\n", m->n);
+    }
+    cli_result_close(r, &csv);
+    cli_result_close(r, &tr);
+}
+
+static int write_summary(const char *out, const char *tyre_file, double load, const double *speeds, int ns,
+                         const rotyre_modes_result *res, const cli_result *r, double wall)
+{
+    cli_file js;
+    if (cli_summary_open(&js, "campbell", out, r)) return -1;
+    cli_json_str(&js, "tyre", tyre_file, 0);
+    cli_json_num(&js, "load_N", load, 0);
+    cli_file_puts(&js, "  \"campbell\": [");
+    for (int s = 0; s < ns; ++s) {
+        const rotyre_modes_result *m = &res[s];
+        cli_file_printf(&js, "%s\n    {\"speed_mps\": %g, \"status\": \"%s\"", s ? "," : "", speeds[s],
+                        m->modes ? "OK" : "not reached");
+        if (m->modes) {
+            cli_file_printf(&js, ", \"spin_rad_s\": %.6g, \"rolling_resistance\": %.6g, \"steady_residual\": %.3g, "
+                                 "\"modes\": [",
+                            m->steady.omega0, m->steady.rolling_resistance, m->steady_residual);
+            for (int k = 0; k < m->n; ++k) {
+                cli_file_printf(&js, "%s{\"freq_hz\": %.6g, \"damping_ratio\": %.6g, \"name\": ", k ? ", " : "",
+                                m->modes[k].freq_hz, m->modes[k].damping_ratio);
+                cli_json_quoted(&js, m->modes[k].name);
+                cli_file_puts(&js, "}");
+            }
+            cli_file_puts(&js, "]");
+        }
+        cli_file_puts(&js, "}");
+    }
+    cli_file_puts(&js, "\n  ],\n");
+    cli_json_num(&js, "wall_s", wall, 1);
+    return cli_summary_close(&js, out);
+}
+
 int job_campbell(int argc, char **argv)
 {
     const char *tyre_file = cli_default_tyre(), *out = "out/campbell", *v;
-    double speeds[MAX_SPEEDS] = {0, 10, 20, 30, 40}, load = 0, fmin = 5, fmax = 130;
+    double speeds[MAX_SPEEDS] = {0, 10, 20, 30, 40}, load = NAN, fmin = 5, fmax = 130; /* load NAN: FNOMIN */
     int ns = 5;
     for (int i = 1; i < argc; ++i) {
         int r;
@@ -71,79 +145,28 @@ int job_campbell(int argc, char **argv)
             return 2;
         }
     }
+    if (cli_load_ok("campbell", "--load", load)) return 2;
     rotyre_tyre *t = cli_open_tyre("campbell", tyre_file, out);
     if (!t) return 1;
-    int st;
-    if (load <= 0) load = cli_nominal_load(t);
-    FILE *js = cli_open_out(out, "summary.json"), *csv = cli_open_out(out, "campbell.csv");
-    if (!js || !csv) {
-        if (js) fclose(js);
-        if (csv) fclose(csv);
-        rotyre_tyre_free(t);
-        return 1;
-    }
-    fprintf(csv, "speed_mps,freq_Hz,damping_ratio,name\n");
-    FILE *tr = cli_open_out(out, "campbell_tracked.csv"); /* the plot's lines (NaN: not found) */
-    if (tr) fprintf(tr, "speed_mps,fore_aft_Hz,vertical_Hz\n");
-    fprintf(js, "{\n");
-    cli_json_str(js, "job", "campbell", 0);
-    cli_json_str(js, "tyre", tyre_file, 0);
-    cli_json_num(js, "load_N", load, 0);
-    fprintf(js, "  \"campbell\": [");
-    int failed = 0;
+    if (isnan(load)) load = cli_nominal_load(t);
     const double w0 = rt_wall_seconds();
     rotyre_modes_opts o = {0, fmin, fmax, 0, load, 0, 0, NULL};
     rotyre_modes_result res[MAX_SPEEDS];
-    st = rotyre_campbell_run(t, &o, speeds, ns, res);
-    if (st) {
-        fprintf(stderr, "rotyre campbell: %s\n", rotyre_last_error(t));
-        failed = 1;
-    }
-    for (int s = 0; s < ns; ++s) {
-        const rotyre_modes_result *r = &res[s];
-        const int ok = r->modes != NULL;
-        fprintf(js, "%s\n    {\"speed_mps\": %g, \"status\": \"%s\"", s ? "," : "", speeds[s], ok ? "OK" : "not reached");
-        if (!ok) {
-            fprintf(js, "}");
-            continue;
-        }
-        fprintf(js, ", \"spin_rad_s\": %.6g, \"rolling_resistance\": %.6g, \"steady_residual\": %.3g, \"modes\": [",
-                r->steady.omega0, r->steady.rolling_resistance, r->steady_residual);
-        printf("%5.1f m/s (spin %.4g rad/s, RRC %.4f):", speeds[s], r->steady.omega0, r->steady.rolling_resistance);
-        /* the tracked modes: the lowest named fore-aft and the lowest named vertical (a higher
-         * in-plane mode of harmonic 0 or 1 can carry the same name) */
-        int seen_fa = 0, seen_v = 0;
-        double f_fa = NAN, f_v = NAN;
-        for (int k = 0; k < r->n; ++k) {
-            const rotyre_mode *m = &r->modes[k];
-            fprintf(js, "%s{\"freq_hz\": %.6g, \"damping_ratio\": %.6g, \"name\": \"%s\"}", k ? ", " : "", m->freq_hz,
-                    m->damping_ratio, m->name);
-            fprintf(csv, "%g,%.6g,%.6g,%s\n", speeds[s], m->freq_hz, m->damping_ratio, m->name);
-            int *seen = !strcmp(m->name, "fore-aft") ? &seen_fa : !strcmp(m->name, "vertical") ? &seen_v : NULL;
-            if (seen && !*seen) {
-                *seen = 1;
-                *(seen == &seen_fa ? &f_fa : &f_v) = m->freq_hz;
-                printf("  %s %.2f Hz (zeta %.3f)", m->name, m->freq_hz, m->damping_ratio);
-            }
-        }
-        if (tr) fprintf(tr, "%g,%.6g,%.6g\n", speeds[s], f_fa, f_v);
-        printf("  [%d modes]\n", r->n);
-        fprintf(js, "]}");
-    }
-    fprintf(js, "\n  ],\n");
-    cli_json_num(js, "wall_s", rt_wall_seconds() - w0, 1);
-    fprintf(js, "}\n");
-    fclose(js);
-    fclose(csv);
-    if (tr) fclose(tr);
-    cli_gnuplot(out, "campbell.gp",
+    memset(res, 0, sizeof res);
+    cli_result r;
+    cli_result_init(&r);
+    cli_result_status(&r, rotyre_campbell_run(t, &o, speeds, ns, res), rotyre_last_error(t));
+    cli_result_report(&r, "campbell"); /* speeds reached before a failure are still listed */
+    write_tables(out, speeds, ns, res, &r);
+    cli_gnuplot(&r, "campbell", out, "campbell.gp",
                 "set terminal pngcairo size 900,650\nset output 'campbell.png'\nset datafile separator ','\n"
                 "set grid\nset xlabel 'speed [m/s]'\nset ylabel 'frequency [Hz]'\nset key outside right\n"
                 "set title 'Campbell diagram (free rolling, linear model)'\n"
                 "plot 'campbell_tracked.csv' every ::1 using 1:2 w lp pt 7 lw 2 t 'fore-aft', \\\n"
                 "     '' every ::1 using 1:3 w lp pt 5 lw 2 t 'vertical', \\\n"
                 "     'campbell.csv' every ::1 using 1:2 w p pt 1 lc 'gray' t 'all modes'\n");
-    printf("results in %s/\n", out);
+    const int summary_failed = write_summary(out, tyre_file, load, speeds, ns, res, &r, rt_wall_seconds() - w0);
+    if (!cli_result_failed(&r) && !summary_failed) printf("results in %s/\n", out);
     rotyre_tyre_free(t);
-    return failed;
+    return cli_result_failed(&r) || summary_failed ? 1 : 0;
 }

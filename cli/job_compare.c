@@ -7,12 +7,14 @@
  * does to G), and the resonances of each matched.
  */
 #include <complex.h>
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cli_util.h"
+#include "interrupt.h"
 #include "jobs.h"
 #include "poster_signal.h"
 #include "resonance_peaks.h"
@@ -30,6 +32,7 @@ typedef struct poster_args {
     const char *tyre, *out, *speeds;
     double load, duration, rate, peak, f0, f1, seed, settle, block, overlap, fmax, prominence;
     double grid_phases; /* rolling linear models: a bank of this many grid phases (0: the file's) */
+    unsigned seed_n;    /* --seed, checked */
 } poster_args;
 
 static void help_poster(FILE *f)
@@ -68,6 +71,7 @@ typedef struct poster_record {
 static int record_sample(void *user, const rotyre_sample *s)
 {
     poster_record *r = user;
+    if (cli_series_sample(&r->ser, s)) return 1; /* the CSV and the record hold the same samples */
     if (r->n >= r->cap) {
         const long cap = r->cap ? 2 * r->cap : 4096;
         double *z = realloc(r->z, cap * sizeof *z), *fz = z ? realloc(r->fz, cap * sizeof *fz) : NULL;
@@ -79,18 +83,31 @@ static int record_sample(void *user, const rotyre_sample *s)
     }
     r->z[r->n] = s->ground_z, r->fz[r->n] = s->F[2], r->fx[r->n] = s->F[0];
     ++r->n;
-    return cli_series_sample(&r->ser, s);
+    return 0;
+}
+
+/* a cli_result's failure as (status, msg), the form the comparisons carry; 0 if none */
+static int take_failure(const cli_result *r, char *msg, size_t msg_size)
+{
+    if (!cli_result_failed(r)) return 0;
+    snprintf(msg, msg_size, "%s", r->message);
+    return r->status;
 }
 
 
 /* the nonlinear transient at the linear model's operating point: free rim, axle at the steady
-   state's height, from x = 0 after `settle`; samples into rec (and DIR/timeseries.csv) */
+   state's height, from x = 0 after `settle`; samples into rec (and DIR/timeseries.csv).
+   0, or a failure (negative, CLI_INTERRUPTED) with its message */
 static int nonlinear_run(rotyre_tyre *t, rotyre_road *road, double speed, double load, double axle_height,
                          double duration, double rate, double settle, const char *dir, poster_record *rec, double *wall,
                          char *msg, size_t msg_size)
 {
-    if (cli_mkdir_p(dir) || cli_series_open(&rec->ser, dir, duration)) {
-        snprintf(msg, msg_size, "cannot write into %s", dir);
+    if (cli_mkdir_p(dir)) {
+        snprintf(msg, msg_size, "cannot create %s: %s", dir, strerror(errno));
+        return ROTYRE_E_IO;
+    }
+    if (cli_series_open(&rec->ser, "compare", dir, duration)) {
+        cli_file_error(&rec->ser.csv, msg, msg_size);
         return ROTYRE_E_IO;
     }
     rotyre_roll_opts ro;
@@ -100,10 +117,13 @@ static int nonlinear_run(rotyre_tyre *t, rotyre_road *road, double speed, double
     rotyre_run_stats rs;
     const double t0 = rt_wall_seconds();
     const int st = rotyre_roll_run(t, road, &ro, record_sample, rec, &rs);
-    cli_series_close(&rec->ser);
     *wall = rt_wall_seconds() - t0;
-    if (st < 0) snprintf(msg, msg_size, "nonlinear run: %s", rotyre_last_error(t));
-    return st < 0 ? st : 0;
+    cli_result r;
+    cli_result_init(&r);
+    if (st < 0) cli_result_fail(&r, st, "nonlinear run: %s", rotyre_last_error(t));
+    cli_series_finish(&rec->ser, &r);
+    cli_series_free(&rec->ser);
+    return take_failure(&r, msg, msg_size);
 }
 
 static double deg(double complex z) { return carg(z) * 180.0 / M_PI; }
@@ -146,10 +166,10 @@ typedef struct speed_result {
     char message[4600];
 } speed_result;
 
-static void json_peak(FILE *js, int *first, const char *out, double v, double flin, double glin, const rt_peak *nl,
+static void json_peak(cli_file *js, int *first, const char *out, double v, double flin, double glin, const rt_peak *nl,
                       double coh, const rt_peak *lh1)
 {
-    fprintf(js, "%s\n    {\"output\": \"%s\", ", *first ? "" : ",", out);
+    cli_file_printf(js, "%s\n    {\"output\": \"%s\", ", *first ? "" : ",", out);
     *first = 0;
     cli_json_num(js, "speed_mps", v, 0);
     cli_json_num(js, "f_linear_hz", flin, 0);
@@ -160,8 +180,8 @@ static void json_peak(FILE *js, int *first, const char *out, double v, double fl
     cli_json_num(js, "f_linear_h1_hz", lh1 ? lh1->f : NAN, 0);
     cli_json_num(js, "level_diff_h1_db", nl && lh1 ? 20.0 * log10(nl->mag / lh1->mag) : NAN, 0);
     const int checked = nl && coh > 0.9;
-    fprintf(js, "\"checked\": %s, ", checked ? "true" : "false");
-    fprintf(js, "\"within_2pct_1p5db\": %s}",
+    cli_file_printf(js, "\"checked\": %s, ", checked ? "true" : "false");
+    cli_file_printf(js, "\"within_2pct_1p5db\": %s}",
             checked ? (fabs(nl->f / flin - 1.0) <= 0.02 && fabs(20.0 * log10(nl->mag / glin)) <= 1.5 ? "true" : "false")
                     : "null");
 }
@@ -182,8 +202,8 @@ static int parse_speeds(const char *job, const char *list, double *speeds, int c
 }
 
 /* one speed: linear model, nonlinear run, spectra, peaks; appends peaks to js */
-static int compare_speed(rotyre_tyre *t, const poster_args *a, double v, const char *dir, FILE *js, int *first,
-                         FILE *skipped, int *nskip, speed_result *res)
+static int compare_speed(rotyre_tyre *t, const poster_args *a, double v, const char *dir, cli_file *js, int *first,
+                         cli_file *skipped, int *nskip, speed_result *res)
 {
     int st = 0;
     memset(res, 0, sizeof *res);
@@ -221,7 +241,7 @@ static int compare_speed(rotyre_tyre *t, const poster_args *a, double v, const c
         goto done;
     }
     /* 2. the nonlinear poster at the steady state's axle height */
-    signal_opts so = {SIG_PINK, a->peak, 0, a->f0, a->f1, 0, a->rate, a->duration, (unsigned)a->seed};
+    signal_opts so = {SIG_PINK, a->peak, 0, a->f0, a->f1, 0, a->rate, a->duration, a->seed_n};
     int nz = 0;
     z = poster_signal(&so, &nz);
     if (!z) {
@@ -234,7 +254,7 @@ static int compare_speed(rotyre_tyre *t, const poster_args *a, double v, const c
         goto done;
     }
     if ((st = nonlinear_run(t, road, v, a->load, info.axle_height, a->duration, a->rate, a->settle, dir, &rec,
-                            &res->wall_nonlinear_s, res->message, sizeof res->message)) < 0)
+                            &res->wall_nonlinear_s, res->message, sizeof res->message)) != 0)
         goto done;
     /* the record's samples are the signal's, k / rate from t = 0 */
     const long n = rec.n < nz ? rec.n : nz;
@@ -306,24 +326,28 @@ static int compare_speed(rotyre_tyre *t, const poster_args *a, double v, const c
     const int nu = info.nu, ny = info.ny;
 #define G_AT(k, q) (Gre[(size_t)(k) * ny * nu + (size_t)iz * ny + io[q]] + I * Gim[(size_t)(k) * ny * nu + (size_t)iz * ny + io[q]])
     /* 5. h1.csv */
-    FILE *cf = cli_open_out(dir, "h1.csv");
-    if (cf) {
-        fprintf(cf, "f_Hz");
+    cli_result files;
+    cli_result_init(&files);
+    cli_file cf;
+    if (!cli_result_open(&files, &cf, "compare poster", dir, "h1.csv")) {
+        cli_file_puts(&cf, "f_Hz");
         for (int q = 0; q < NOUT; ++q)
-            fprintf(cf,
-                    ",H1_%s_N_per_m,H1_%s_phase_deg,coherence_%s,G_%s_N_per_m,G_%s_phase_deg,H1lin_%s_N_per_m,"
-                    "H1lin_%s_phase_deg",
-                    OUT_NAME[q], OUT_NAME[q], OUT_NAME[q], OUT_NAME[q], OUT_NAME[q], OUT_NAME[q], OUT_NAME[q]);
-        fprintf(cf, "\n");
+            cli_file_printf(&cf,
+                            ",H1_%s_N_per_m,H1_%s_phase_deg,coherence_%s,G_%s_N_per_m,G_%s_phase_deg,H1lin_%s_N_per_m,"
+                            "H1lin_%s_phase_deg",
+                            OUT_NAME[q], OUT_NAME[q], OUT_NAME[q], OUT_NAME[q], OUT_NAME[q], OUT_NAME[q], OUT_NAME[q]);
+        cli_file_puts(&cf, "\n");
         for (int k = 1; k < nbins; ++k) {
-            fprintf(cf, "%.6g", f[k]);
+            cli_file_printf(&cf, "%.6g", f[k]);
             for (int q = 0; q < NOUT; ++q)
-                fprintf(cf, ",%.6g,%.5g,%.5g,%.6g,%.5g,%.6g,%.5g", cabs(h1[q * nf + k]), deg(h1[q * nf + k]),
-                        coh[q * nf + k], cabs(G_AT(k - 1, q)), deg(G_AT(k - 1, q)), cabs(h1l[q * nf + k]), deg(h1l[q * nf + k]));
-            fprintf(cf, "\n");
+                cli_file_printf(&cf, ",%.6g,%.5g,%.5g,%.6g,%.5g,%.6g,%.5g", cabs(h1[q * nf + k]), deg(h1[q * nf + k]),
+                                coh[q * nf + k], cabs(G_AT(k - 1, q)), deg(G_AT(k - 1, q)), cabs(h1l[q * nf + k]),
+                                deg(h1l[q * nf + k]));
+            cli_file_puts(&cf, "\n");
         }
-        fclose(cf);
+        cli_result_close(&files, &cf);
     }
+    if ((st = take_failure(&files, res->message, sizeof res->message)) != 0) goto done;
     /* 6. resonances of G (fine grid) matched with those of H1, nonlinear and linear */
     double gmax[NOUT] = {0, 0};
     double *gm = malloc((size_t)nfine * sizeof *gm), *ff = fg + nbins - 1;
@@ -337,8 +361,8 @@ static int compare_speed(rotyre_tyre *t, const poster_args *a, double v, const c
         /* standing, Fx of a vertical ground motion is zero by symmetry; the linear model's is
            below 1e-4 of its Fz (7e-5 coarse: finite-difference asymmetry, docs/theory.md §18.3) */
         if (gmax[q] < 1e-3 * gmax[0]) {
-            fprintf(skipped, "%s\n    {\"output\": \"%s\", \"speed_mps\": %g, \"G_max_over_Fz\": %.3g}", *nskip ? "," : "",
-                    OUT_NAME[q], v, gmax[q] / gmax[0]);
+            cli_file_printf(skipped, "%s\n    {\"output\": \"%s\", \"speed_mps\": %g, \"G_max_over_Fz\": %.3g}",
+                            *nskip ? "," : "", OUT_NAME[q], v, gmax[q] / gmax[0]);
             ++*nskip;
             continue;
         }
@@ -380,9 +404,9 @@ static int compare_speed(rotyre_tyre *t, const poster_args *a, double v, const c
                  "plot 'h1.csv' every ::1 using 1:4 with lines lw 2 title 'Fz', '' every ::1 using 1:11 "
                  "with lines lw 2 title 'Fx'\nunset multiplot\n",
                  v, a->fmax * 1.2);
-        cli_gnuplot(dir, "poster.gp", script);
+        cli_gnuplot(&files, "compare poster", dir, "poster.gp", script);
     }
-    st = 0;
+    st = take_failure(&files, res->message, sizeof res->message);
 done:
     res->status = st;
     free(rec.z), free(rec.fz), free(rec.fx), free(z), free(f), free(coh), free(mag), free(h1), free(h1l), free(ylin);
@@ -392,9 +416,54 @@ done:
     return st;
 }
 
+/* the summary: head, the peaks and the skipped outputs gathered per speed, the runs */
+static int poster_summary(const poster_args *a, const cli_result *r, const char *peaks, const char *skipped,
+                          const speed_result *res, int nrun, double wall)
+{
+    cli_file sf;
+    if (cli_summary_open(&sf, "compare poster", a->out, r)) return -1;
+    cli_json_str(&sf, "tyre", a->tyre, 0);
+    cli_json_num(&sf, "load_N", a->load, 0);
+    cli_json_num(&sf, "peak_m", a->peak, 0);
+    cli_json_num(&sf, "duration_s", a->duration, 0);
+    cli_json_num(&sf, "rate_hz", a->rate, 0);
+    cli_json_num(&sf, "block", a->block, 0);
+    cli_json_num(&sf, "overlap", a->overlap, 0);
+    cli_json_str(&sf, "window", "hamming", 0);
+    cli_file_printf(&sf, "  \"peaks\": [%s\n  ],\n  \"skipped\": [%s\n  ],\n  \"runs\": [", peaks ? peaks : "",
+                    skipped ? skipped : "");
+    for (int s = 0; s < nrun; ++s) {
+        cli_file_printf(&sf, "%s\n    {", s ? "," : "");
+        cli_json_num(&sf, "speed_mps", res[s].speed, 0);
+        cli_json_str(&sf, "status", cli_status_name(res[s].status), 0);
+        if (res[s].status) cli_json_str(&sf, "message", res[s].message, 0);
+        cli_json_num(&sf, "axle_height_m", res[s].axle_height, 0);
+        cli_json_num(&sf, "omega0_rad_per_s", res[s].omega0, 0);
+        cli_json_num(&sf, "grid_phases", res[s].grid_phases, 0);
+        cli_json_num(&sf, "segments", res[s].segments, 0);
+        cli_json_num(&sf, "wall_linear_s", res[s].wall_linear_s, 0);
+        cli_json_num(&sf, "wall_nonlinear_s", res[s].wall_nonlinear_s, 0);
+        cli_json_num(&sf, "wall_h1_s", res[s].wall_h1_s, 0);
+        cli_json_num(&sf, "wall_linsim_s", res[s].wall_linsim_s, 1);
+        cli_file_puts(&sf, "}");
+    }
+    cli_file_puts(&sf, "\n  ],\n");
+    cli_json_num(&sf, "wall_s", wall, 1);
+    return cli_summary_close(&sf, a->out);
+}
+
+/* the job's outcome from the speeds run: interrupted, else failed if one failed */
+static void speeds_outcome(cli_result *r, const int *status, const char *const *message, int nrun)
+{
+    for (int s = 0; s < nrun; ++s)
+        if (status[s] == CLI_INTERRUPTED) cli_result_fail(r, CLI_INTERRUPTED, "%s", message[s]);
+    for (int s = 0; s < nrun; ++s)
+        if (status[s] < 0) cli_result_fail(r, ROTYRE_E_SOLVER, "a speed failed (see runs)");
+}
+
 static int compare_poster(int argc, char **argv)
 {
-    poster_args a = {.tyre = cli_default_tyre(), .out = "out/compare-poster", .speeds = "0,20", .load = 0,
+    poster_args a = {.tyre = cli_default_tyre(), .out = "out/compare-poster", .speeds = "0,20", .load = NAN,
                      .duration = 2.0, .rate = 10000, .peak = 1e-3, .f0 = 2, .f1 = 500, .seed = 1, .settle = 0.3,
                      .block = 4096, .overlap = 2048, .fmax = 250, .prominence = 1.0, .grid_phases = 0};
     const cli_optdef defs[] = {
@@ -410,13 +479,14 @@ static int compare_poster(int argc, char **argv)
     double speeds[MAX_SPEEDS];
     const int ns = parse_speeds("compare poster", a.speeds, speeds, MAX_SPEEDS);
     if (ns < 0) return 2;
+    if (cli_load_ok("compare poster", "--load", a.load) || cli_seed("compare poster", a.seed, &a.seed_n) ||
+        cli_record_ok("compare poster", a.duration, a.rate, a.settle))
+        return 2;
     if (ns == 0 || !(a.block >= 64) || a.block != floor(a.block) || !(a.overlap >= 0) || !(a.overlap < a.block) ||
-        a.overlap != floor(a.overlap) || !(a.rate > 0) || !(a.duration > 0) || !(a.peak > 0) || !(a.f1 > a.f0) ||
-        !(a.f0 > 0) || !(a.f1 <= 0.5 * a.rate) || !(a.fmax > 0) || !(a.settle >= 0) || !(a.prominence > 0) ||
-        !cli_grid_phases_ok(a.grid_phases)) {
+        a.overlap != floor(a.overlap) || !(a.peak > 0) || !(a.f1 > a.f0) || !(a.f0 > 0) || !(a.f1 <= 0.5 * a.rate) ||
+        !(a.fmax > 0) || !(a.prominence > 0) || !cli_grid_phases_ok(a.grid_phases)) {
         fprintf(stderr, "rotyre compare poster: need speeds, --block >= 64, 0 <= --overlap < --block (whole numbers),\n"
-                        "--rate, --duration, --peak, --prominence, --fmax > 0, 0 < --f0 < --f1 <= rate / 2,\n"
-                        "--grid-phases 0 to 64\n");
+                        "--peak, --prominence, --fmax > 0, 0 < --f0 < --f1 <= rate / 2, --grid-phases 0 to 64\n");
         return 2;
     }
     if (a.duration * a.rate < a.block) {
@@ -424,87 +494,39 @@ static int compare_poster(int argc, char **argv)
                 a.duration, a.rate, a.block);
         return 2;
     }
+    cli_interrupt_catch();
     rotyre_tyre *t = cli_open_tyre("compare poster", a.tyre, a.out);
     if (!t) return 1;
-    if (!(a.load > 0)) a.load = cli_nominal_load(t);
-    /* the peaks go straight into the summary; the per-speed figures after them */
-    char path[4200];
-    snprintf(path, sizeof path, "%s/summary.json.part", a.out);
-    FILE *js = fopen(path, "w");
-    if (!js) {
-        fprintf(stderr, "rotyre compare poster: cannot write %s\n", path);
-        rotyre_tyre_free(t);
-        return 1;
-    }
-    char skpath[4200];
-    snprintf(skpath, sizeof skpath, "%s/summary.skipped.part", a.out);
-    FILE *skf = fopen(skpath, "w+");
-    if (!skf) {
-        fprintf(stderr, "rotyre compare poster: cannot write %s\n", skpath);
-        fclose(js);
-        rotyre_tyre_free(t);
-        return 1;
-    }
+    if (isnan(a.load)) a.load = cli_nominal_load(t);
+    /* the peaks and the skipped outputs gather in memory; the summary is written last */
+    cli_result r;
+    cli_result_init(&r);
+    char *peaks = NULL, *skipped = NULL;
+    size_t np = 0, nk = 0;
+    cli_file pf, kf;
     speed_result res[MAX_SPEEDS];
-    int first = 1, failed = 0, nskip = 0;
+    int first = 1, nskip = 0, nrun = 0, status[MAX_SPEEDS];
+    const char *message[MAX_SPEEDS];
     const double wall0 = rt_wall_seconds();
-    for (int s = 0; s < ns; ++s) {
+    if (cli_file_memory(&pf, "compare poster", &peaks, &np) || cli_file_memory(&kf, "compare poster", &skipped, &nk))
+        cli_result_fail(&r, ROTYRE_E_NOMEM, "out of memory");
+    for (int s = 0; s < ns && !cli_result_failed(&r) && !cli_interrupted(); ++s, ++nrun) {
         char dir[4300];
         snprintf(dir, sizeof dir, "%s/v%g", a.out, speeds[s]);
         if (cli_is_tty()) fprintf(stderr, "compare poster: %g m/s\n", speeds[s]);
-        if (compare_speed(t, &a, speeds[s], dir, js, &first, skf, &nskip, &res[s]) < 0) {
-            fprintf(stderr, "rotyre compare poster: %g m/s: %s\n", speeds[s], res[s].message);
-            failed = 1;
-        }
+        status[s] = compare_speed(t, &a, speeds[s], dir, &pf, &first, &kf, &nskip, &res[s]);
+        message[s] = res[s].message;
+        if (status[s] < 0) fprintf(stderr, "rotyre compare poster: %g m/s: %s\n", speeds[s], res[s].message);
     }
-    fclose(js);
-    /* the summary: head, the peaks written above, the runs */
-    FILE *sf = cli_summary_open(a.out, "compare poster", failed ? ROTYRE_E_SOLVER : 0,
-                                failed ? "a speed failed (see runs)" : NULL);
-    FILE *pf = fopen(path, "r");
-    if (sf && pf) {
-        cli_json_str(sf, "tyre", a.tyre, 0);
-        cli_json_num(sf, "load_N", a.load, 0);
-        cli_json_num(sf, "peak_m", a.peak, 0);
-        cli_json_num(sf, "duration_s", a.duration, 0);
-        cli_json_num(sf, "rate_hz", a.rate, 0);
-        cli_json_num(sf, "block", a.block, 0);
-        cli_json_num(sf, "overlap", a.overlap, 0);
-        cli_json_str(sf, "window", "hamming", 0);
-        fprintf(sf, "  \"peaks\": [");
-        int c;
-        while ((c = fgetc(pf)) != EOF) fputc(c, sf);
-        fprintf(sf, "\n  ],\n  \"skipped\": [");
-        rewind(skf);
-        while ((c = fgetc(skf)) != EOF) fputc(c, sf);
-        fprintf(sf, "\n  ],\n  \"runs\": [");
-        for (int s = 0; s < ns; ++s) {
-            fprintf(sf, "%s\n    {", s ? "," : "");
-            cli_json_num(sf, "speed_mps", res[s].speed, 0);
-            cli_json_str(sf, "status", rotyre_status_name(res[s].status), 0);
-            if (res[s].status) cli_json_str(sf, "message", res[s].message, 0);
-            cli_json_num(sf, "axle_height_m", res[s].axle_height, 0);
-            cli_json_num(sf, "omega0_rad_per_s", res[s].omega0, 0);
-            cli_json_num(sf, "grid_phases", res[s].grid_phases, 0);
-            cli_json_num(sf, "segments", res[s].segments, 0);
-            cli_json_num(sf, "wall_linear_s", res[s].wall_linear_s, 0);
-            cli_json_num(sf, "wall_nonlinear_s", res[s].wall_nonlinear_s, 0);
-            cli_json_num(sf, "wall_h1_s", res[s].wall_h1_s, 0);
-            cli_json_num(sf, "wall_linsim_s", res[s].wall_linsim_s, 1);
-            fprintf(sf, "}");
-        }
-        fprintf(sf, "\n  ],\n");
-        cli_json_num(sf, "wall_s", rt_wall_seconds() - wall0, 1);
-        fprintf(sf, "}\n");
-    }
-    if (pf) fclose(pf);
-    fclose(skf);
-    remove(skpath);
-    if (sf) fclose(sf);
-    remove(path);
+    if (pf.opened) cli_result_close(&r, &pf);
+    if (kf.opened) cli_result_close(&r, &kf);
+    speeds_outcome(&r, status, message, nrun);
+    const int summary_failed = poster_summary(&a, &r, peaks, skipped, res, nrun, rt_wall_seconds() - wall0);
+    free(peaks), free(skipped);
     rotyre_tyre_free(t);
-    if (!failed) printf("compare poster: %d speed(s) in %.0f s; results in %s/\n", ns, rt_wall_seconds() - wall0, a.out);
-    return failed ? 1 : 0;
+    if (!cli_result_failed(&r) && !summary_failed)
+        printf("compare poster: %d speed(s) in %.0f s; results in %s/\n", ns, rt_wall_seconds() - wall0, a.out);
+    return summary_failed && !cli_result_failed(&r) ? 1 : cli_result_exit(&r);
 }
 
 
@@ -596,7 +618,10 @@ static int compare_road_speed(rotyre_tyre *t, rotyre_road *road, const road_args
     poster_record rec;
     memset(&rec, 0, sizeof rec);
     double *y = NULL;
-    if (!lin) return ROTYRE_E_NOMEM;
+    if (!lin) {
+        snprintf(res->message, sizeof res->message, "out of memory");
+        return res->status = ROTYRE_E_NOMEM;
+    }
     double t0 = rt_wall_seconds();
     rotyre_linearise_opts lo = {.load = a->load, .speed = v, .patch_nx = -1, .patch_ny = -1,
                                 .grid_phases = (int)a->grid_phases};
@@ -608,7 +633,7 @@ static int compare_road_speed(rotyre_tyre *t, rotyre_road *road, const road_args
     rotyre_linear_get_info(lin, &info);
     /* the nonlinear roll from x = 0 at the steady state's axle height */
     if ((st = nonlinear_run(t, road, v, a->load, info.axle_height, a->duration, a->rate, a->settle, dir, &rec,
-                            &res->wall_nl, res->message, sizeof res->message)) < 0)
+                            &res->wall_nl, res->message, sizeof res->message)) != 0)
         goto done;
     /* the linear model on the patch heights under the same path */
     t0 = rt_wall_seconds();
@@ -625,14 +650,19 @@ static int compare_road_speed(rotyre_tyre *t, rotyre_road *road, const road_args
     const int iq[2] = {rotyre_linear_output_index(lin, "Fz"), rotyre_linear_output_index(lin, "Fx")};
     /* the second half of the record: after the start transient of the road's first wave */
     const long k0 = n / 2, k1 = n;
-    FILE *cf = cli_open_out(dir, "road.csv");
-    if (cf) fprintf(cf, "t_s,Fx_nonlinear_N,Fz_nonlinear_N,Fx_linear_dev_N,Fz_linear_dev_N\n");
+    cli_result io;
+    cli_result_init(&io);
+    cli_file cf;
+    if (!cli_result_open(&io, &cf, "compare road", dir, "road.csv"))
+        cli_file_puts(&cf, "t_s,Fx_nonlinear_N,Fz_nonlinear_N,Fx_linear_dev_N,Fz_linear_dev_N\n");
     double mean_nl[2] = {0, 0};
     for (long k = k0; k < k1; ++k) mean_nl[0] += rec.fz[k] / (k1 - k0), mean_nl[1] += rec.fx[k] / (k1 - k0);
     for (int o = 0; o < 2; ++o) {
         double *ynl = o == 0 ? rec.fz : rec.fx, *yl = malloc((size_t)n * sizeof *yl), se = 0, sn = 0, ml = 0;
         if (!yl) {
+            cli_result_close(&io, &cf);
             st = ROTYRE_E_NOMEM;
+            snprintf(res->message, sizeof res->message, "out of memory");
             goto done;
         }
         for (long k = 0; k < n; ++k) yl[k] = y[(size_t)k * info.ny + iq[o]];
@@ -650,13 +680,13 @@ static int compare_road_speed(rotyre_tyre *t, rotyre_road *road, const road_args
             fit_sine(ynl, kk0, k1, dt, 2 * M_PI * res->f_road, &res->amp_nl[o], &res->ph_nl[o]);
             fit_sine(yl, kk0, k1, dt, 2 * M_PI * res->f_road, &res->amp_l[o], &res->ph_l[o]);
         }
-        if (cf && o == 1)
+        if (o == 1)
             for (long k = 0; k < n; ++k)
-                fprintf(cf, "%.6g,%.7g,%.7g,%.7g,%.7g\n", k * dt, rec.fx[k], rec.fz[k], yl[k],
-                        y[(size_t)k * info.ny + iq[0]]);
+                cli_file_printf(&cf, "%.6g,%.7g,%.7g,%.7g,%.7g\n", k * dt, rec.fx[k], rec.fz[k], yl[k],
+                                y[(size_t)k * info.ny + iq[0]]);
         free(yl);
     }
-    if (cf) fclose(cf);
+    cli_result_close(&io, &cf);
     {
         char script[2000];
         snprintf(script, sizeof script,
@@ -667,9 +697,9 @@ static int compare_road_speed(rotyre_tyre *t, rotyre_road *road, const road_args
                  "plot 'road.csv' every ::1 using 1:2 with lines lw 2 title 'nonlinear', '' every ::1 using 1:($4+%.9g) "
                  "with lines lw 2 title 'linear (+ the nonlinear mean)'\nunset multiplot\n",
                  v, mean_nl[0], mean_nl[1]);
-        cli_gnuplot(dir, "road.gp", script);
+        cli_gnuplot(&io, "compare road", dir, "road.gp", script);
     }
-    st = 0;
+    st = take_failure(&io, res->message, sizeof res->message);
 done:
     res->status = st;
     free(rec.z), free(rec.fz), free(rec.fx), free(y);
@@ -677,9 +707,66 @@ done:
     return st;
 }
 
+/* the default road: a sine written into the output folder as road.rdf */
+static int write_sine_road(const road_args *a, const char *path, cli_result *r)
+{
+    cli_file f;
+    if (cli_result_open(r, &f, "compare road", NULL, path)) return -1;
+    cli_file_printf(&f, "[MDI_HEADER]\nFILE_TYPE = 'rdf'\nFILE_VERSION = 5.0\nFILE_FORMAT = 'ASCII'\n[UNITS]\n"
+                        "LENGTH = 'meter'\nFORCE = 'newton'\nANGLE = 'degree'\nMASS = 'kg'\nTIME = 'second'\n"
+                        "[MODEL]\nMETHOD = '2D'\nROAD_TYPE = 'SINE'\n[PARAMETERS]\nAMPLITUDE = %.9g\nWAVE_LENGTH = %.9g\n"
+                        "START = %.9g\n",
+                    a->amplitude, a->wavelength, a->start);
+    return cli_result_close(r, &f);
+}
+
+static void road_run_json(cli_file *sf, const road_result *r, int sine)
+{
+    cli_json_num(sf, "speed_mps", r->speed, 0);
+    cli_json_str(sf, "status", cli_status_name(r->status), 0);
+    if (r->status) cli_json_str(sf, "message", r->message, 0);
+    if (sine) {
+        cli_json_num(sf, "road_frequency_hz", r->f_road, 0);
+        cli_json_num(sf, "Fz_amplitude_nonlinear_N", r->amp_nl[0], 0);
+        cli_json_num(sf, "Fz_amplitude_linear_N", r->amp_l[0], 0);
+        cli_json_num(sf, "Fz_amplitude_ratio", r->amp_l[0] / r->amp_nl[0], 0);
+        cli_json_num(sf, "Fz_phase_diff_deg", remainder(r->ph_l[0] - r->ph_nl[0], 2 * M_PI) * 180 / M_PI, 0);
+        cli_json_num(sf, "Fx_amplitude_nonlinear_N", r->amp_nl[1], 0);
+        cli_json_num(sf, "Fx_amplitude_linear_N", r->amp_l[1], 0);
+        cli_json_num(sf, "Fx_amplitude_ratio", r->amp_l[1] / r->amp_nl[1], 0);
+        cli_json_num(sf, "Fx_phase_diff_deg", remainder(r->ph_l[1] - r->ph_nl[1], 2 * M_PI) * 180 / M_PI, 0);
+    }
+    cli_json_num(sf, "rms_diff_Fz_N", r->rms_diff[0], 0);
+    cli_json_num(sf, "rms_Fz_nonlinear_N", r->rms_nl[0], 0);
+    cli_json_num(sf, "rms_diff_Fx_N", r->rms_diff[1], 0);
+    cli_json_num(sf, "rms_Fx_nonlinear_N", r->rms_nl[1], 0);
+    cli_json_num(sf, "wall_nonlinear_s", r->wall_nl, 0);
+    cli_json_num(sf, "wall_linear_s", r->wall_l, 1);
+}
+
+static int road_summary(const road_args *a, int sine, const cli_result *r, const road_result *res, int nrun,
+                        double wall)
+{
+    cli_file sf;
+    if (cli_summary_open(&sf, "compare road", a->out, r)) return -1;
+    cli_json_str(&sf, "tyre", a->tyre, 0);
+    cli_json_str(&sf, "road", a->road, 0);
+    cli_json_num(&sf, "load_N", a->load, 0);
+    if (sine) cli_json_num(&sf, "amplitude_m", a->amplitude, 0), cli_json_num(&sf, "wavelength_m", a->wavelength, 0);
+    cli_file_puts(&sf, "  \"runs\": [");
+    for (int s = 0; s < nrun; ++s) {
+        cli_file_printf(&sf, "%s\n    {", s ? "," : "");
+        road_run_json(&sf, &res[s], sine);
+        cli_file_puts(&sf, "}");
+    }
+    cli_file_puts(&sf, "\n  ],\n");
+    cli_json_num(&sf, "wall_s", wall, 1);
+    return cli_summary_close(&sf, a->out);
+}
+
 static int compare_road(int argc, char **argv)
 {
-    road_args a = {.tyre = cli_default_tyre(), .out = "out/compare-road", .speeds = "10,20", .road = NULL, .load = 0,
+    road_args a = {.tyre = cli_default_tyre(), .out = "out/compare-road", .speeds = "10,20", .road = NULL, .load = NAN,
                    .duration = 0.5, .rate = 10000, .amplitude = 1e-3, .wavelength = 0.5, .start = 0.3, .settle = 0.3,
                    .grid_phases = 0};
     const cli_optdef defs[] = {
@@ -699,96 +786,49 @@ static int compare_road(int argc, char **argv)
             fprintf(stderr, "rotyre compare road: speeds must be > 0 (the patch's delays)\n");
             return 2;
         }
-    if (ns == 0 || !(a.duration > 0) || !(a.rate > 0) || !(a.wavelength > 0) || !(a.settle >= 0) ||
-        !isfinite(a.amplitude) || !isfinite(a.start) ||
+    if (cli_load_ok("compare road", "--load", a.load) || cli_record_ok("compare road", a.duration, a.rate, a.settle))
+        return 2;
+    if (ns == 0 || !(a.wavelength > 0) || !isfinite(a.amplitude) || !isfinite(a.start) ||
         !cli_grid_phases_ok(a.grid_phases)) {
-        fprintf(stderr, "rotyre compare road: need speeds, --duration, --rate, --wavelength > 0, --settle >= 0,\n"
-                        "--grid-phases 0 to 64\n");
+        fprintf(stderr, "rotyre compare road: need speeds, --wavelength > 0, --grid-phases 0 to 64\n");
         return 2;
     }
+    cli_interrupt_catch();
     rotyre_tyre *t = cli_open_tyre("compare road", a.tyre, a.out);
     if (!t) return 1;
-    if (!(a.load > 0)) a.load = cli_nominal_load(t);
+    if (isnan(a.load)) a.load = cli_nominal_load(t);
+    cli_result r;
+    cli_result_init(&r);
     char road_path[4200];
     const int sine = !a.road;
     if (sine) {
         snprintf(road_path, sizeof road_path, "%s/road.rdf", a.out);
-        FILE *f = fopen(road_path, "w");
-        if (!f) {
-            fprintf(stderr, "rotyre compare road: cannot write %s\n", road_path);
-            rotyre_tyre_free(t);
-            return 1;
-        }
-        fprintf(f, "[MDI_HEADER]\nFILE_TYPE = 'rdf'\nFILE_VERSION = 5.0\nFILE_FORMAT = 'ASCII'\n[UNITS]\n"
-                   "LENGTH = 'meter'\nFORCE = 'newton'\nANGLE = 'degree'\nMASS = 'kg'\nTIME = 'second'\n"
-                   "[MODEL]\nMETHOD = '2D'\nROAD_TYPE = 'SINE'\n[PARAMETERS]\nAMPLITUDE = %.9g\nWAVE_LENGTH = %.9g\n"
-                   "START = %.9g\n",
-                a.amplitude, a.wavelength, a.start);
-        fclose(f);
         a.road = road_path;
+        write_sine_road(&a, road_path, &r);
     }
     rotyre_road *road = rotyre_road_new();
-    int st = road ? rotyre_road_load(road, a.road) : ROTYRE_E_NOMEM;
-    if (st < 0) {
-        fprintf(stderr, "rotyre compare road: %s\n", road ? rotyre_last_error(road) : "out of memory");
-        rotyre_road_free(road);
-        rotyre_tyre_free(t);
-        return 1;
-    }
+    if (!road) cli_result_fail(&r, ROTYRE_E_NOMEM, "out of memory");
+    else if (!cli_result_failed(&r)) cli_result_status(&r, rotyre_road_load(road, a.road), rotyre_last_error(road));
     road_result res[MAX_SPEEDS];
-    int failed = 0;
+    int nrun = 0, status[MAX_SPEEDS];
+    const char *message[MAX_SPEEDS];
     const double wall0 = rt_wall_seconds();
-    for (int s = 0; s < ns; ++s) {
+    for (int s = 0; s < ns && !cli_result_failed(&r) && !cli_interrupted(); ++s, ++nrun) {
         char dir[4300];
         snprintf(dir, sizeof dir, "%s/v%g", a.out, speeds[s]);
         if (cli_is_tty()) fprintf(stderr, "compare road: %g m/s\n", speeds[s]);
-        if (compare_road_speed(t, road, &a, sine, speeds[s], dir, &res[s]) < 0) {
-            fprintf(stderr, "rotyre compare road: %g m/s: %s\n", speeds[s], res[s].message);
-            failed = 1;
-        }
+        status[s] = compare_road_speed(t, road, &a, sine, speeds[s], dir, &res[s]);
+        message[s] = res[s].message;
+        if (status[s] < 0) fprintf(stderr, "rotyre compare road: %g m/s: %s\n", speeds[s], res[s].message);
     }
-    FILE *sf = cli_summary_open(a.out, "compare road", failed ? ROTYRE_E_SOLVER : 0,
-                                failed ? "a speed failed (see runs)" : NULL);
-    if (sf) {
-        cli_json_str(sf, "tyre", a.tyre, 0);
-        cli_json_str(sf, "road", a.road, 0);
-        cli_json_num(sf, "load_N", a.load, 0);
-        if (sine) cli_json_num(sf, "amplitude_m", a.amplitude, 0), cli_json_num(sf, "wavelength_m", a.wavelength, 0);
-        fprintf(sf, "  \"runs\": [");
-        for (int s = 0; s < ns; ++s) {
-            const road_result *r = &res[s];
-            fprintf(sf, "%s\n    {", s ? "," : "");
-            cli_json_num(sf, "speed_mps", r->speed, 0);
-            cli_json_str(sf, "status", rotyre_status_name(r->status), 0);
-            if (r->status) cli_json_str(sf, "message", r->message, 0);
-            if (sine) {
-                cli_json_num(sf, "road_frequency_hz", r->f_road, 0);
-                cli_json_num(sf, "Fz_amplitude_nonlinear_N", r->amp_nl[0], 0);
-                cli_json_num(sf, "Fz_amplitude_linear_N", r->amp_l[0], 0);
-                cli_json_num(sf, "Fz_amplitude_ratio", r->amp_l[0] / r->amp_nl[0], 0);
-                cli_json_num(sf, "Fz_phase_diff_deg", remainder(r->ph_l[0] - r->ph_nl[0], 2 * M_PI) * 180 / M_PI, 0);
-                cli_json_num(sf, "Fx_amplitude_nonlinear_N", r->amp_nl[1], 0);
-                cli_json_num(sf, "Fx_amplitude_linear_N", r->amp_l[1], 0);
-                cli_json_num(sf, "Fx_amplitude_ratio", r->amp_l[1] / r->amp_nl[1], 0);
-                cli_json_num(sf, "Fx_phase_diff_deg", remainder(r->ph_l[1] - r->ph_nl[1], 2 * M_PI) * 180 / M_PI, 0);
-            }
-            cli_json_num(sf, "rms_diff_Fz_N", r->rms_diff[0], 0);
-            cli_json_num(sf, "rms_Fz_nonlinear_N", r->rms_nl[0], 0);
-            cli_json_num(sf, "rms_diff_Fx_N", r->rms_diff[1], 0);
-            cli_json_num(sf, "rms_Fx_nonlinear_N", r->rms_nl[1], 0);
-            cli_json_num(sf, "wall_nonlinear_s", r->wall_nl, 0);
-            cli_json_num(sf, "wall_linear_s", r->wall_l, 1);
-            fprintf(sf, "}");
-        }
-        fprintf(sf, "\n  ],\n");
-        cli_json_num(sf, "wall_s", rt_wall_seconds() - wall0, 1);
-        fprintf(sf, "}\n");
-        fclose(sf);
-    }
+    cli_result_report(&r, "compare road");
+    speeds_outcome(&r, status, message, nrun);
+    const int summary_failed = road_summary(&a, sine, &r, res, nrun, rt_wall_seconds() - wall0);
     rotyre_road_free(road);
     rotyre_tyre_free(t);
-    if (!failed) printf("compare road: %d speed(s) in %.0f s; results in %s/\n", ns, rt_wall_seconds() - wall0, a.out);
-    return failed ? 1 : 0;
+    if (!cli_result_failed(&r) && !summary_failed)
+        printf("compare road: %d speed(s) in %.0f s; results in %s/\n", ns, rt_wall_seconds() - wall0, a.out);
+    return summary_failed && !cli_result_failed(&r) ? 1 : cli_result_exit(&r);
 }
 
 /* ---- rotyre compare cleat ------------------------------------------------------------ */
@@ -839,7 +879,7 @@ static int compare_cleat(int argc, char **argv)
     char *slash = strrchr(golden_default, '/');
     if (slash) snprintf(slash + 1, sizeof golden_default - (size_t)(slash + 1 - golden_default), "golden_245_40R18.tir");
     const char *tyre = cli_default_tyre(), *golden = golden_default, *out = "out/compare-cleat";
-    double load = 0, speed = 10, h = 0.004, len = 0.2, bevel = 0.004, start = 0.5, rate = 10000, settle = 0.1;
+    double load = NAN, speed = 10, h = 0.004, len = 0.2, bevel = 0.004, start = 0.5, rate = 10000, settle = 0.1;
     double phases = 0; /* the linear model's grid phases (0: the property file's) */
     int split = 0;
     const cli_optdef defs[] = {
@@ -851,44 +891,48 @@ static int compare_cleat(int argc, char **argv)
     };
     const int pr = cli_parse("compare cleat", argc, argv, defs, (int)(sizeof defs / sizeof defs[0]), help_cleat);
     if (pr) return pr == 1 ? 0 : 2;
-    if (!(speed > 0) || !(len > 0) || !(rate > 0) || !(settle >= 0) || !(start > 0.2) || !isfinite(h) ||
-        !cli_grid_phases_ok(phases)) {
-        fprintf(stderr, "rotyre compare cleat: need --speed, --length, --rate > 0, --settle >= 0, --start > 0.2 m,\n"
-                        "--grid-phases 0 to 64\n");
+    if (!(speed > 0) || !(len > 0) || !(start > 0.2) || !isfinite(h) || !cli_grid_phases_ok(phases)) {
+        fprintf(stderr, "rotyre compare cleat: need --speed, --length > 0, --start > 0.2 m, --grid-phases 0 to 64\n");
         return 2;
     }
-    rotyre_tyre *t = cli_open_tyre("compare cleat", tyre, out), *g = t ? cli_open_tyre("compare cleat", golden, NULL) : NULL;
+    if (cli_load_ok("compare cleat", "--load", load) || cli_record_ok("compare cleat", 1.0, rate, settle)) return 2;
+    /* the record: the wheel centre from x = 0 to the trailing edge + 0.15 m, and 30 ms */
+    const double duration = (start + len + 0.15) / speed + 0.03;
+    if (!(duration <= CLI_MAX_DURATION_S && duration * rate <= CLI_MAX_SAMPLES)) {
+        fprintf(stderr, "rotyre compare cleat: --speed %g m/s, --rate %g Hz: a record of %g s, %.3g samples (at most "
+                        "%g s, %g)\n", speed, rate, duration, duration * rate, CLI_MAX_DURATION_S, CLI_MAX_SAMPLES);
+        return 2;
+    }
+    cli_interrupt_catch();
+    rotyre_tyre *t = cli_open_tyre("compare cleat", tyre, out), *g = NULL;
+    if (!t || !(g = cli_open_tyre_as("compare cleat", golden, out, "golden"))) {
+        rotyre_tyre_free(t);
+        return 1; /* the summary says which */
+    }
     rotyre_road *raw = rotyre_road_new(), *env = rotyre_road_new(), *geo = rotyre_road_new();
     rotyre_linear *lin = rotyre_linear_new();
     poster_record rec, rec_env;
     memset(&rec, 0, sizeof rec);
     memset(&rec_env, 0, sizeof rec_env);
     double *y[3] = {NULL, NULL, NULL};
-    char msg[4600] = "";
-    int st = ROTYRE_E_NOMEM;
-    if (!t || !g || !raw || !env || !geo || !lin) goto done;
-    if (!(load > 0)) load = cli_nominal_load(t);
+    char msg[4600] = "out of memory";
+    int st = ROTYRE_E_NOMEM, summary_written = 0;
+    cli_result io; /* the files written, and at the end the job's outcome */
+    cli_result_init(&io);
+    if (!raw || !env || !geo || !lin) goto done;
+    if (isnan(load)) load = cli_nominal_load(t);
     char path[4300], gpath[4300], opath[4300];
     snprintf(path, sizeof path, "%s/cleat.rdf", out);
-    FILE *f = fopen(path, "w");
-    if (!f) {
-        snprintf(msg, sizeof msg, "cannot write %s", path);
-        st = ROTYRE_E_IO;
+    if (cli_write_plank(&io, "compare cleat", path, h, start, len, bevel)) {
+        st = take_failure(&io, msg, sizeof msg);
         goto done;
     }
-    fprintf(f, "[MDI_HEADER]\nFILE_TYPE = 'rdf'\nFILE_VERSION = 5.0\nFILE_FORMAT = 'ASCII'\n[UNITS]\n"
-               "LENGTH = 'meter'\nFORCE = 'newton'\nANGLE = 'degree'\nMASS = 'kg'\nTIME = 'second'\n"
-               "[MODEL]\nMETHOD = '2D'\nROAD_TYPE = 'PLANK'\n[PARAMETERS]\nHEIGHT = %.9g\nSTART = %.9g\n"
-               "LENGTH = %.9g\nBEVEL_EDGE_LENGTH = %.9g\nDIRECTION = 0.0\n",
-            h, start, len, bevel);
-    fclose(f);
     if ((st = rotyre_road_load(raw, path)) < 0) {
         snprintf(msg, sizeof msg, "%s", rotyre_last_error(raw));
         goto done;
     }
-    /* the event and the record: the wheel centre from x = 0 to the trailing edge + 0.15 m + 30 ms */
+    /* the event: from the leading edge 0.15 m ahead of the wheel centre */
     const double x_a = start - 0.15, x_b = start + len + 0.15;
-    const double duration = x_b / speed + 0.03;
     /* the enveloped roads over the travel (the golden tyre from a little before) */
     rotyre_envelope_opts eo;
     memset(&eo, 0, sizeof eo);
@@ -918,14 +962,14 @@ static int compare_cleat(int argc, char **argv)
     rotyre_linear_get_info(lin, &info);
     double w_nl = 0;
     if ((st = nonlinear_run(t, raw, speed, load, info.axle_height, duration, rate, settle, out, &rec, &w_nl, msg,
-                            sizeof msg)) < 0)
+                            sizeof msg)) != 0)
         goto done;
     double w_nl_env = 0;
     if (split) {
         char sdir[4300];
         snprintf(sdir, sizeof sdir, "%s/nonlinear-enveloped", out);
         if ((st = nonlinear_run(t, env, speed, load, info.axle_height, duration, rate, settle, sdir, &rec_env, &w_nl_env,
-                                msg, sizeof msg)) < 0)
+                                msg, sizeof msg)) != 0)
             goto done;
     }
     const long n = rec.n;
@@ -934,6 +978,7 @@ static int compare_cleat(int argc, char **argv)
     for (int r = 0; r < 3; ++r) {
         if (!(y[r] = malloc((size_t)n * info.ny * sizeof *y[r]))) {
             st = ROTYRE_E_NOMEM;
+            snprintf(msg, sizeof msg, "out of memory");
             goto done;
         }
         if ((st = linear_on_road(lin, &info, roads[r], n, dt, y[r], msg, sizeof msg)) < 0) goto done;
@@ -966,19 +1011,19 @@ static int compare_cleat(int argc, char **argv)
         if (k1 > k0 && dn[o] && dl[1][o]) split_env[o] = sqrt(se / (k1 - k0)), split_lin[o] = sqrt(sl / (k1 - k0));
     }
     const int split_rows = split && rec_env.n >= n;
-    FILE *cf = cli_open_out(out, "cleat.csv");
-    if (cf) {
-        fprintf(cf, "t_s,x_m,Fx_nonlinear_N,Fz_nonlinear_N,Fx_linear_raw_N,Fz_linear_raw_N,Fx_linear_enveloped_N,"
-                    "Fz_linear_enveloped_N,Fx_linear_geometric_N,Fz_linear_geometric_N%s\n",
-                split_rows ? ",Fx_nonlinear_enveloped_N,Fz_nonlinear_enveloped_N" : "");
+    cli_file cf;
+    if (!cli_result_open(&io, &cf, "compare cleat", out, "cleat.csv")) {
+        cli_file_printf(&cf, "t_s,x_m,Fx_nonlinear_N,Fz_nonlinear_N,Fx_linear_raw_N,Fz_linear_raw_N,Fx_linear_enveloped_N,"
+                             "Fz_linear_enveloped_N,Fx_linear_geometric_N,Fz_linear_geometric_N%s\n",
+                        split_rows ? ",Fx_nonlinear_enveloped_N,Fz_nonlinear_enveloped_N" : "");
         for (long k = 0; k < n; ++k) {
-            fprintf(cf, "%.6g,%.6g,%.7g,%.7g", k * dt, speed * k * dt, rec.fx[k], rec.fz[k]);
+            cli_file_printf(&cf, "%.6g,%.6g,%.7g,%.7g", k * dt, speed * k * dt, rec.fx[k], rec.fz[k]);
             for (int r = 0; r < 3; ++r)
-                for (int o = 0; o < 2; ++o) fprintf(cf, ",%.7g", base[o] + y[r][(size_t)k * info.ny + iq[o]]);
-            if (split_rows) fprintf(cf, ",%.7g,%.7g", rec_env.fx[k], rec_env.fz[k]);
-            fprintf(cf, "\n");
+                for (int o = 0; o < 2; ++o) cli_file_printf(&cf, ",%.7g", base[o] + y[r][(size_t)k * info.ny + iq[o]]);
+            if (split_rows) cli_file_printf(&cf, ",%.7g,%.7g", rec_env.fx[k], rec_env.fz[k]);
+            cli_file_puts(&cf, "\n");
         }
-        fclose(cf);
+        cli_result_close(&io, &cf);
         char script[2800];
         const char *extra[2] = {
             split_rows ? ", '' every ::1 using 1:11 with lines dt 3 lw 2 lc rgb 'black' title 'nonlinear, on the envelope'" : "",
@@ -995,36 +1040,39 @@ static int compare_cleat(int argc, char **argv)
                  "title 'linear, raw road', '' every ::1 using 1:8 with lines lw 2 title 'linear, golden-tyre envelope', "
                  "'' every ::1 using 1:10 with lines dt 2 title 'linear, geometric closing'%s\nunset multiplot\n",
                  h, len, speed, k0 * dt, (k1 - 1) * dt, extra[0], extra[1]);
-        cli_gnuplot(out, "cleat.gp", script);
+        cli_gnuplot(&io, "compare cleat", out, "cleat.gp", script);
     }
     for (int o = 0; o < 2; ++o) free(dn[o]);
     for (int r = 0; r < 3; ++r)
         for (int o = 0; o < 2; ++o) free(dl[r][o]);
-    FILE *js = cli_summary_open(out, "compare cleat", 0, NULL);
-    if (js) {
-        cli_json_str(js, "tyre", tyre, 0);
-        cli_json_str(js, "golden", golden, 0);
-        cli_json_num(js, "speed_mps", speed, 0), cli_json_num(js, "load_N", load, 0);
-        cli_json_num(js, "cleat_height_m", h, 0), cli_json_num(js, "cleat_length_m", len, 0);
-        cli_json_num(js, "event_start_s", k0 * dt, 0), cli_json_num(js, "event_end_s", (k1 - 1) * dt, 0);
-        cli_json_num(js, "rms_error_raw_Fx_N", err[0][0], 0), cli_json_num(js, "rms_error_raw_Fz_N", err[0][1], 0);
-        cli_json_num(js, "rms_error_enveloped_Fx_N", err[1][0], 0);
-        cli_json_num(js, "rms_error_enveloped_Fz_N", err[1][1], 0);
-        cli_json_num(js, "rms_error_geometric_Fx_N", err[2][0], 0);
-        cli_json_num(js, "rms_error_geometric_Fz_N", err[2][1], 0);
+    cli_result_report(&io, "compare cleat");
+    cli_file js;
+    summary_written = 1;
+    st = cli_summary_open(&js, "compare cleat", out, &io) ? ROTYRE_E_IO : io.status;
+    if (js.opened) {
+        cli_json_str(&js, "tyre", tyre, 0);
+        cli_json_str(&js, "golden", golden, 0);
+        cli_json_num(&js, "speed_mps", speed, 0), cli_json_num(&js, "load_N", load, 0);
+        cli_json_num(&js, "cleat_height_m", h, 0), cli_json_num(&js, "cleat_length_m", len, 0);
+        cli_json_num(&js, "event_start_s", k0 * dt, 0), cli_json_num(&js, "event_end_s", (k1 - 1) * dt, 0);
+        cli_json_num(&js, "rms_error_raw_Fx_N", err[0][0], 0), cli_json_num(&js, "rms_error_raw_Fz_N", err[0][1], 0);
+        cli_json_num(&js, "rms_error_enveloped_Fx_N", err[1][0], 0);
+        cli_json_num(&js, "rms_error_enveloped_Fz_N", err[1][1], 0);
+        cli_json_num(&js, "rms_error_geometric_Fx_N", err[2][0], 0);
+        cli_json_num(&js, "rms_error_geometric_Fz_N", err[2][1], 0);
         if (split) {
-            cli_json_num(js, "rms_split_envelope_Fx_N", split_env[0], 0);
-            cli_json_num(js, "rms_split_envelope_Fz_N", split_env[1], 0);
-            cli_json_num(js, "rms_split_linearisation_Fx_N", split_lin[0], 0);
-            cli_json_num(js, "rms_split_linearisation_Fz_N", split_lin[1], 0);
-            cli_json_num(js, "wall_nonlinear_enveloped_s", w_nl_env, 0);
+            cli_json_num(&js, "rms_split_envelope_Fx_N", split_env[0], 0);
+            cli_json_num(&js, "rms_split_envelope_Fz_N", split_env[1], 0);
+            cli_json_num(&js, "rms_split_linearisation_Fx_N", split_lin[0], 0);
+            cli_json_num(&js, "rms_split_linearisation_Fz_N", split_lin[1], 0);
+            cli_json_num(&js, "wall_nonlinear_enveloped_s", w_nl_env, 0);
         }
-        cli_json_num(js, "golden_touched_cells", (double)er.touched_cells, 0);
-        cli_json_num(js, "geometric_radius_m", R, 0), cli_json_num(js, "geometric_flat_m", L, 0);
-        cli_json_num(js, "wall_envelope_s", w_env, 0), cli_json_num(js, "wall_nonlinear_s", w_nl, 1);
-        fprintf(js, "}\n");
-        fclose(js);
+        cli_json_num(&js, "golden_touched_cells", (double)er.touched_cells, 0);
+        cli_json_num(&js, "geometric_radius_m", R, 0), cli_json_num(&js, "geometric_flat_m", L, 0);
+        cli_json_num(&js, "wall_envelope_s", w_env, 0), cli_json_num(&js, "wall_nonlinear_s", w_nl, 1);
+        if (cli_summary_close(&js, out) && !st) st = ROTYRE_E_IO;
     }
+    if (st) goto done;
     printf("compare cleat: rms error over the event, Fx / Fz [N]: raw %.1f / %.1f, enveloped %.1f / %.1f, "
            "geometric %.1f / %.1f; results in %s/\n",
            err[0][0], err[0][1], err[1][0], err[1][1], err[2][0], err[2][1], out);
@@ -1032,12 +1080,16 @@ static int compare_cleat(int argc, char **argv)
         printf("compare cleat: the enveloped error split, Fx / Fz [N]: the envelope for the nonlinear tyre %.1f / %.1f, "
                "the linearisation on the envelope %.1f / %.1f\n",
                split_env[0], split_env[1], split_lin[0], split_lin[1]);
-    st = 0;
 done:
-    if (st < 0) {
-        fprintf(stderr, "rotyre compare cleat: %s\n", msg[0] ? msg : "out of memory");
-        FILE *jf = cli_summary_open(out, "compare cleat", st, msg);
-        if (jf) fprintf(jf, "  \"tyre\": \"%s\"\n}\n", tyre), fclose(jf);
+    if (!summary_written) { /* stopped before the figures: the summary says why */
+        cli_result_fail(&io, st, "%s", msg);
+        cli_result_report(&io, "compare cleat");
+        cli_file short_js;
+        if (!cli_summary_open(&short_js, "compare cleat", out, &io)) {
+            cli_json_str(&short_js, "tyre", tyre, 0);
+            cli_json_str(&short_js, "golden", golden, 1);
+            cli_summary_close(&short_js, out);
+        }
     }
     for (int r = 0; r < 3; ++r) free(y[r]);
     free(rec.z), free(rec.fz), free(rec.fx);
@@ -1045,7 +1097,7 @@ done:
     rotyre_linear_free(lin);
     rotyre_road_free(raw), rotyre_road_free(env), rotyre_road_free(geo);
     rotyre_tyre_free(g), rotyre_tyre_free(t);
-    return st < 0 ? 1 : 0;
+    return st == CLI_INTERRUPTED ? cli_result_exit(&io) : st ? 1 : 0;
 }
 
 static void help(FILE *f)

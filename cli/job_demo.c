@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include "cli_util.h"
+#include "interrupt.h"
 #include "jobs.h"
 #include "rig_output.h"
 #include "rotyre/rotyre.h"
@@ -100,7 +101,8 @@ static double mtime(const char *path)
 }
 
 /* --resume: the step's summary.json is there and complete, names no failure, and is newer than
-   both tyre files (a run cut short leaves none, an empty or cut one, or one with an E_ status) */
+   both tyre files (a run cut short leaves none, or one whose outcome is failed or interrupted;
+   summaries from before the outcome key: an E_ status, or cut by a job killed while writing) */
 static int step_done(int argc, char **argv, const char *product, const char *tyre, const char *coarse)
 {
     const char *dir = NULL;
@@ -117,7 +119,8 @@ static int step_done(int argc, char **argv, const char *product, const char *tyr
     while (n && isspace((unsigned char)js[n - 1])) --n;
     /* written to its closing brace (some jobs open it at their start, so a run cut short can
        leave it empty or cut) and naming no failure */
-    const int ok = n && js[n - 1] == '}' && !strstr(js, "\"status\": \"E_");
+    const int ok = n && js[n - 1] == '}' && !strstr(js, "\"status\": \"E_") &&
+                   (!strstr(js, "\"outcome\": ") || strstr(js, "\"outcome\": \"complete\""));
     free(js);
     return ok;
 }
@@ -182,7 +185,7 @@ typedef struct chain_opts {
 static int run_chain(const step *s, int n, const chain_opts *o)
 {
     int failed = 0;
-    for (int k = 0; k < n; ++k)
+    for (int k = 0; k < n && !cli_interrupted(); ++k) /* interrupted: the step stopped, the chain stops */
         if (s[k].only != (o->validation ? DEMO_ONLY : VALIDATION_ONLY))
             failed |= run_step(&s[k], o->tyre, o->coarse, o->out, o->resume) != 0;
     return failed;
@@ -206,10 +209,10 @@ static double num(const char *p, const char *key)
 
 static const char *link_prefix = ""; /* from the report's folder to the output folder */
 
-static void image(FILE *r, const char *out, const char *name, const char *caption)
+static void image(cli_file *r, const char *out, const char *name, const char *caption)
 {
-    if (have(out, name)) fprintf(r, "\n![%s](%s%s)\n", caption, link_prefix, name);
-    else fprintf(r, "\n(%s: no figure, gnuplot missing or the step failed)\n", caption);
+    if (have(out, name)) cli_file_printf(r, "\n![%s](%s%s)\n", caption, link_prefix, name);
+    else cli_file_printf(r, "\n(%s: no figure, gnuplot missing or the step failed)\n", caption);
 }
 
 /* the object of one poster peak from p (its text up to the closing brace, at most n - 1 characters) */
@@ -224,10 +227,10 @@ static const char *peak_object(const char *p, char *obj, size_t n)
 /* the poster peaks of one compare poster summary: every output with the acceptance check of issue 7
    (checked: coherence above 0.9; within: 2 % in frequency and 1.5 dB in level); counts the checked
    and the holding peaks */
-static void poster_table(FILE *r, const char *s, int *checked, int *within)
+static void poster_table(cli_file *r, const char *s, int *checked, int *within)
 {
     if (r)
-        fprintf(r, "| output | G peak [Hz] | H1 peak [Hz] | frequency | level vs G [dB] | coherence | "
+        cli_file_printf(r, "| output | G peak [Hz] | H1 peak [Hz] | frequency | level vs G [dB] | coherence | "
                    "level vs linear H1 [dB] | within 2 %% and 1.5 dB |\n|---|---|---|---|---|---|---|---|\n");
     *checked = *within = 0;
     for (const char *p = s ? strstr(s, "{\"output\"") : NULL; p; p = strstr(p + 1, "{\"output\"")) {
@@ -238,28 +241,28 @@ static void poster_table(FILE *r, const char *s, int *checked, int *within)
         const double fl = num(obj, "f_linear_hz"), fn = num(obj, "f_nonlinear_hz");
         if (!r) continue;
         if (strstr(obj, "G_max_over_Fz"))
-            fprintf(r, "| %.2s | no resonance: max of G %.1e of Fz's | | | | | | skipped |\n", obj + 12,
+            cli_file_printf(r, "| %.2s | no resonance: max of G %.1e of Fz's | | | | | | skipped |\n", obj + 12,
                     num(obj, "G_max_over_Fz"));
         else if (isnan(fn))
-            fprintf(r, "| %.2s | %.2f | no peak | | | | | not checked |\n", obj + 12, fl);
+            cli_file_printf(r, "| %.2s | %.2f | no peak | | | | | not checked |\n", obj + 12, fl);
         else
-            fprintf(r, "| %.2s | %.2f | %.2f | %+.1f %% | %+.2f | %.3f | %+.2f | %s |\n", obj + 12, fl, fn,
+            cli_file_printf(r, "| %.2s | %.2f | %.2f | %+.1f %% | %+.2f | %.3f | %+.2f | %s |\n", obj + 12, fl, fn,
                     100 * (fn / fl - 1), num(obj, "level_diff_db"), num(obj, "coherence"),
                     num(obj, "level_diff_h1_db"), c ? (w ? "yes" : "**no**") : "not checked (coherence)");
     }
 }
 
-static void poster_section(FILE *r, const char *out, const char *dir, const char *label, const char *mesh)
+static void poster_section(cli_file *r, const char *out, const char *dir, const char *label, const char *mesh)
 {
     char path[160]; /* relative to the output folder */
     snprintf(path, sizeof path, "%s/summary.json", dir);
     char *s = slurp(out, path);
-    fprintf(r, "\n## Poster %s: nonlinear H1 against the linear G (+-1 mm pink noise, %s)\n\n", label, mesh);
-    if (!s) fprintf(r, "(not run, or the step failed: `%s/`)\n", dir);
+    cli_file_printf(r, "\n## Poster %s: nonlinear H1 against the linear G (+-1 mm pink noise, %s)\n\n", label, mesh);
+    if (!s) cli_file_printf(r, "(not run, or the step failed: `%s/`)\n", dir);
     int checked, within;
     const double K = num(s, "grid_phases");
     if (K > 1)
-        fprintf(r, "The linear model is the mean over %.0f grid phases (`--grid-phases`, `docs/theory.md` §18.3).\n\n",
+        cli_file_printf(r, "The linear model is the mean over %.0f grid phases (`--grid-phases`, `docs/theory.md` §18.3).\n\n",
                 K);
     if (s) poster_table(r, s, &checked, &within);
     free(s);
@@ -268,13 +271,13 @@ static void poster_section(FILE *r, const char *out, const char *dir, const char
     image(r, out, path, "poster overlay");
 }
 
-static void road_section(FILE *r, const char *out, const char *dir, const char *mesh)
+static void road_section(cli_file *r, const char *out, const char *dir, const char *mesh)
 {
     char path[160]; /* relative to the output folder */
     snprintf(path, sizeof path, "%s/summary.json", dir);
     char *s = slurp(out, path);
     const double v = num(s, "speed_mps");
-    fprintf(r, "\n## Road: 1 mm sine (0.5 m) at %.0f m/s, nonlinear roll against the linear patch model (%s)\n\n"
+    cli_file_printf(r, "\n## Road: 1 mm sine (0.5 m) at %.0f m/s, nonlinear roll against the linear patch model (%s)\n\n"
                "| road frequency | Fz amplitude nonlinear | linear / nonlinear | phase difference |\n|---|---|---|---|\n"
                "| %.1f Hz | %.1f N | %.3f | %+.1f deg |\n",
             v, mesh, num(s, "road_frequency_hz"), num(s, "Fz_amplitude_nonlinear_N"), num(s, "Fz_amplitude_ratio"),
@@ -284,23 +287,23 @@ static void road_section(FILE *r, const char *out, const char *dir, const char *
     image(r, out, path, "road forces");
 }
 
-static void cleat_section(FILE *r, const char *out, const char *mesh, int coarse_mesh)
+static void cleat_section(cli_file *r, const char *out, const char *mesh, int coarse_mesh)
 {
     char *s = slurp(out, "compare-cleat/summary.json");
-    fprintf(r, "\n## Cleat 4 x 200 mm at 10 m/s: nonlinear against linear (%s)\n\n| road fed to the linear "
+    cli_file_printf(r, "\n## Cleat 4 x 200 mm at 10 m/s: nonlinear against linear (%s)\n\n| road fed to the linear "
                "model | rms error Fx [N] | rms error Fz [N] |\n|---|---|---|\n| raw | %.1f | %.1f |\n"
                "| golden-tyre envelope | %.1f | %.1f |\n| geometric closing | %.1f | %.1f |\n",
             mesh, num(s, "rms_error_raw_Fx_N"), num(s, "rms_error_raw_Fz_N"), num(s, "rms_error_enveloped_Fx_N"),
             num(s, "rms_error_enveloped_Fz_N"), num(s, "rms_error_geometric_Fx_N"), num(s, "rms_error_geometric_Fz_N"));
     if (s && strstr(s, "rms_split_envelope_Fx_N"))
-        fprintf(r, "\nSplit of the enveloped error (`--split`, theory §18.7): nonlinear on the raw road against "
+        cli_file_printf(r, "\nSplit of the enveloped error (`--split`, theory §18.7): nonlinear on the raw road against "
                    "nonlinear on the envelope %.1f / %.1f N (Fx / Fz); nonlinear against linear, both on the envelope "
                    "%.1f / %.1f N.\n",
                 num(s, "rms_split_envelope_Fx_N"), num(s, "rms_split_envelope_Fz_N"),
                 num(s, "rms_split_linearisation_Fx_N"), num(s, "rms_split_linearisation_Fz_N"));
     free(s);
     if (coarse_mesh)
-        fprintf(r, "\nOn the coarse mesh the nonlinear tyre's 24-node polygon adds a node-passing oscillation (127 Hz "
+        cli_file_printf(r, "\nOn the coarse mesh the nonlinear tyre's 24-node polygon adds a node-passing oscillation (127 Hz "
                    "at 10 m/s) that no linear model has; on the shipped mesh the enveloped road halves the Fz error "
                    "(`docs/theory.md` §18.7).\n");
     image(r, out, "compare-cleat/cleat.png", "cleat forces");
@@ -309,9 +312,9 @@ static void cleat_section(FILE *r, const char *out, const char *mesh, int coarse
 static const char *verdict(int holds) { return holds ? "holds" : "**fails**"; }
 
 /* issue 7's acceptance lines as measured by this run (the STI and bench lines are tests and bench/) */
-static void acceptance_table(FILE *r, const char *out)
+static void acceptance_table(cli_file *r, const char *out)
 {
-    fprintf(r, "\n## Acceptance (issue 7), as measured by this run\n\n| line | measured | |\n|---|---|---|\n");
+    cli_file_printf(r, "\n## Acceptance (issue 7), as measured by this run\n\n| line | measured | |\n|---|---|---|\n");
     const char *posters[] = {"compare-poster", "compare-poster-20"}, *roads[] = {"compare-road", "compare-road-20"};
     char path[160];
     for (int k = 0; k < 2; ++k) {
@@ -320,45 +323,46 @@ static void acceptance_table(FILE *r, const char *out)
         int checked, within;
         poster_table(NULL, s, &checked, &within);
         if (s)
-            fprintf(r, "| poster %s: peaks with coherence above 0.9 within 2 %% and 1.5 dB | %d of %d | %s |\n",
+            cli_file_printf(r, "| poster %s: peaks with coherence above 0.9 within 2 %% and 1.5 dB | %d of %d | %s |\n",
                     k ? "20 m/s" : "standing", within, checked,
                     checked ? verdict(within == checked) : "no peak with coherence above 0.9");
-        else fprintf(r, "| poster %s | not run | |\n", k ? "20 m/s" : "standing");
+        else cli_file_printf(r, "| poster %s | not run | |\n", k ? "20 m/s" : "standing");
         free(s);
     }
     for (int k = 0; k < 2; ++k) {
         snprintf(path, sizeof path, "%s/summary.json", roads[k]);
         char *s = slurp(out, path);
         const double q = num(s, "Fz_amplitude_ratio");
-        fprintf(r, "| road %s m/s: linear / nonlinear Fz amplitude within 10 %% | %.3f | %s |\n", k ? "20" : "10", q,
+        cli_file_printf(r, "| road %s m/s: linear / nonlinear Fz amplitude within 10 %% | %.3f | %s |\n", k ? "20" : "10", q,
                 s ? verdict(fabs(q - 1) <= 0.1) : "not run");
         free(s);
     }
     char *s = slurp(out, "compare-cleat/summary.json");
     const double qx = num(s, "rms_error_enveloped_Fx_N") / num(s, "rms_error_raw_Fx_N"),
                  qz = num(s, "rms_error_enveloped_Fz_N") / num(s, "rms_error_raw_Fz_N");
-    fprintf(r, "| cleat: enveloped rms error at most half the raw one (Fx, Fz) | %.2f, %.2f | %s |\n", qx, qz,
+    cli_file_printf(r, "| cleat: enveloped rms error at most half the raw one (Fx, Fz) | %.2f, %.2f | %s |\n", qx, qz,
             s ? verdict(qx <= 0.5 && qz <= 0.5) : "not run");
     free(s);
 }
 
-static void write_report(const chain_opts *o, const char *report, double wall)
+/* report.md (or --report); -1, printed, if it cannot be written */
+static int write_report(const chain_opts *o, const char *report, double wall)
 {
     const char *out = o->out, *tyre = o->tyre, *coarse = o->coarse;
     const char *mesh = strcmp(tyre, coarse) ? "coarse mesh" : "the tyre's own mesh";
     char path[4400];
     snprintf(path, sizeof path, "%s/report.md", out);
     if (report) snprintf(path, sizeof path, "%s", report);
-    FILE *r = fopen(path, "w");
-    if (!r) return;
-    fprintf(r, "# rotyre %s: the default tyre end to end\n\nTyre `%s` for the static load; everything after it on "
+    cli_file report_file, *r = &report_file;
+    if (cli_file_open(r, "demo", NULL, path)) return -1;
+    cli_file_printf(r, "# rotyre %s: the default tyre end to end\n\nTyre `%s` for the static load; everything after it on "
                "`%s`. rotyre %s, %.0f s wall on %s (`rotyre demo%s%s`)%s. Method: `docs/theory.md`.\n",
             o->validation ? "validation" : "demo", tyre, coarse, rotyre_version(), wall,
             o->serial ? "one process" : "two worker processes", o->validation ? " --validation" : "",
             o->resume ? " --resume" : "", o->resume ? ", not counting the steps kept from earlier runs" : "");
     if (o->validation) acceptance_table(r, out);
     char *s = slurp(out, "static/summary.json");
-    fprintf(r, "\n## Static load (4000 N, 2.5 bar)\n\n| vertical stiffness | deflection | footprint length x width |\n"
+    cli_file_printf(r, "\n## Static load (4000 N, 2.5 bar)\n\n| vertical stiffness | deflection | footprint length x width |\n"
                "|---|---|---|\n| %.1f N/mm | %.2f mm | %.0f x %.0f mm |\n",
             num(s, "vertical_stiffness_N_per_mm"), 1e3 * num(s, "deflection_m"), 1e3 * num(s, "footprint_length_m"),
             1e3 * num(s, "footprint_width_m"));
@@ -366,13 +370,13 @@ static void write_report(const chain_opts *o, const char *report, double wall)
     image(r, out, "static/stiffness.png", "load-deflection");
     image(r, out, "static/footprint.png", "contact pressure");
     s = slurp(out, "steady/summary.json");
-    fprintf(r, "\n## Steady free rolling at 20 m/s (Eulerian fixed point)\n\n| residual | effective rolling radius | "
+    cli_file_printf(r, "\n## Steady free rolling at 20 m/s (Eulerian fixed point)\n\n| residual | effective rolling radius | "
                "rolling resistance coefficient | footprint |\n|---|---|---|---|\n| %.1e | %.2f mm | %.4f | %.0f x %.0f mm |\n",
             num(s, "residual"), 1e3 * num(s, "effective_rolling_radius_m"), num(s, "rolling_resistance"),
             1e3 * num(s, "footprint_length_m"), 1e3 * num(s, "footprint_width_m"));
     free(s);
     s = slurp(out, "modes/modes.csv");
-    fprintf(r, "\n## Modes at 20 m/s, to 250 Hz\n\n| f [Hz] | damping ratio | name |\n|---|---|---|\n");
+    cli_file_printf(r, "\n## Modes at 20 m/s, to 250 Hz\n\n| f [Hz] | damping ratio | name |\n|---|---|---|\n");
     if (s) {
         char *line = strchr(s, '\n');
         for (int k = 0; line && k < 24; ++k) {
@@ -382,16 +386,16 @@ static void write_report(const chain_opts *o, const char *report, double wall)
             int h, d;
             char name[64] = "";
             if (sscanf(line + 1, "%lf,%lf,%d,%d,%63[^\n]", &f, &z, &h, &d, name) == 5)
-                fprintf(r, "| %.2f | %.3f | %s |\n", f, z, name);
+                cli_file_printf(r, "| %.2f | %.3f | %s |\n", f, z, name);
             line = next;
         }
     }
     free(s);
     image(r, out, "campbell/campbell.png", "Campbell diagram");
     s = slurp(out, "campbell/campbell_tracked.csv");
-    if (s) fprintf(r, "\nFore-aft and vertical mode per speed (`campbell_tracked.csv`):\n\n```\n%s```\n", s);
+    if (s) cli_file_printf(r, "\nFore-aft and vertical mode per speed (`campbell_tracked.csv`):\n\n```\n%s```\n", s);
     free(s);
-    fprintf(r, "\n## Transfer functions of the linear model at 20 m/s\n\nGround (poster) and one road-patch point "
+    cli_file_printf(r, "\n## Transfer functions of the linear model at 20 m/s\n\nGround (poster) and one road-patch point "
                "to the spindle forces, modal with the dynamic residual.\n");
     image(r, out, "tf/bode.png", "Bode diagram");
     poster_section(r, out, "compare-poster", "standing", mesh);
@@ -399,7 +403,7 @@ static void write_report(const chain_opts *o, const char *report, double wall)
     road_section(r, out, "compare-road", mesh);
     if (o->validation) road_section(r, out, "compare-road-20", mesh);
     cleat_section(r, out, mesh, strcmp(tyre, coarse) != 0);
-    fclose(r);
+    return cli_file_close(r);
 }
 
 int job_demo(int argc, char **argv)
@@ -417,10 +421,8 @@ int job_demo(int argc, char **argv)
         {"--resume", CLI_FLAG, &resume}};
     const int pr = cli_parse("demo", argc, argv, defs, (int)(sizeof defs / sizeof defs[0]), help);
     if (pr) return pr == 1 ? 0 : 2;
-    if (cli_mkdir_p(out)) {
-        fprintf(stderr, "rotyre demo: cannot create %s\n", out);
-        return 1;
-    }
+    if (cli_outdir_prepare("demo", out)) return 1;
+    cli_interrupt_catch(); /* the workers inherit it: each step stops at its next sample */
     const double w0 = rt_wall_seconds();
     const int na = (int)(sizeof CHAIN_A / sizeof CHAIN_A[0]), nb = (int)(sizeof CHAIN_B / sizeof CHAIN_B[0]);
     const chain_opts o = {tyre, coarse, out, validation, resume, serial};
@@ -459,8 +461,10 @@ int job_demo(int argc, char **argv)
         snprintf(prefix, sizeof prefix, "%s/", strncmp(out, report, rl) ? out : out + rl);
         link_prefix = prefix;
     }
-    write_report(&o, report, rt_wall_seconds() - w0);
-    printf("rotyre demo: %s in %.0f s; report %s%s\n", failed ? "a step FAILED (see the logs)" : "done",
-           rt_wall_seconds() - w0, report ? report : out, report ? "" : "/report.md");
-    return failed ? 1 : 0;
+    if (write_report(&o, report, rt_wall_seconds() - w0)) failed = 1;
+    const int sig = cli_interrupted();
+    printf("rotyre demo: %s in %.0f s; report %s%s\n",
+           sig ? "interrupted" : failed ? "a step FAILED (see the logs)" : "done", rt_wall_seconds() - w0,
+           report ? report : out, report ? "" : "/report.md");
+    return sig ? 128 + sig : failed ? 1 : 0;
 }

@@ -40,14 +40,48 @@ static int parse_pair(const char *s, char sep, double *a, double *b)
     return end == q || *end ? -1 : 0;
 }
 
+static int write_summary(const char *out, const char *tyre_file, const rotyre_linearise_opts *o,
+                         const rotyre_linear_info *in, const cli_result *res)
+{
+    cli_file js;
+    if (cli_summary_open(&js, "linearise", out, res)) return -1;
+    cli_json_str(&js, "tyre", tyre_file, 0);
+    cli_json_num(&js, "load_N", o->load, 0);
+    cli_json_num(&js, "speed_mps", o->speed, 0);
+    cli_json_str(&js, "rim", o->rim_driven ? "driven" : "free", 0);
+    cli_json_str(&js, "inner_friction", o->inner_friction ? "states" : "frozen", 0);
+    cli_json_num(&js, "grid_phases", in->grid_phases, 0);
+    cli_json_num(&js, "states", in->nx, 0);
+    cli_json_num(&js, "inputs", in->nu, 0);
+    cli_json_num(&js, "outputs", in->ny, 0);
+    cli_json_num(&js, "nnz_A", (double)in->nnz_A, 0);
+    cli_json_num(&js, "omega0_rad_s", in->omega0, 0);
+    cli_json_num(&js, "axle_height_m", in->axle_height, 0);
+    cli_json_num(&js, "steady_residual", in->steady_residual, 0);
+    cli_json_num(&js, "footprint_length_m", in->footprint_length, 0);
+    cli_json_num(&js, "footprint_width_m", in->footprint_width, 0);
+    cli_json_num(&js, "patch_nx", in->patch_nx, 0);
+    cli_json_num(&js, "patch_ny", in->patch_ny, 0);
+    cli_json_num(&js, "patch_dx_m", in->patch_dx, 0);
+    cli_json_num(&js, "patch_dy_m", in->patch_dy, 0);
+    if (in->step_checked) {
+        static const char *k[6] = {"step_change_A", "step_change_B", "step_change_Bp", "step_change_C",
+                                   "step_change_D", "step_change_Dp"};
+        for (int q = 0; q < 6; ++q) cli_json_num(&js, k[q], in->step_change[q], 0);
+    }
+    cli_json_num(&js, "wall_steady_s", in->wall_steady_s, 0);
+    cli_json_num(&js, "wall_linearise_s", in->wall_linearise_s, 1);
+    return cli_summary_close(&js, out);
+}
+
 int job_linearise(int argc, char **argv)
 {
     const char *tyre_file = cli_default_tyre(), *out = "out/linearise", *patch = NULL, *size = NULL, *rim = "free",
                *fric = "frozen";
     rotyre_linearise_opts o = {.speed = 20.0};
-    double phases = 0; /* 0: the property file's */
+    double phases = 0, load = NAN; /* 0: the property file's; NAN: FNOMIN */
     const cli_optdef defs[] = {
-        {"--tyre", CLI_STR, &tyre_file}, {"--out", CLI_STR, &out},      {"--load", CLI_NUM, &o.load},
+        {"--tyre", CLI_STR, &tyre_file}, {"--out", CLI_STR, &out},      {"--load", CLI_NUM, &load},
         {"--speed", CLI_NUM, &o.speed},  {"--patch", CLI_STR, &patch},  {"--patch-size", CLI_STR, &size},
         {"--rim", CLI_STR, &rim},        {"--check", CLI_FLAG, &o.step_check}, {"--inner-friction", CLI_STR, &fric},
         {"--grid-phases", CLI_NUM, &phases},
@@ -83,55 +117,27 @@ int job_linearise(int argc, char **argv)
         return 2;
     }
     o.inner_friction = !strcmp(fric, "states");
-    rotyre_tyre *t = cli_open_tyre("linearise", tyre_file, out);
-    if (!t) return 1;
-    if (o.load == 0) o.load = cli_nominal_load(t);
-    if (!(o.load > 0) || !(o.speed >= 0)) {
-        fprintf(stderr, "rotyre linearise: --load N (> 0) and --speed M_PER_S (>= 0)\n");
-        rotyre_tyre_free(t);
+    if (cli_load_ok("linearise", "--load", load)) return 2;
+    if (!(o.speed >= 0)) {
+        fprintf(stderr, "rotyre linearise: --speed M_PER_S (>= 0)\n");
         return 2;
     }
+    rotyre_tyre *t = cli_open_tyre("linearise", tyre_file, out);
+    if (!t) return 1;
+    o.load = isnan(load) ? cli_nominal_load(t) : load;
     rotyre_linear *m = rotyre_linear_new();
-    int st = m ? rotyre_linearise(m, t, &o) : ROTYRE_E_NOMEM;
-    char path[1024];
+    cli_result res;
+    cli_result_init(&res);
+    if (!m) cli_result_fail(&res, ROTYRE_E_NOMEM, "out of memory");
+    else cli_result_status(&res, rotyre_linearise(m, t, &o), rotyre_last_error(m));
+    char path[4400];
     snprintf(path, sizeof path, "%s/model.mat", out);
-    if (!st) st = rotyre_linear_save(m, path);
+    if (!cli_result_failed(&res)) cli_result_status(&res, rotyre_linear_save(m, path), rotyre_last_error(m));
     rotyre_linear_info in;
     memset(&in, 0, sizeof in);
     if (m) rotyre_linear_get_info(m, &in);
-    FILE *js = cli_summary_open(out, "linearise", st, m ? rotyre_last_error(m) : "out of memory");
-    if (js) {
-        cli_json_str(js, "tyre", tyre_file, 0);
-        cli_json_num(js, "load_N", o.load, 0);
-        cli_json_num(js, "speed_mps", o.speed, 0);
-        cli_json_str(js, "rim", o.rim_driven ? "driven" : "free", 0);
-        cli_json_str(js, "inner_friction", o.inner_friction ? "states" : "frozen", 0);
-        cli_json_num(js, "grid_phases", in.grid_phases, 0);
-        cli_json_num(js, "states", in.nx, 0);
-        cli_json_num(js, "inputs", in.nu, 0);
-        cli_json_num(js, "outputs", in.ny, 0);
-        cli_json_num(js, "nnz_A", (double)in.nnz_A, 0);
-        cli_json_num(js, "omega0_rad_s", in.omega0, 0);
-        cli_json_num(js, "axle_height_m", in.axle_height, 0);
-        cli_json_num(js, "steady_residual", in.steady_residual, 0);
-        cli_json_num(js, "footprint_length_m", in.footprint_length, 0);
-        cli_json_num(js, "footprint_width_m", in.footprint_width, 0);
-        cli_json_num(js, "patch_nx", in.patch_nx, 0);
-        cli_json_num(js, "patch_ny", in.patch_ny, 0);
-        cli_json_num(js, "patch_dx_m", in.patch_dx, 0);
-        cli_json_num(js, "patch_dy_m", in.patch_dy, 0);
-        if (in.step_checked) {
-            static const char *k[6] = {"step_change_A", "step_change_B", "step_change_Bp", "step_change_C",
-                                       "step_change_D", "step_change_Dp"};
-            for (int q = 0; q < 6; ++q) cli_json_num(js, k[q], in.step_change[q], 0);
-        }
-        cli_json_num(js, "wall_steady_s", in.wall_steady_s, 0);
-        cli_json_num(js, "wall_linearise_s", in.wall_linearise_s, 1);
-        fprintf(js, "}\n");
-        fclose(js);
-    }
-    if (st) {
-        fprintf(stderr, "rotyre linearise: %s\n", m ? rotyre_last_error(m) : "out of memory");
+    cli_result_report(&res, "linearise");
+    if (write_summary(out, tyre_file, &o, &in, &res) || cli_result_failed(&res)) {
         rotyre_linear_free(m);
         rotyre_tyre_free(t);
         return 1;

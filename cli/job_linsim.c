@@ -29,6 +29,30 @@ static void help(FILE *f)
                "column is the road under the patch centre.\n");
 }
 
+/* linsim.csv (the input and the output deviations) and its plot */
+static void write_csv(const char *out, const char *input, int k_in, const rotyre_linear_info *in, const rotyre_linear *m,
+                      int n, double rate, const double *z, const double *y, cli_result *res)
+{
+    cli_file csv;
+    if (cli_result_open(res, &csv, "linsim", out, "linsim.csv")) return;
+    cli_file_printf(&csv, "t [s],%s [%s]", input, k_in >= 0 && k_in % 6 >= 3 && k_in < 12 ? "rad" : "m");
+    for (int q = 0; q < in->ny; ++q)
+        cli_file_printf(&csv, ",%s [%s]", rotyre_linear_output_name(m, q), q < 3 ? "N" : "N m");
+    cli_file_puts(&csv, "\n");
+    for (int k = 0; k < n; ++k) {
+        cli_file_printf(&csv, "%.7g,%.7g", k / rate, z[k]);
+        for (int q = 0; q < in->ny; ++q) cli_file_printf(&csv, ",%.7g", y[(size_t)k * in->ny + q]);
+        cli_file_puts(&csv, "\n");
+    }
+    if (cli_result_close(res, &csv)) return;
+    cli_gnuplot(res, "linsim", out, "linsim.gp",
+                "set terminal pngcairo size 1000,700\nset output 'linsim.png'\nset datafile separator ','\n"
+                "set multiplot layout 2,1\nset grid\nset ylabel 'force [N]'\n"
+                "plot 'linsim.csv' every ::1 using 1:5 with lines title 'Fz', '' every ::1 using 1:3 with lines "
+                "title 'Fx'\nset ylabel 'input'\nset xlabel 't [s]'\n"
+                "plot 'linsim.csv' every ::1 using 1:2 with lines notitle\nunset multiplot\n");
+}
+
 int job_linsim(int argc, char **argv)
 {
     const char *out = "out/linsim", *model = NULL, *input = "ground_z", *kind = "pink", *method = "implicit";
@@ -49,12 +73,12 @@ int job_linsim(int argc, char **argv)
     static const char *kinds[4] = {"sine", "sweep", "pink", "pulse"};
     int kk = 0;
     while (kk < 4 && strcmp(kind, kinds[kk])) ++kk;
-    if (kk == 4 || (strcmp(method, "implicit") && strcmp(method, "modal")) || !(seed >= 0 && seed < 4e9)) {
-        fprintf(stderr, "rotyre linsim: --signal sine|sweep|pink|pulse, --method implicit|modal, --seed N >= 0\n");
+    if (kk == 4 || (strcmp(method, "implicit") && strcmp(method, "modal"))) {
+        fprintf(stderr, "rotyre linsim: --signal sine|sweep|pink|pulse, --method implicit|modal\n");
         return 2;
     }
+    if (cli_seed("linsim", seed, &sig.seed)) return 2;
     sig.kind = kk == 0 ? SIG_SINE : kk == 1 ? SIG_SWEEP : kk == 2 ? SIG_PINK : SIG_PULSE;
-    sig.seed = (unsigned)seed;
     const int modal = !strcmp(method, "modal");
     if (!model) {
         fprintf(stderr, "rotyre linsim: give --model DIR/model.mat (from rotyre linearise)\n");
@@ -64,12 +88,15 @@ int job_linsim(int argc, char **argv)
         fprintf(stderr, "rotyre linsim: --rate and --duration must be > 0 (at most 1e8 samples)\n");
         return 2;
     }
-    if (cli_mkdir_p(out)) return 1;
+    if (cli_outdir_prepare("linsim", out)) return 1;
     rotyre_linear *m = rotyre_linear_new();
-    if (!m) return 1;
-    int st = rotyre_linear_load(m, model);
+    int st = m ? rotyre_linear_load(m, model) : ROTYRE_E_NOMEM;
     if (st) {
-        fprintf(stderr, "rotyre linsim: %s\n", rotyre_last_error(m));
+        cli_result r;
+        cli_result_init(&r);
+        cli_result_status(&r, st, m ? rotyre_last_error(m) : "out of memory");
+        cli_result_report(&r, "linsim");
+        cli_summary_short("linsim", out, &r, "model", model);
         rotyre_linear_free(m);
         return 1;
     }
@@ -130,51 +157,38 @@ int job_linsim(int argc, char **argv)
     st = !y ? ROTYRE_E_NOMEM
          : road_file ? rotyre_linear_sim(m, &lo, n, nin, inputs, u, y, &ts)
                      : rotyre_linear_sim(m, &lo, n, 1, &k_in, z, y, &ts);
-    FILE *csv = st ? NULL : cli_open_out(out, "linsim.csv");
-    if (csv) {
-        fprintf(csv, "t [s],%s [%s]", input, k_in >= 0 && k_in % 6 >= 3 && k_in < 12 ? "rad" : "m");
-        for (int q = 0; q < in.ny; ++q) fprintf(csv, ",%s [%s]", rotyre_linear_output_name(m, q), q < 3 ? "N" : "N m");
-        fprintf(csv, "\n");
-        for (int k = 0; k < n; ++k) {
-            fprintf(csv, "%.7g,%.7g", k / sig.rate, z[k]);
-            for (int q = 0; q < in.ny; ++q) fprintf(csv, ",%.7g", y[(size_t)k * in.ny + q]);
-            fprintf(csv, "\n");
-        }
-        fclose(csv);
-        cli_gnuplot(out, "linsim.gp",
-                    "set terminal pngcairo size 1000,700\nset output 'linsim.png'\nset datafile separator ','\n"
-                    "set multiplot layout 2,1\nset grid\nset ylabel 'force [N]'\n"
-                    "plot 'linsim.csv' every ::1 using 1:5 with lines title 'Fz', '' every ::1 using 1:3 with lines "
-                    "title 'Fx'\nset ylabel 'input'\nset xlabel 't [s]'\n"
-                    "plot 'linsim.csv' every ::1 using 1:2 with lines notitle\nunset multiplot\n");
-    }
+    cli_result res;
+    cli_result_init(&res);
+    cli_result_status(&res, st, rotyre_last_error(m));
+    if (!st) write_csv(out, input, k_in, &in, m, n, sig.rate, z, y, &res);
     double rms[6] = {0};
     if (!st)
         for (int q = 0; q < in.ny && q < 6; ++q) {
             for (int k = 0; k < n; ++k) rms[q] += y[(size_t)k * in.ny + q] * y[(size_t)k * in.ny + q];
             rms[q] = sqrt(rms[q] / n);
         }
-    FILE *js = cli_summary_open(out, "linsim", st, rotyre_last_error(m));
-    if (js) {
-        cli_json_str(js, "model", model, 0);
-        cli_json_str(js, "input", input, 0);
-        if (road_file) cli_json_str(js, "road", road_file, 0), cli_json_num(js, "patch_inputs", nin, 0);
-        cli_json_str(js, "method", modal ? "modal" : "implicit", 0);
-        cli_json_num(js, "samples", n, 0);
-        cli_json_num(js, "rate_Hz", sig.rate, 0);
-        cli_json_num(js, "rms_Fx_N", rms[0], 0);
-        cli_json_num(js, "rms_Fz_N", rms[2], 0);
-        if (modal) cli_json_num(js, "modes", ts.modes, 0);
-        cli_json_num(js, "wall_s", ts.wall_s, 0);
-        cli_json_num(js, "wall_steps_s", ts.wall_eval_s, 1);
-        fprintf(js, "}\n");
-        fclose(js);
+    cli_result_report(&res, "linsim");
+    cli_file js;
+    int summary_failed = cli_summary_open(&js, "linsim", out, &res);
+    if (!summary_failed) {
+        cli_json_str(&js, "model", model, 0);
+        cli_json_str(&js, "input", input, 0);
+        if (road_file) cli_json_str(&js, "road", road_file, 0), cli_json_num(&js, "patch_inputs", nin, 0);
+        cli_json_str(&js, "method", modal ? "modal" : "implicit", 0);
+        cli_json_num(&js, "samples", n, 0);
+        cli_json_num(&js, "rate_Hz", sig.rate, 0);
+        cli_json_num(&js, "rms_Fx_N", rms[0], 0);
+        cli_json_num(&js, "rms_Fz_N", rms[2], 0);
+        if (modal) cli_json_num(&js, "modes", ts.modes, 0);
+        cli_json_num(&js, "wall_s", ts.wall_s, 0);
+        cli_json_num(&js, "wall_steps_s", ts.wall_eval_s, 1);
+        summary_failed = cli_summary_close(&js, out);
     }
-    if (st) fprintf(stderr, "rotyre linsim: %s\n", rotyre_last_error(m));
-    else
+    if (!cli_result_failed(&res) && !summary_failed)
         printf("linear response to %s, %d samples at %g Hz (%s): rms Fx %.3g N, Fz %.3g N; %.2f s (steps %.2f s)\n"
                "results in %s/ (linsim.csv, summary.json, linsim.png)\n",
                input, n, sig.rate, modal ? "modal" : "implicit", rms[0], rms[2], ts.wall_s, ts.wall_eval_s, out);
+    st = cli_result_failed(&res) || summary_failed;
     free(z), free(y), free(u), free(inputs);
     rotyre_linear_free(m);
     return st ? 1 : 0;

@@ -28,23 +28,23 @@ static void help(FILE *f)
 
 /* shape_<k>.csv (centre line, then cross-section) and shape_<k>.png: the steady shape and the
  * mode drawn at 25 mm */
-static void write_shape(const char *out, int k, const rotyre_mode *m)
+static void write_shape(const char *out, int k, const rotyre_mode *m, cli_result *r)
 {
     if (!m->shape) return;
     char name[64], script[2048];
     snprintf(name, sizeof name, "shape_%d.csv", k);
-    FILE *f = cli_open_out(out, name);
-    if (!f) return;
+    cli_file f;
+    if (cli_result_open(r, &f, "modes", out, name)) return;
     const int nc = m->shape_nc, nl = m->shape_nl;
     const double *c = m->shape, *sct = m->shape + 4 * nc;
-    fprintf(f, "# %s, %.4g Hz, zeta %.4g: crown centre line (carrier x, z) then cross-section (y, r)\n", m->name,
+    cli_file_printf(&f, "# %s, %.4g Hz, zeta %.4g: crown centre line (carrier x, z) then cross-section (y, r)\n", m->name,
             m->freq_hz, m->damping_ratio);
-    fprintf(f, "line,a [m],b [m],da [-],db [-]\n");
+    cli_file_printf(&f, "line,a [m],b [m],da [-],db [-]\n");
     for (int i = 0; i <= nc; ++i) /* closed */
-        fprintf(f, "centre,%.6g,%.6g,%.6g,%.6g\n", c[i % nc], c[nc + i % nc], c[2 * nc + i % nc], c[3 * nc + i % nc]);
+        cli_file_printf(&f, "centre,%.6g,%.6g,%.6g,%.6g\n", c[i % nc], c[nc + i % nc], c[2 * nc + i % nc], c[3 * nc + i % nc]);
     for (int j = 0; j < nl; ++j)
-        fprintf(f, "section,%.6g,%.6g,%.6g,%.6g\n", sct[j], sct[nl + j], sct[2 * nl + j], sct[3 * nl + j]);
-    fclose(f);
+        cli_file_printf(&f, "section,%.6g,%.6g,%.6g,%.6g\n", sct[j], sct[nl + j], sct[2 * nl + j], sct[3 * nl + j]);
+    if (cli_result_close(r, &f)) return;
     snprintf(script, sizeof script,
              "set terminal pngcairo size 1100,500\nset output 'shape_%d.png'\nset datafile separator ','\n"
              "set multiplot layout 1,2 title '%s  %.2f Hz  zeta %.3f (mode drawn at 40 mm)'\nset size ratio -1\n"
@@ -59,7 +59,53 @@ static void write_shape(const char *out, int k, const rotyre_mode *m)
              k, m->name, m->freq_hz, m->damping_ratio, name, nc + 1, nc + 1, name, nc + 2, nc + 2);
     char gp[64];
     snprintf(gp, sizeof gp, "shape_%d.gp", k);
-    cli_gnuplot(out, gp, script);
+    cli_gnuplot(r, "modes", out, gp, script);
+}
+
+/* modes.csv: the table of summary.json with harmonic and direction */
+static void write_table(const char *out, const rotyre_modes_result *r, cli_result *res)
+{
+    cli_file c;
+    if (cli_result_open(res, &c, "modes", out, "modes.csv")) return;
+    cli_file_puts(&c, "freq_Hz,damping_ratio,harmonic,direction,name\n");
+    for (int k = 0; k < r->n; ++k)
+        cli_file_printf(&c, "%.6g,%.6g,%d,%d,%s\n", r->modes[k].freq_hz, r->modes[k].damping_ratio,
+                        r->modes[k].harmonic, r->modes[k].direction, r->modes[k].name);
+    cli_result_close(res, &c);
+}
+
+static int write_summary(const char *out, const char *tyre_file, int unloaded, const rotyre_modes_opts *o,
+                         const rotyre_modes_result *r, const cli_result *res, double wall)
+{
+    cli_file js;
+    if (cli_summary_open(&js, "modes", out, res)) return -1;
+    cli_json_str(&js, "tyre", tyre_file, 0);
+    cli_json_str(&js, "operating_point", unloaded ? "unloaded, fixed rim, spinning" : "free rolling on a flat road", 0);
+    cli_json_num(&js, "spin_rad_s", unloaded ? o->spin : r->steady.omega0, 0);
+    if (!unloaded) {
+        cli_json_num(&js, "load_N", o->load, 0);
+        cli_json_num(&js, "speed_mps", o->speed, 0);
+        cli_json_num(&js, "effective_rolling_radius_m", r->steady.effective_radius, 0);
+        cli_json_num(&js, "rolling_resistance", r->steady.rolling_resistance, 0);
+        cli_json_num(&js, "axle_height_m", r->steady.axle_height, 0);
+    }
+    cli_json_num(&js, "fmin_hz", o->fmin_hz, 0);
+    cli_json_num(&js, "fmax_hz", o->fmax_hz, 0);
+    cli_json_num(&js, "steady_residual", r->steady_residual, 0);
+    cli_json_num(&js, "crown_radius_growth_m", r->crown_radius_growth, 0);
+    cli_json_num(&js, "states", r->states, 0);
+    cli_json_num(&js, "wall_steady_s", r->wall_steady_s, 0);
+    cli_json_num(&js, "wall_modes_s", r->wall_modes_s, 0);
+    cli_json_num(&js, "wall_s", wall, 0);
+    cli_file_puts(&js, "  \"modes\": [");
+    for (int k = 0; k < r->n; ++k) {
+        cli_file_printf(&js, "%s\n    {\"freq_hz\": %.6g, \"damping_ratio\": %.6g, \"name\": ", k ? "," : "",
+                        r->modes[k].freq_hz, r->modes[k].damping_ratio);
+        cli_json_quoted(&js, r->modes[k].name);
+        cli_file_puts(&js, "}");
+    }
+    cli_file_puts(&js, "\n  ]\n");
+    return cli_summary_close(&js, out);
 }
 
 int job_modes(int argc, char **argv)
@@ -120,61 +166,26 @@ int job_modes(int argc, char **argv)
     }
     rotyre_tyre *t = cli_open_tyre("modes", tyre_file, out);
     if (!t) return 1;
-    int st;
     rotyre_modes_result r;
-    char mat[1024];
+    memset(&r, 0, sizeof r);
+    char mat[4400];
     if (nshapes) {
         snprintf(mat, sizeof mat, "%s/shapes.mat", out);
         o.shapes = 1, o.shapes_mat = mat;
     }
     const double w0 = rt_wall_seconds();
-    st = rotyre_modes_run(t, &o, &r);
+    cli_result res;
+    cli_result_init(&res);
+    cli_result_status(&res, rotyre_modes_run(t, &o, &r), rotyre_last_error(t));
     const double wall = rt_wall_seconds() - w0;
-    FILE *js = cli_open_out(out, "summary.json");
-    if (js) {
-        fprintf(js, "{\n");
-        cli_json_str(js, "job", "modes", 0);
-        cli_json_str(js, "tyre", tyre_file, 0);
-        cli_json_str(js, "status", rotyre_status_name(st), 0);
-        if (st) cli_json_str(js, "message", rotyre_last_error(t), 0);
-        cli_json_str(js, "operating_point", unloaded ? "unloaded, fixed rim, spinning" : "free rolling on a flat road", 0);
-        cli_json_num(js, "spin_rad_s", unloaded ? o.spin : r.steady.omega0, 0);
-        if (!unloaded) {
-            cli_json_num(js, "load_N", o.load, 0);
-            cli_json_num(js, "speed_mps", o.speed, 0);
-            cli_json_num(js, "effective_rolling_radius_m", r.steady.effective_radius, 0);
-            cli_json_num(js, "rolling_resistance", r.steady.rolling_resistance, 0);
-            cli_json_num(js, "axle_height_m", r.steady.axle_height, 0);
-        }
-        cli_json_num(js, "fmin_hz", o.fmin_hz, 0);
-        cli_json_num(js, "fmax_hz", o.fmax_hz, 0);
-        cli_json_num(js, "steady_residual", r.steady_residual, 0);
-        cli_json_num(js, "crown_radius_growth_m", r.crown_radius_growth, 0);
-        cli_json_num(js, "states", r.states, 0);
-        cli_json_num(js, "wall_steady_s", r.wall_steady_s, 0);
-        cli_json_num(js, "wall_modes_s", r.wall_modes_s, 0);
-        cli_json_num(js, "wall_s", wall, 0);
-        fprintf(js, "  \"modes\": [");
-        for (int k = 0; k < r.n; ++k)
-            fprintf(js, "%s\n    {\"freq_hz\": %.6g, \"damping_ratio\": %.6g, \"name\": \"%s\"}", k ? "," : "",
-                    r.modes[k].freq_hz, r.modes[k].damping_ratio, r.modes[k].name);
-        fprintf(js, "\n  ]\n}\n");
-        fclose(js);
-    }
-    FILE *c = cli_open_out(out, "modes.csv");
-    if (c) {
-        fprintf(c, "freq_Hz,damping_ratio,harmonic,direction,name\n");
-        for (int k = 0; k < r.n; ++k)
-            fprintf(c, "%.6g,%.6g,%d,%d,%s\n", r.modes[k].freq_hz, r.modes[k].damping_ratio, r.modes[k].harmonic,
-                    r.modes[k].direction, r.modes[k].name);
-        fclose(c);
-    }
-    if (st) {
-        fprintf(stderr, "rotyre modes: %s\n", rotyre_last_error(t));
+    cli_result_report(&res, "modes");
+    write_table(out, &r, &res);
+    for (int k = 0; k < r.n && k < nshapes && !cli_result_failed(&res); ++k) write_shape(out, k, &r.modes[k], &res);
+    const int summary_failed = write_summary(out, tyre_file, unloaded, &o, &r, &res, wall);
+    if (cli_result_failed(&res) || summary_failed) {
         rotyre_tyre_free(t);
         return 1;
     }
-    for (int k = 0; k < r.n && k < nshapes; ++k) write_shape(out, k, &r.modes[k]);
     if (unloaded)
         printf("%d modes in %g-%g Hz at %g rad/s (steady residual %.2g; %.1f s)\n", r.n, o.fmin_hz, o.fmax_hz, o.spin,
                r.steady_residual, wall);

@@ -11,6 +11,7 @@
 
 #include "cli_util.h"
 #include "jobs.h"
+#include "out_file.h"
 #include "road.h"
 #include "rotyre/rotyre.h"
 
@@ -278,13 +279,12 @@ static int cmd_profile(int argc, char **argv)
     }
     rt_road *r = load(file);
     if (!r) return 1;
-    FILE *f = fopen(out, "w");
-    if (!f) {
-        perror(out);
+    cli_file f;
+    if (cli_file_open(&f, "road profile", NULL, out)) {
         rt_road_free(r);
         return 1;
     }
-    fprintf(f, "x [m],y [m],z [m],dzdx [-],dzdy [-],mu [-]\n");
+    cli_file_puts(&f, "x [m],y [m],z [m],dzdx [-],dzdy [-],mu [-]\n");
     const long n = (long)(steps + 1e-9) + 1;
     rt_road_hint hint = {0};
     long bad = 0;
@@ -292,11 +292,9 @@ static int cmd_profile(int argc, char **argv)
         const double x = x0 + (double)k * dx;
         rt_road_sample s;
         if (rt_road_sample_at(r, t, x, y, &hint, &s)) ++bad, s.z = NAN;
-        fprintf(f, "%.10g,%.10g,%.10g,%.10g,%.10g,%.10g\n", x, y, s.z, s.dzdx, s.dzdy, s.mu);
+        cli_file_printf(&f, "%.10g,%.10g,%.10g,%.10g,%.10g,%.10g\n", x, y, s.z, s.dzdx, s.dzdy, s.mu);
     }
-    int werr = ferror(f);
-    if (fclose(f) || werr) {
-        fprintf(stderr, "rotyre road profile: write error on %s\n", out);
+    if (cli_file_close(&f)) { /* the reason is printed */
         rt_road_free(r);
         return 1;
     }

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "cli_util.h"
+#include "interrupt.h"
 #include "jobs.h"
 #include "poster_signal.h"
 #include "rig_output.h"
@@ -155,8 +156,7 @@ static int parse(roll_kind k, int argc, char **argv, roll_args *a)
             NUMOPT("--width", a->sig.width)
             NUMOPT("--rim-impulse", a->o.rim_impulse)
             if ((r = cli_opt(argc, argv, &i, "--seed", &v))) {
-                if (r < 0 || cli_double(job, "--seed", v, &d)) return 2;
-                a->sig.seed = (unsigned)d;
+                if (r < 0 || cli_double(job, "--seed", v, &d) || cli_seed(job, d, &a->sig.seed)) return 2;
                 continue;
             }
         }
@@ -165,7 +165,87 @@ static int parse(roll_kind k, int argc, char **argv, roll_args *a)
         return 2;
     }
     if (k == JOB_POSTER && !a->o.free_rim && a->o.speed == 0) a->o.spin = 0;
+    if (cli_load_ok(job, "--load", a->o.load) || cli_record_ok(job, a->o.duration, a->o.rate, a->o.settle)) return 2;
+    if (a->o.axle_height < 0) {
+        fprintf(stderr, "rotyre %s: --axle-height %g: an axle height must be > 0 m\n", job, a->o.axle_height);
+        return 2;
+    }
     return 0;
+}
+
+/* the poster's ground motion onto the road's ground body, and into signal.csv */
+static int poster_ground(roll_args *a, rotyre_road *road, cli_result *res)
+{
+    a->sig.rate = a->o.rate;
+    a->sig.duration = a->o.duration;
+    int n = 0;
+    double *z = poster_signal(&a->sig, &n);
+    if (!z) {
+        cli_result_fail(res, ROTYRE_E_ARG, "cannot build the signal (check its options)");
+        return -1;
+    }
+    cli_result_status(res, rotyre_road_ground_signal(road, 0.0, 1.0 / a->sig.rate, z, n), rotyre_last_error(road));
+    cli_file sf;
+    if (!cli_result_failed(res) && !cli_result_open(res, &sf, "poster", a->out, "signal.csv")) {
+        cli_file_puts(&sf, "t_s,ground_z_m\n");
+        for (int i = 0; i < n; ++i) cli_file_printf(&sf, "%.7g,%.7g\n", i / a->sig.rate, z[i]);
+        cli_result_close(res, &sf);
+    }
+    free(z);
+    return cli_result_failed(res) ? -1 : 0;
+}
+
+/* tyre, road (the cleat's written first) and, for the poster, the ground signal */
+static int load_inputs(roll_kind k, roll_args *a, rotyre_tyre *t, rotyre_road *road, char *road_path,
+                       size_t road_path_n, cli_result *res)
+{
+    int st = rotyre_tyre_load(t, a->tyre);
+    cli_result_status(res, st, rotyre_last_error(t));
+    if (st < 0) return -1;
+    if (st == ROTYRE_WARNING) fprintf(stderr, "%s", rotyre_warnings(t));
+    if (k == JOB_CLEAT) {
+        snprintf(road_path, road_path_n, "%s/cleat.rdf", a->out);
+        if (cli_write_plank(res, "cleat", road_path, a->cleat_h, a->cleat_start, a->cleat_len, a->cleat_bevel))
+            return -1;
+        a->road = road_path;
+    }
+    if (a->road) {
+        st = rotyre_road_load(road, a->road);
+        cli_result_status(res, st, rotyre_last_error(road));
+        if (st < 0) return -1;
+        if (st == ROTYRE_WARNING) fprintf(stderr, "%s", rotyre_warnings(road));
+    }
+    return k == JOB_POSTER ? poster_ground(a, road, res) : 0;
+}
+
+static int write_summary(roll_kind k, const char *job, const roll_args *a, const cli_result *res, const cli_series *ser,
+                         const rotyre_run_stats *stats)
+{
+    cli_file js;
+    if (cli_summary_open(&js, job, a->out, res)) return -1;
+    cli_json_str(&js, "tyre", a->tyre, 0);
+    cli_json_str(&js, "road", a->road ? a->road : "flat", 0);
+    cli_json_num(&js, "speed_m_per_s", a->o.speed, 0);
+    cli_json_num(&js, "preload_N", a->o.load, 0);
+    cli_json_num(&js, "samples", (double)ser->n, 0);
+    const double na = ser->n_avg > 0 ? (double)ser->n_avg : NAN;
+    cli_json_num(&js, "mean_Fx_N", ser->sum_F[0] / na, 0);
+    cli_json_num(&js, "mean_Fz_N", ser->sum_F[2] / na, 0);
+    cli_json_num(&js, "mean_My_Nm", ser->sum_M[1] / na, 0);
+    cli_json_num(&js, "mean_spin_rad_per_s", ser->sum_spin / na, 0);
+    cli_json_num(&js, "rolling_resistance_coefficient", -(ser->sum_F[0] / na) / (ser->sum_F[2] / na), 0);
+    cli_json_num(&js, "Fz_min_N", ser->Fz_min, 0);
+    cli_json_num(&js, "Fz_max_N", ser->Fz_max, 0);
+    cli_json_num(&js, "Fx_min_N", ser->Fx_min, 0);
+    cli_json_num(&js, "Fx_max_N", ser->Fx_max, 0);
+    if (k == JOB_POSTER) {
+        /* peaks of the response spectra: with a pulse and a rim impulse these are the
+         * first vertical and the fore-aft mode (docs/theory.md §13) */
+        cli_json_num(&js, "Fz_spectrum_peak_Hz", cli_series_peak(ser, 0, 50.0, 150.0), 0);
+        cli_json_num(&js, "spin_spectrum_peak_Hz", cli_series_peak(ser, 1, 10.0, 70.0), 0);
+    }
+    cli_json_stats(&js, stats, 1);
+    return cli_summary_close(&js, a->out);
 }
 
 static int run(roll_kind k, int argc, char **argv)
@@ -175,124 +255,51 @@ static int run(roll_kind k, int argc, char **argv)
     int pr = parse(k, argc, argv, &a);
     if (pr == 1) return 0; /* --help */
     if (pr) return pr;
-    if (cli_mkdir_p(a.out)) {
-        fprintf(stderr, "rotyre %s: cannot create %s\n", job, a.out);
-        return 1;
-    }
+    if (cli_outdir_prepare(job, a.out)) return 1;
+    cli_interrupt_catch();
     rotyre_tyre *t = rotyre_tyre_new();
     rotyre_road *road = rotyre_road_new();
-    if (!t || !road) return 1;
-    int st = rotyre_tyre_load(t, a.tyre);
-    if (st < 0) {
-        fprintf(stderr, "rotyre %s: %s\n", job, rotyre_last_error(t));
-        goto done;
-    }
-    if (st == ROTYRE_WARNING) fprintf(stderr, "%s", rotyre_warnings(t));
-    char road_path[4200] = "";
-    if (k == JOB_CLEAT) {
-        /* the plank as a road file in the output folder: the run can be repeated with roll */
-        snprintf(road_path, sizeof road_path, "%s/cleat.rdf", a.out);
-        FILE *f = fopen(road_path, "w");
-        if (!f) {
-            fprintf(stderr, "rotyre cleat: cannot write %s\n", road_path);
-            st = -1;
-            goto done;
-        }
-        fprintf(f, "[MDI_HEADER]\nFILE_TYPE = 'rdf'\nFILE_VERSION = 5.0\nFILE_FORMAT = 'ASCII'\n[UNITS]\n"
-                   "LENGTH = 'meter'\nFORCE = 'newton'\nANGLE = 'degree'\nMASS = 'kg'\nTIME = 'second'\n"
-                   "[MODEL]\nMETHOD = '2D'\nROAD_TYPE = 'PLANK'\n[PARAMETERS]\nHEIGHT = %.9g\nSTART = %.9g\n"
-                   "LENGTH = %.9g\nBEVEL_EDGE_LENGTH = %.9g\nDIRECTION = 0.0\n",
-                a.cleat_h, a.cleat_start, a.cleat_len, a.cleat_bevel);
-        fclose(f);
-        a.road = road_path;
-    }
-    if (a.road) {
-        st = rotyre_road_load(road, a.road);
-        if (st < 0) {
-            fprintf(stderr, "rotyre %s: %s\n", job, rotyre_last_error(road));
-            goto done;
-        }
-        if (st == ROTYRE_WARNING) fprintf(stderr, "%s", rotyre_warnings(road));
-    }
-    if (k == JOB_POSTER) {
-        a.sig.rate = a.o.rate;
-        a.sig.duration = a.o.duration;
-        int n = 0;
-        double *z = poster_signal(&a.sig, &n);
-        if (!z) {
-            fprintf(stderr, "rotyre poster: cannot build the signal\n");
-            st = -1;
-            goto done;
-        }
-        st = rotyre_road_ground_signal(road, 0.0, 1.0 / a.sig.rate, z, n);
-        FILE *sf = cli_open_out(a.out, "signal.csv");
-        if (sf) {
-            fprintf(sf, "t_s,ground_z_m\n");
-            for (int i = 0; i < n; ++i) fprintf(sf, "%.7g,%.7g\n", i / a.sig.rate, z[i]);
-            fclose(sf);
-        }
-        free(z);
-        if (st < 0) {
-            fprintf(stderr, "rotyre poster: %s\n", rotyre_last_error(road));
-            goto done;
-        }
-    }
+    cli_result res;
+    cli_result_init(&res);
     cli_series ser;
-    if (cli_series_open(&ser, a.out, a.o.duration)) {
-        st = -1;
-        goto done;
-    }
-    ser.t_avg = 0.5 * a.o.duration;
-    ser.keep = k == JOB_POSTER; /* the spectra need the whole record */
+    memset(&ser, 0, sizeof ser);
+    ser.Fz_min = ser.Fz_max = ser.Fx_min = ser.Fx_max = NAN; /* null in the summary if no run */
     rotyre_run_stats stats;
-    st = rotyre_roll_run(t, road, &a.o, cli_series_sample, &ser, &stats);
-    FILE *js = cli_open_out(a.out, "summary.json");
-    if (js) {
-        fprintf(js, "{\n");
-        cli_json_str(js, "job", job, 0);
-        cli_json_str(js, "tyre", a.tyre, 0);
-        cli_json_str(js, "road", a.road ? a.road : "flat", 0);
-        cli_json_str(js, "status", rotyre_status_name(st), 0);
-        if (st) cli_json_str(js, "message", rotyre_last_error(t), 0);
-        cli_json_num(js, "speed_m_per_s", a.o.speed, 0);
-        cli_json_num(js, "preload_N", a.o.load, 0);
-        cli_json_num(js, "samples", (double)ser.n, 0);
-        const double na = ser.n_avg > 0 ? (double)ser.n_avg : NAN;
-        cli_json_num(js, "mean_Fx_N", ser.sum_F[0] / na, 0);
-        cli_json_num(js, "mean_Fz_N", ser.sum_F[2] / na, 0);
-        cli_json_num(js, "mean_My_Nm", ser.sum_M[1] / na, 0);
-        cli_json_num(js, "mean_spin_rad_per_s", ser.sum_spin / na, 0);
-        cli_json_num(js, "rolling_resistance_coefficient", -(ser.sum_F[0] / na) / (ser.sum_F[2] / na), 0);
-        cli_json_num(js, "Fz_min_N", ser.Fz_min, 0);
-        cli_json_num(js, "Fz_max_N", ser.Fz_max, 0);
-        cli_json_num(js, "Fx_min_N", ser.Fx_min, 0);
-        cli_json_num(js, "Fx_max_N", ser.Fx_max, 0);
-        if (k == JOB_POSTER) {
-            /* peaks of the response spectra: with a pulse and a rim impulse these are the
-             * first vertical and the fore-aft mode (docs/theory.md §13) */
-            cli_json_num(js, "Fz_spectrum_peak_Hz", cli_series_peak(&ser, 0, 50.0, 150.0), 0);
-            cli_json_num(js, "spin_spectrum_peak_Hz", cli_series_peak(&ser, 1, 10.0, 70.0), 0);
-        }
-        cli_json_stats(js, &stats, 1);
-        fprintf(js, "}\n");
-        fclose(js);
+    memset(&stats, 0, sizeof stats);
+    char road_path[4200] = "";
+    if (!t || !road) cli_result_fail(&res, ROTYRE_E_NOMEM, "out of memory");
+    else if (!load_inputs(k, &a, t, road, road_path, sizeof road_path, &res) &&
+             !cli_series_open(&ser, job, a.out, a.o.duration)) {
+        ser.t_avg = 0.5 * a.o.duration;
+        ser.keep = k == JOB_POSTER; /* the spectra need the whole record */
+        const int st = rotyre_roll_run(t, road, &a.o, cli_series_sample, &ser, &stats);
+        cli_result_status(&res, st, rotyre_last_error(t));
+        cli_series_finish(&ser, &res);
+        cli_gnuplot(&res, job, a.out, "forces.gp",
+                    "set terminal pngcairo size 900,700\nset output 'forces.png'\nset datafile separator ','\n"
+                    "set multiplot layout 2,1\nset grid\nset xlabel 't [s]'\nset ylabel 'Fx [N]'\n"
+                    "plot 'timeseries.csv' every ::1 using 1:2 with lines lw 2 title 'Fx'\n"
+                    "set ylabel 'Fz [N]'\nplot 'timeseries.csv' every ::1 using 1:4 with lines lw 2 lc 2 title 'Fz'\n"
+                    "unset multiplot\n");
+    } else if (!cli_result_failed(&res)) { /* the CSV could not be created (printed) */
+        char msg[4600];
+        cli_file_error(&ser.csv, msg, sizeof msg);
+        cli_result_fail(&res, ROTYRE_E_IO, "%s", msg);
+        res.printed = 1;
     }
-    cli_series_close(&ser); /* after the summary: the spectra read the kept series */
-    cli_gnuplot(a.out, "forces.gp",
-                "set terminal pngcairo size 900,700\nset output 'forces.png'\nset datafile separator ','\n"
-                "set multiplot layout 2,1\nset grid\nset xlabel 't [s]'\nset ylabel 'Fx [N]'\n"
-                "plot 'timeseries.csv' every ::1 using 1:2 with lines lw 2 title 'Fx'\n"
-                "set ylabel 'Fz [N]'\nplot 'timeseries.csv' every ::1 using 1:4 with lines lw 2 lc 2 title 'Fz'\n"
-                "unset multiplot\n");
-    if (st) fprintf(stderr, "rotyre %s: %s\n(partial time series kept in %s/timeseries.csv)\n", job, rotyre_last_error(t), a.out);
-    else
+    cli_result_report(&res, job);
+    const int summary_failed = write_summary(k, job, &a, &res, &ser, &stats);
+    cli_series_free(&ser);
+    if (cli_result_failed(&res)) {
+        if (ser.n) fprintf(stderr, "(the %ld samples computed are in %s/timeseries.csv)\n", ser.n, a.out);
+    } else if (!summary_failed) {
         printf("%ld samples, %ld steps, %.1f s wall for %.3f s simulated (%.1f x real time); results in %s/\n", ser.n,
-               stats.steps, stats.wall_s, stats.simulated_s, stats.simulated_s > 0 ? stats.wall_s / stats.simulated_s : 0,
-               a.out);
-done:
+               stats.steps, stats.wall_s, stats.simulated_s,
+               stats.simulated_s > 0 ? stats.wall_s / stats.simulated_s : 0, a.out);
+    }
     rotyre_road_free(road);
     rotyre_tyre_free(t);
-    return st < 0 ? 1 : 0;
+    return summary_failed && !cli_result_failed(&res) ? 1 : cli_result_exit(&res);
 }
 
 int job_roll(int argc, char **argv) { return run(JOB_ROLL, argc, argv); }

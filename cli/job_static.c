@@ -20,10 +20,61 @@ static void help(FILE *f)
                "  stiffness.png, footprint.png  (when gnuplot is installed)\n");
 }
 
+/* summary.json: the figures of the loaded tyre (r says whether they are complete) */
+static int write_summary(const char *out, const char *tyre_file, const cli_result *res, const rotyre_static_result *r,
+                         double wall)
+{
+    cli_file js;
+    if (cli_summary_open(&js, "static", out, res)) return -1;
+    cli_json_str(&js, "tyre", tyre_file, 0);
+    cli_json_num(&js, "load_N", r->load, 0);
+    cli_json_num(&js, "deflection_m", r->deflection, 0);
+    cli_json_num(&js, "vertical_stiffness_N_per_mm", r->vertical_stiffness * 1e-3, 0);
+    cli_json_num(&js, "footprint_length_m", r->footprint_length, 0);
+    cli_json_num(&js, "footprint_width_m", r->footprint_width, 0);
+    cli_json_num(&js, "inflated_radius_m", r->inflated_radius, 0);
+    cli_json_num(&js, "axle_height_m", r->axle_height, 0);
+    cli_json_num(&js, "newton_iterations", r->newton_iterations, 0);
+    cli_json_num(&js, "wall_s", wall, 1);
+    return cli_summary_close(&js, out);
+}
+
+/* stiffness.csv and footprint.csv; a write failure goes into res */
+static void write_tables(const char *out, const rotyre_static_result *r, cli_result *res)
+{
+    cli_file c;
+    if (!cli_result_open(res, &c, "static", out, "stiffness.csv")) {
+        cli_file_puts(&c, "deflection_m,load_N\n");
+        for (int k = 0; k < r->curve_n; ++k) cli_file_printf(&c, "%.6g,%.6g\n", r->curve_deflection[k], r->curve_load[k]);
+        cli_result_close(res, &c);
+    }
+    if (!cli_result_open(res, &c, "static", out, "footprint.csv")) {
+        cli_file_puts(&c, "x_m,y_m,pressure_Pa\n");
+        for (int k = 0; k < r->foot_n; ++k)
+            cli_file_printf(&c, "%.6g,%.6g,%.6g\n", r->foot_x[k], r->foot_y[k], r->foot_pressure[k]);
+        cli_result_close(res, &c);
+    }
+}
+
+static void plot(const char *out, cli_result *res)
+{
+    cli_gnuplot(res, "static", out, "stiffness.gp",
+                "set terminal pngcairo size 800,600\nset output 'stiffness.png'\nset datafile separator ','\n"
+                "set key off\nset grid\nset xlabel 'deflection [mm]'\nset ylabel 'vertical load [N]'\n"
+                "set title 'Load-deflection, flat road'\n"
+                "plot 'stiffness.csv' every ::1 using ($1*1000):2 with linespoints lw 2\n");
+    cli_gnuplot(res, "static", out, "footprint.gp",
+                "set terminal pngcairo size 800,600\nset output 'footprint.png'\nset datafile separator ','\n"
+                "set size ratio -1\nset xlabel 'x [mm]'\nset ylabel 'y [mm]'\nset cblabel 'pressure [kPa]'\n"
+                "set title 'Contact pressure'\nset palette rgbformulae 33,13,10\n"
+                "plot 'footprint.csv' every ::1 using ($1*1000):($2*1000):($3/1000) with points pt 5 ps 1.2 "
+                "palette notitle\n");
+}
+
 int job_static(int argc, char **argv)
 {
     const char *tyre_file = cli_default_tyre(), *out = "out/static", *v;
-    double load = 0, height = 0, camber = 0;
+    double load = NAN, height = NAN, camber = 0; /* NAN: not given */
     for (int i = 1; i < argc; ++i) {
         int r;
         if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
@@ -46,62 +97,30 @@ int job_static(int argc, char **argv)
             return 2;
         }
     }
+    if (cli_load_ok("static", "--load", load)) return 2;
+    if (!isnan(height) && !(height > 0)) {
+        fprintf(stderr, "rotyre static: --axle-height %g: an axle height must be > 0 m\n", height);
+        return 2;
+    }
     rotyre_tyre *t = cli_open_tyre("static", tyre_file, out);
     if (!t) return 1;
-    int st;
-    if (load <= 0 && height <= 0) load = cli_nominal_load(t); /* FNOMIN from the file */
+    if (isnan(height)) height = 0;
+    if (isnan(load)) load = height > 0 ? 0 : cli_nominal_load(t); /* FNOMIN from the file */
     rotyre_static_opts o = {load, height, camber * M_PI / 180.0, 0};
     rotyre_static_result r;
+    memset(&r, 0, sizeof r);
     const double w0 = rt_wall_seconds();
-    st = rotyre_static_run(t, NULL, &o, &r);
+    cli_result res;
+    cli_result_init(&res);
+    cli_result_status(&res, rotyre_static_run(t, NULL, &o, &r), rotyre_last_error(t));
     const double wall = rt_wall_seconds() - w0;
-    FILE *js = cli_open_out(out, "summary.json");
-    if (js) {
-        fprintf(js, "{\n");
-        cli_json_str(js, "job", "static", 0);
-        cli_json_str(js, "tyre", tyre_file, 0);
-        cli_json_str(js, "status", rotyre_status_name(st), 0);
-        if (st) cli_json_str(js, "message", rotyre_last_error(t), 0);
-        cli_json_num(js, "load_N", r.load, 0);
-        cli_json_num(js, "deflection_m", r.deflection, 0);
-        cli_json_num(js, "vertical_stiffness_N_per_mm", r.vertical_stiffness * 1e-3, 0);
-        cli_json_num(js, "footprint_length_m", r.footprint_length, 0);
-        cli_json_num(js, "footprint_width_m", r.footprint_width, 0);
-        cli_json_num(js, "inflated_radius_m", r.inflated_radius, 0);
-        cli_json_num(js, "axle_height_m", r.axle_height, 0);
-        cli_json_num(js, "newton_iterations", r.newton_iterations, 0);
-        cli_json_num(js, "wall_s", wall, 1);
-        fprintf(js, "}\n");
-        fclose(js);
-    }
-    FILE *c = cli_open_out(out, "stiffness.csv");
-    if (c) {
-        fprintf(c, "deflection_m,load_N\n");
-        for (int k = 0; k < r.curve_n; ++k) fprintf(c, "%.6g,%.6g\n", r.curve_deflection[k], r.curve_load[k]);
-        fclose(c);
-    }
-    c = cli_open_out(out, "footprint.csv");
-    if (c) {
-        fprintf(c, "x_m,y_m,pressure_Pa\n");
-        for (int k = 0; k < r.foot_n; ++k) fprintf(c, "%.6g,%.6g,%.6g\n", r.foot_x[k], r.foot_y[k], r.foot_pressure[k]);
-        fclose(c);
-    }
-    if (st) {
-        fprintf(stderr, "rotyre static: %s\n", rotyre_last_error(t));
+    write_tables(out, &r, &res);
+    if (!cli_result_failed(&res)) plot(out, &res);
+    cli_result_report(&res, "static");
+    if (write_summary(out, tyre_file, &res, &r, wall) || cli_result_failed(&res)) {
         rotyre_tyre_free(t);
         return 1;
     }
-    cli_gnuplot(out, "stiffness.gp",
-                "set terminal pngcairo size 800,600\nset output 'stiffness.png'\nset datafile separator ','\n"
-                "set key off\nset grid\nset xlabel 'deflection [mm]'\nset ylabel 'vertical load [N]'\n"
-                "set title 'Load-deflection, flat road'\n"
-                "plot 'stiffness.csv' every ::1 using ($1*1000):2 with linespoints lw 2\n");
-    cli_gnuplot(out, "footprint.gp",
-                "set terminal pngcairo size 800,600\nset output 'footprint.png'\nset datafile separator ','\n"
-                "set size ratio -1\nset xlabel 'x [mm]'\nset ylabel 'y [mm]'\nset cblabel 'pressure [kPa]'\n"
-                "set title 'Contact pressure'\nset palette rgbformulae 33,13,10\n"
-                "plot 'footprint.csv' every ::1 using ($1*1000):($2*1000):($3/1000) with points pt 5 ps 1.2 "
-                "palette notitle\n");
     printf("load %.1f N  deflection %.2f mm  vertical stiffness %.1f N/mm  footprint %.1f x %.1f mm  (%.1f s)\n", r.load,
            r.deflection * 1e3, r.vertical_stiffness * 1e-3, r.footprint_length * 1e3, r.footprint_width * 1e3, wall);
     printf("results in %s/\n", out);

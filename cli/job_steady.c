@@ -22,6 +22,31 @@ static void help(FILE *f)
                "  Fx_N, Fz_N, My_Nm, footprint_length_m, footprint_width_m, newton_iterations, continuation_steps, wall_s\n");
 }
 
+static int write_summary(const char *out, const char *tyre_file, const char *path, const rotyre_steady_opts *o,
+                         const rotyre_steady_result *r, const cli_result *res)
+{
+    cli_file js;
+    if (cli_summary_open(&js, "steady", out, res)) return -1;
+    cli_json_str(&js, "tyre", tyre_file, 0);
+    cli_json_num(&js, "load_N", o->load, 0);
+    cli_json_num(&js, "speed_mps", o->speed, 0);
+    cli_json_str(&js, "path", path, 0);
+    cli_json_num(&js, "residual", r->residual, 0);
+    cli_json_num(&js, "omega0_rad_s", r->omega0, 0);
+    cli_json_num(&js, "effective_rolling_radius_m", r->effective_radius, 0);
+    cli_json_num(&js, "rolling_resistance", r->rolling_resistance, 0);
+    cli_json_num(&js, "axle_height_m", r->axle_height, 0);
+    cli_json_num(&js, "Fx_N", r->Fx, 0);
+    cli_json_num(&js, "Fz_N", r->Fz, 0);
+    cli_json_num(&js, "My_Nm", r->My, 0);
+    cli_json_num(&js, "footprint_length_m", r->footprint_length, 0);
+    cli_json_num(&js, "footprint_width_m", r->footprint_width, 0);
+    cli_json_num(&js, "newton_iterations", r->newton, 0);
+    cli_json_num(&js, "continuation_steps", r->continuation_steps, 0);
+    cli_json_num(&js, "wall_s", r->wall_s, 1);
+    return cli_summary_close(&js, out);
+}
+
 int job_steady(int argc, char **argv)
 {
     const char *tyre_file = cli_default_tyre(), *out = "out/steady", *v;
@@ -62,37 +87,13 @@ int job_steady(int argc, char **argv)
     }
     rotyre_tyre *t = cli_open_tyre("steady", tyre_file, out);
     if (!t) return 1;
-    int st;
     rotyre_steady_result r;
-    st = rotyre_steady_run(t, &o, &r);
-    FILE *js = cli_open_out(out, "summary.json");
-    if (js) {
-        fprintf(js, "{\n");
-        cli_json_str(js, "job", "steady", 0);
-        cli_json_str(js, "tyre", tyre_file, 0);
-        cli_json_str(js, "status", rotyre_status_name(st), 0);
-        if (st) cli_json_str(js, "message", rotyre_last_error(t), 0);
-        cli_json_num(js, "load_N", o.load, 0);
-        cli_json_num(js, "speed_mps", o.speed, 0);
-        cli_json_str(js, "path", path, 0);
-        cli_json_num(js, "residual", r.residual, 0);
-        cli_json_num(js, "omega0_rad_s", r.omega0, 0);
-        cli_json_num(js, "effective_rolling_radius_m", r.effective_radius, 0);
-        cli_json_num(js, "rolling_resistance", r.rolling_resistance, 0);
-        cli_json_num(js, "axle_height_m", r.axle_height, 0);
-        cli_json_num(js, "Fx_N", r.Fx, 0);
-        cli_json_num(js, "Fz_N", r.Fz, 0);
-        cli_json_num(js, "My_Nm", r.My, 0);
-        cli_json_num(js, "footprint_length_m", r.footprint_length, 0);
-        cli_json_num(js, "footprint_width_m", r.footprint_width, 0);
-        cli_json_num(js, "newton_iterations", r.newton, 0);
-        cli_json_num(js, "continuation_steps", r.continuation_steps, 0);
-        cli_json_num(js, "wall_s", r.wall_s, 1);
-        fprintf(js, "}\n");
-        fclose(js);
-    }
-    if (st) {
-        fprintf(stderr, "rotyre steady: %s\n", rotyre_last_error(t));
+    memset(&r, 0, sizeof r);
+    cli_result res;
+    cli_result_init(&res);
+    cli_result_status(&res, rotyre_steady_run(t, &o, &r), rotyre_last_error(t));
+    cli_result_report(&res, "steady");
+    if (write_summary(out, tyre_file, path, &o, &r, &res) || cli_result_failed(&res)) {
         rotyre_tyre_free(t);
         return 1;
     }

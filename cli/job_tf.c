@@ -35,7 +35,7 @@ int job_tf(int argc, char **argv)
 {
     const char *tyre_file = cli_default_tyre(), *out = "out/tf", *model = NULL, *method = "exact";
     const char *ins = "rim_z,ground_z", *outs = "Fx,Fz";
-    double fmin = 0, ftop = 350, load = 0, speed = 20, nfd = 351;
+    double fmin = 0, ftop = 350, load = NAN, speed = 20, nfd = 351; /* load NAN: FNOMIN */
     const cli_optdef defs[] = {
         {"--tyre", CLI_STR, &tyre_file}, {"--model", CLI_STR, &model},   {"--out", CLI_STR, &out},
         {"--inputs", CLI_STR, &ins},     {"--outputs", CLI_STR, &outs},  {"--method", CLI_STR, &method},
@@ -60,11 +60,12 @@ int job_tf(int argc, char **argv)
         fprintf(stderr, "rotyre tf: need 0 <= fmin < fmax (fmin %g, fmax %g)\n", fmin, ftop);
         return 2;
     }
+    if (cli_load_ok("tf", "--load", load)) return 2;
     rotyre_linear *m = rotyre_linear_new();
     if (!m) return 1;
     int st;
     if (model) {
-        if (cli_mkdir_p(out)) {
+        if (cli_outdir_prepare("tf", out)) {
             rotyre_linear_free(m);
             return 1;
         }
@@ -75,12 +76,17 @@ int job_tf(int argc, char **argv)
             rotyre_linear_free(m);
             return 1;
         }
-        rotyre_linearise_opts lo = {.load = load > 0 ? load : cli_nominal_load(t), .speed = speed, .patch_nx = 9, .patch_ny = 5};
+        rotyre_linearise_opts lo = {.load = isnan(load) ? cli_nominal_load(t) : load, .speed = speed, .patch_nx = 9,
+                                    .patch_ny = 5};
         st = rotyre_linearise(m, t, &lo);
         rotyre_tyre_free(t);
     }
     if (st) {
-        fprintf(stderr, "rotyre tf: %s\n", rotyre_last_error(m));
+        cli_result r;
+        cli_result_init(&r);
+        cli_result_status(&r, st, rotyre_last_error(m));
+        cli_result_report(&r, "tf");
+        cli_summary_short("tf", out, &r, model ? "model" : "tyre", model ? model : tyre_file);
         rotyre_linear_free(m);
         return 1;
     }
@@ -116,6 +122,7 @@ int job_tf(int argc, char **argv)
     for (int k = 0; k < nf; ++k) f[k] = nf > 1 ? fmin + (ftop - fmin) * k / (nf - 1) : fmin;
     rotyre_tf_opts to = {modal ? ROTYRE_TF_MODAL : ROTYRE_TF_EXACT, 0, 0};
     rotyre_tf_stats s1, s2;
+    memset(&s1, 0, sizeof s1);
     memset(&s2, 0, sizeof s2);
     st = rotyre_linear_tf(m, &to, nf, f, Gr, Gi, &s1);
     if (!st && both) {
@@ -134,29 +141,32 @@ int job_tf(int argc, char **argv)
                 }
                 if (gmax > 0) maxdiff = fmax(maxdiff, dmax / gmax);
             }
-    FILE *csv = st ? NULL : cli_open_out(out, "tf.csv");
-    if (csv) {
-        fprintf(csv, "f_Hz");
+    cli_result res;
+    cli_result_init(&res);
+    cli_result_status(&res, st, rotyre_last_error(m));
+    cli_file csv;
+    if (!st && !cli_result_open(&res, &csv, "tf", out, "tf.csv")) {
+        cli_file_printf(&csv, "f_Hz");
         for (int a = 0; a < ni; ++a)
             for (int b = 0; b < no; ++b) {
                 const int rot = iin[a] % 6 >= 3 && iin[a] < 12, mom = iout[b] >= 3;
                 const char *unit = rot ? (mom ? "N m/rad" : "N/rad") : (mom ? "N m/m" : "N/m");
-                fprintf(csv, ",|%s/%s| [%s],phase %s/%s [deg]", out_names[b], in_names[a], unit, out_names[b], in_names[a]);
-                if (both) fprintf(csv, ",modal |%s/%s| [%s],modal phase %s/%s [deg]", out_names[b], in_names[a], unit,
+                cli_file_printf(&csv, ",|%s/%s| [%s],phase %s/%s [deg]", out_names[b], in_names[a], unit, out_names[b], in_names[a]);
+                if (both) cli_file_printf(&csv, ",modal |%s/%s| [%s],modal phase %s/%s [deg]", out_names[b], in_names[a], unit,
                                   out_names[b], in_names[a]);
             }
-        fprintf(csv, "\n");
+        cli_file_printf(&csv, "\n");
         for (int k = 0; k < nf; ++k) {
-            fprintf(csv, "%.6g", f[k]);
+            cli_file_printf(&csv, "%.6g", f[k]);
             for (int a = 0; a < ni; ++a)
                 for (int b = 0; b < no; ++b) {
                     const size_t q = (size_t)k * blk + (size_t)iin[a] * in.ny + iout[b];
-                    fprintf(csv, ",%.9g,%.6g", hypot(Gr[q], Gi[q]), atan2(Gi[q], Gr[q]) * 180 / M_PI);
-                    if (both) fprintf(csv, ",%.9g,%.6g", hypot(Mr[q], Mi[q]), atan2(Mi[q], Mr[q]) * 180 / M_PI);
+                    cli_file_printf(&csv, ",%.9g,%.6g", hypot(Gr[q], Gi[q]), atan2(Gi[q], Gr[q]) * 180 / M_PI);
+                    if (both) cli_file_printf(&csv, ",%.9g,%.6g", hypot(Mr[q], Mi[q]), atan2(Mi[q], Mr[q]) * 180 / M_PI);
                 }
-            fprintf(csv, "\n");
+            cli_file_printf(&csv, "\n");
         }
-        fclose(csv);
+        cli_result_close(&res, &csv);
         /* Bode plot: magnitudes (log) and phases of the pairs */
         char script[4096];
         int w = snprintf(script, sizeof script,
@@ -178,28 +188,29 @@ int job_tf(int argc, char **argv)
                 col += both ? 4 : 2;
             }
         snprintf(script + w, sizeof script - w, "\nunset multiplot\n");
-        cli_gnuplot(out, "bode.gp", script);
+        cli_gnuplot(&res, "tf", out, "bode.gp", script);
     }
-    FILE *js = cli_summary_open(out, "tf", st, rotyre_last_error(m));
-    if (js) {
-        cli_json_str(js, "method", method, 0);
-        cli_json_num(js, "speed_mps", in.speed, 0);
-        cli_json_num(js, "load_N", in.load, 0);
-        cli_json_num(js, "states", in.nx, 0);
-        cli_json_num(js, "frequencies", nf, 0);
-        cli_json_num(js, "wall_s", s1.wall_s, 0);
-        if (s1.modes) cli_json_num(js, "modes", s1.modes, 0);
+    cli_result_report(&res, "tf");
+    cli_file js;
+    int summary_failed = cli_summary_open(&js, "tf", out, &res);
+    if (!summary_failed) {
+        cli_json_str(&js, "method", method, 0);
+        cli_json_num(&js, "speed_mps", in.speed, 0);
+        cli_json_num(&js, "load_N", in.load, 0);
+        cli_json_num(&js, "states", in.nx, 0);
+        cli_json_num(&js, "frequencies", nf, 0);
+        cli_json_num(&js, "wall_s", s1.wall_s, 0);
+        if (s1.modes) cli_json_num(&js, "modes", s1.modes, 0);
         if (both) {
-            cli_json_num(js, "modes", s2.modes, 0);
-            cli_json_num(js, "wall_modal_s", s2.wall_s, 0);
-            cli_json_num(js, "wall_modal_eval_s", s2.wall_eval_s, 0);
+            cli_json_num(&js, "modes", s2.modes, 0);
+            cli_json_num(&js, "wall_modal_s", s2.wall_s, 0);
+            cli_json_num(&js, "wall_modal_eval_s", s2.wall_eval_s, 0);
         }
-        cli_json_num(js, "max_relative_difference_modal", both ? maxdiff : 0, 1);
-        fprintf(js, "}\n");
-        fclose(js);
+        cli_json_num(&js, "max_relative_difference_modal", both ? maxdiff : 0, 1);
+        summary_failed = cli_summary_close(&js, out);
     }
-    if (st) fprintf(stderr, "rotyre tf: %s\n", rotyre_last_error(m));
-    else {
+    st = cli_result_failed(&res) || summary_failed;
+    if (!st) {
         printf("transfer functions at %d frequencies, %g-%g Hz (%d states): %s %.2f s", nf, fmin, ftop, in.nx,
                modal ? "modal" : "exact", s1.wall_s);
         if (both)

@@ -1,5 +1,6 @@
 /* The rotyre command-line jobs. Each takes the arguments after the job name (argv[0] is
- * the job name) and returns the process exit status (0 ok, 1 failure, 2 usage error). */
+ * the job name) and returns the process exit status (0 ok, 1 failure, 2 usage error,
+ * 128 + the signal when stopped by SIGINT / SIGTERM: interrupt.h). */
 #ifndef ROTYRE_CLI_JOBS_H
 #define ROTYRE_CLI_JOBS_H
 

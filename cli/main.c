@@ -1,4 +1,5 @@
 /* rotyre: command-line front end. One subcommand per job; see docs/user-guide.md. */
+#include <errno.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -35,6 +36,15 @@ static void usage(FILE *f)
     for (int i = 0; i < NJOBS; ++i) fprintf(f, "  %-12s %s\n", JOBS[i].name, JOBS[i].summary);
 }
 
+/* what a job printed reached its destination (check-tyre --json > file on a full disk) */
+static int stdout_checked(int rc)
+{
+    errno = 0;
+    if (fflush(stdout) == 0 && !ferror(stdout)) return rc;
+    fprintf(stderr, "rotyre: cannot write standard output: %s\n", strerror(errno ? errno : EIO));
+    return rc ? rc : 1;
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 2) {
@@ -47,10 +57,10 @@ int main(int argc, char **argv)
     }
     if (!strcmp(argv[1], "--version") || !strcmp(argv[1], "-V")) {
         printf("rotyre %s\n", rotyre_version());
-        return 0;
+        return stdout_checked(0);
     }
     for (int i = 0; i < NJOBS; ++i)
-        if (!strcmp(argv[1], JOBS[i].name)) return JOBS[i].run(argc - 1, argv + 1);
+        if (!strcmp(argv[1], JOBS[i].name)) return stdout_checked(JOBS[i].run(argc - 1, argv + 1));
     fprintf(stderr, "rotyre: unknown job '%s' (try rotyre --help)\n", argv[1]);
     return 2;
 }

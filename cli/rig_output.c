@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "cli_util.h"
+#include "interrupt.h"
 
 #ifndef ROTYRE_DEFAULT_TYRE
 #define ROTYRE_DEFAULT_TYRE "data/tyres/205_55R16.tir"
@@ -22,21 +23,25 @@ const char *cli_default_tyre(void)
 
 rotyre_tyre *cli_open_tyre(const char *job, const char *file, const char *out)
 {
+    return cli_open_tyre_as(job, file, out, "tyre");
+}
+
+rotyre_tyre *cli_open_tyre_as(const char *job, const char *file, const char *out, const char *key)
+{
+    if (out && cli_outdir_prepare(job, out)) return NULL;
     rotyre_tyre *t = rotyre_tyre_new();
-    if (!t) return NULL;
-    const int st = rotyre_tyre_load(t, file);
-    if (st < 0) {
-        fprintf(stderr, "rotyre %s: %s\n", job, rotyre_last_error(t));
-        rotyre_tyre_free(t);
-        return NULL;
+    const int st = t ? rotyre_tyre_load(t, file) : ROTYRE_E_NOMEM;
+    if (st >= 0) {
+        if (st == ROTYRE_WARNING) fprintf(stderr, "%s", rotyre_warnings(t));
+        return t;
     }
-    if (st == ROTYRE_WARNING) fprintf(stderr, "%s", rotyre_warnings(t));
-    if (out && cli_mkdir_p(out)) {
-        fprintf(stderr, "rotyre %s: cannot create %s\n", job, out);
-        rotyre_tyre_free(t);
-        return NULL;
-    }
-    return t;
+    cli_result r;
+    cli_result_init(&r);
+    cli_result_status(&r, st, t ? rotyre_last_error(t) : "out of memory");
+    fprintf(stderr, "rotyre %s: %s\n", job, r.message);
+    if (out) cli_summary_short(job, out, &r, key, file); /* the summary says why there is nothing */
+    rotyre_tyre_free(t);
+    return NULL;
 }
 
 double cli_nominal_load(const rotyre_tyre *t)
@@ -48,51 +53,47 @@ double cli_nominal_load(const rotyre_tyre *t)
     return k ? atof(k + strlen(key)) : 4000.0;
 }
 
-FILE *cli_open_out(const char *dir, const char *name)
-{
-    char path[4096];
-    snprintf(path, sizeof path, "%s/%s", dir, name);
-    FILE *f = fopen(path, "w");
-    if (!f) fprintf(stderr, "rotyre: cannot write %s\n", path);
-    return f;
-}
-
-int cli_series_open(cli_series *s, const char *dir, double t_end)
+int cli_series_open(cli_series *s, const char *job, const char *dir, double t_end)
 {
     memset(s, 0, sizeof *s);
-    s->csv = cli_open_out(dir, "timeseries.csv");
-    if (!s->csv) return -1;
+    if (cli_file_open(&s->csv, job, dir, "timeseries.csv")) return -1;
     s->t_end = t_end;
     s->wall0 = rt_wall_seconds();
     s->tty = cli_is_tty();
     s->Fz_min = s->Fx_min = INFINITY, s->Fz_max = s->Fx_max = -INFINITY;
-    fprintf(s->csv, "t_s,Fx_N,Fy_N,Fz_N,Mx_Nm,My_Nm,Mz_Nm,spin_rad_per_s,x_m,ground_z_m,contact_elements\n");
+    cli_file_puts(&s->csv, "t_s,Fx_N,Fy_N,Fz_N,Mx_Nm,My_Nm,Mz_Nm,spin_rad_per_s,x_m,ground_z_m,contact_elements\n");
     return 0;
+}
+
+/* the kept Fz and spin (spectra); out of memory ends the keeping, not the run */
+static void keep_sample(cli_series *s, const rotyre_sample *p)
+{
+    if (s->n > s->cap) {
+        const long cap = s->cap ? 2 * s->cap : 4096;
+        double *a = realloc(s->fz, (size_t)cap * sizeof *a), *b = a ? realloc(s->spin, (size_t)cap * sizeof *b) : NULL;
+        if (a) s->fz = a;
+        if (b) s->spin = b;
+        if (a && b) s->cap = cap;
+        else s->keep = 0;
+    }
+    if (s->keep) {
+        s->fz[s->n - 1] = p->F[2], s->spin[s->n - 1] = p->spin;
+        if (s->n == 2) s->rate = 1.0 / (p->t - s->t_first);
+    }
 }
 
 int cli_series_sample(void *user, const rotyre_sample *p)
 {
     cli_series *s = user;
-    fprintf(s->csv, "%.7g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%d\n", p->t, p->F[0], p->F[1], p->F[2], p->M[0],
-            p->M[1], p->M[2], p->spin, p->centre[0], p->ground_z, p->contact_elements);
-    fflush(s->csv);
+    if (cli_interrupted()) return 1; /* stop before the line: the CSV holds s->n samples */
+    cli_file_printf(&s->csv, "%.7g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%d\n", p->t, p->F[0], p->F[1], p->F[2],
+                    p->M[0], p->M[1], p->M[2], p->spin, p->centre[0], p->ground_z, p->contact_elements);
+    if (cli_file_flush(&s->csv)) return 1; /* a full disk: no use computing on */
     s->n++;
+    s->t_last = p->t;
     s->Fz_min = fmin(s->Fz_min, p->F[2]), s->Fz_max = fmax(s->Fz_max, p->F[2]);
     s->Fx_min = fmin(s->Fx_min, p->F[0]), s->Fx_max = fmax(s->Fx_max, p->F[0]);
-    if (s->keep) {
-        if (s->n > s->cap) {
-            const long cap = s->cap ? 2 * s->cap : 4096;
-            double *a = realloc(s->fz, (size_t)cap * sizeof *a), *b = a ? realloc(s->spin, (size_t)cap * sizeof *b) : NULL;
-            if (a) s->fz = a;
-            if (b) s->spin = b;
-            if (a && b) s->cap = cap;
-            else s->keep = 0; /* out of memory: no spectra, the run goes on */
-        }
-        if (s->keep) {
-            s->fz[s->n - 1] = p->F[2], s->spin[s->n - 1] = p->spin;
-            if (s->n == 2) s->rate = 1.0 / (p->t - s->t_first);
-        }
-    }
+    if (s->keep) keep_sample(s, p);
     if (s->n == 1) s->t_first = p->t;
     if (p->t >= s->t_avg) {
         for (int k = 0; k < 3; ++k) s->sum_F[k] += p->F[k], s->sum_M[k] += p->M[k];
@@ -118,66 +119,62 @@ double cli_series_peak(const cli_series *s, int which, double f0, double f1)
     return f;
 }
 
-void cli_series_close(cli_series *s)
+void cli_series_finish(cli_series *s, cli_result *r)
+{
+    if (s->tty) fprintf(stderr, "\n");
+    cli_result_close(r, &s->csv);
+    char at[128];
+    snprintf(at, sizeof at, "after %ld samples (t = %.6g s)", s->n, s->n ? s->t_last : 0.0);
+    cli_result_interrupted(r, at);
+}
+
+void cli_series_free(cli_series *s)
 {
     free(s->fz), free(s->spin);
     s->fz = s->spin = NULL;
-    if (s->tty) fprintf(stderr, "\n");
-    if (s->csv) fclose(s->csv);
-    s->csv = NULL;
 }
 
-int cli_gnuplot(const char *dir, const char *script_name, const char *script)
+int cli_write_plank(cli_result *r, const char *job, const char *path, double height, double start, double length,
+                    double bevel)
 {
-    FILE *f = cli_open_out(dir, script_name);
-    if (!f) return -1;
-    fputs(script, f);
-    fclose(f);
-    if (!cli_have_gnuplot()) return -1;
-    char cmd[8192];
-    snprintf(cmd, sizeof cmd, "cd '%s' && gnuplot '%s' 2>/dev/null", dir, script_name);
-    return system(cmd) == 0 ? 0 : -1;
+    cli_file f;
+    if (cli_result_open(r, &f, job, NULL, path)) return -1;
+    cli_file_printf(&f, "[MDI_HEADER]\nFILE_TYPE = 'rdf'\nFILE_VERSION = 5.0\nFILE_FORMAT = 'ASCII'\n[UNITS]\n"
+                        "LENGTH = 'meter'\nFORCE = 'newton'\nANGLE = 'degree'\nMASS = 'kg'\nTIME = 'second'\n"
+                        "[MODEL]\nMETHOD = '2D'\nROAD_TYPE = 'PLANK'\n[PARAMETERS]\nHEIGHT = %.9g\nSTART = %.9g\n"
+                        "LENGTH = %.9g\nBEVEL_EDGE_LENGTH = %.9g\nDIRECTION = 0.0\n",
+                    height, start, length, bevel);
+    return cli_result_close(r, &f);
 }
 
-void cli_json_num(FILE *f, const char *key, double v, int last)
+/* s as one sh word: in single quotes, a quote as '\'' (an --out with a quote must not run
+   a command); -1 if it does not fit */
+static int shell_quote(const char *s, char *out, size_t cap)
 {
-    if (isfinite(v)) fprintf(f, "  \"%s\": %.10g%s\n", key, v, last ? "" : ",");
-    else fprintf(f, "  \"%s\": null%s\n", key, last ? "" : ",");
-}
-
-void cli_json_str(FILE *f, const char *key, const char *v, int last)
-{
-    fprintf(f, "  \"%s\": \"", key);
-    for (const char *p = v; *p; ++p) {
-        if (*p == '"' || *p == '\\') fputc('\\', f);
-        if ((unsigned char)*p >= 0x20) fputc(*p, f);
+    size_t k = 0;
+    if (cap < 3) return -1;
+    out[k++] = '\'';
+    for (; *s; ++s) {
+        if (k + 6 >= cap) return -1;
+        if (*s == '\'') memcpy(out + k, "'\\''", 4), k += 4;
+        else out[k++] = *s;
     }
-    fprintf(f, "\"%s\n", last ? "" : ",");
+    out[k++] = '\'', out[k] = '\0';
+    return 0;
 }
 
-void cli_json_stats(FILE *f, const rotyre_run_stats *st, int last)
+int cli_gnuplot(cli_result *r, const char *job, const char *dir, const char *script_name, const char *script)
 {
-    fprintf(f,
-            "  \"solver\": {\"states\": %d, \"steps\": %ld, \"residual_evals\": %ld, \"jacobian_evals\": %ld, "
-            "\"newton_iters\": %ld, \"newton_fails\": %ld, \"error_test_fails\": %ld, \"krylov_iters\": %ld, "
-            "\"krylov_fails\": %ld, \"local_error_share\": {\"positions\": %.3g, \"velocities\": %.3g, "
-            "\"inner_friction\": %.3g, \"bristles\": %.3g, \"rim\": %.3g}, \"wall_split_s\": {\"preload\": %.4g, "
-            "\"residuals\": %.4g, \"setups\": %.4g, \"solves\": %.4g}, \"simulated_s\": %.6g, "
-            "\"wall_s\": %.4g, \"wall_per_simulated_s\": %.4g}%s\n",
-            st->states, st->steps, st->residual_evals, st->jacobian_evals, st->newton_iters, st->newton_fails,
-            st->error_test_fails, st->krylov_iters, st->krylov_fails, st->local_error_share[0],
-            st->local_error_share[1], st->local_error_share[2], st->local_error_share[3], st->local_error_share[4],
-            st->preload_wall_s, st->wall_residual_s, st->wall_setup_s, st->wall_solve_s, st->simulated_s, st->wall_s,
-            st->simulated_s > 0 ? st->wall_s / st->simulated_s : 0.0, last ? "" : ",");
-}
-
-FILE *cli_summary_open(const char *dir, const char *job, int status, const char *message)
-{
-    FILE *js = cli_open_out(dir, "summary.json");
-    if (!js) return NULL;
-    fprintf(js, "{\n");
-    cli_json_str(js, "job", job, 0);
-    cli_json_str(js, "status", rotyre_status_name(status), 0);
-    if (status) cli_json_str(js, "message", message, 0);
-    return js;
+    if (r->status == ROTYRE_E_IO) return -1; /* a file it would plot may be cut (or /dev/full) */
+    cli_file f;
+    if (cli_result_open(r, &f, job, dir, script_name)) return -1;
+    cli_file_puts(&f, script);
+    if (cli_result_close(r, &f)) return -1;
+    if (!cli_have_gnuplot()) return 0;
+    char cmd[9000] = "cd ";
+    if (shell_quote(dir, cmd + 3, sizeof cmd - 3)) return 0; /* a path too long to plot in */
+    const size_t n = strlen(cmd);
+    snprintf(cmd + n, sizeof cmd - n, " && gnuplot '%s' 2>/dev/null", script_name); /* names are ours */
+    (void)!system(cmd); /* no PNG is no error: the data files are the results */
+    return 0;
 }

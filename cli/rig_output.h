@@ -1,31 +1,34 @@
-/* Output of the rig jobs: folders, CSV time series with progress, JSON summaries, plots. */
+/* Output of the rig jobs: the tyre and its folder, CSV time series with progress, plots. */
 #ifndef ROTYRE_CLI_RIG_OUTPUT_H
 #define ROTYRE_CLI_RIG_OUTPUT_H
 
 #include <stdio.h>
 
+#include "out_file.h"
 #include "rotyre/rotyre.h"
+#include "summary.h"
 #include "wall_clock.h"
 
 /** Default tyre: the shipped 205/55 R16 (path fixed at build time). */
 const char *cli_default_tyre(void);
 
 /**
- * Load the property file for job `job` and create the output folder `out` (NULL: none):
- * prints the file's warnings, and on failure the reason. NULL on failure.
+ * Prepare the output folder `out` (cli_outdir_prepare; NULL: none), then load the property
+ * file for job `job`: prints the file's warnings, and on failure the reason, which then also
+ * goes into a failed summary. NULL on failure.
  */
 rotyre_tyre *cli_open_tyre(const char *job, const char *file, const char *out);
+/** The same, the file named under `key` in the failed summary (a golden tyre: "golden"). */
+rotyre_tyre *cli_open_tyre_as(const char *job, const char *file, const char *out, const char *key);
 
 /** FNOMIN of the loaded tyre [N] (4000 N when the file has none). */
 double cli_nominal_load(const rotyre_tyre *t);
 
-/** Open out/name for writing; prints the reason on failure. */
-FILE *cli_open_out(const char *dir, const char *name);
-
 /** Sample sink: writes the time-series CSV line by line (flushed, so a failure keeps it)
- *  and shows progress on a terminal. */
+ *  and shows progress on a terminal. It stops the run (returns 1) when the CSV cannot be
+ *  written or a SIGINT / SIGTERM was caught (interrupt.h). */
 typedef struct cli_series {
-    FILE *csv;
+    cli_file csv;
     double t_end, wall0;
     long n;
     int tty;
@@ -34,13 +37,16 @@ typedef struct cli_series {
     long n_avg;
     double Fz_min, Fz_max, Fx_min, Fx_max;
     int keep;                 /* keep Fz and spin of every sample (for spectra) */
-    double *fz, *spin, rate, t_first;
+    double *fz, *spin, rate, t_first, t_last;
     long cap;
 } cli_series;
 
-int cli_series_open(cli_series *s, const char *dir, double t_end);
+int cli_series_open(cli_series *s, const char *job, const char *dir, double t_end);
 int cli_series_sample(void *user, const rotyre_sample *smp);
-void cli_series_close(cli_series *s);
+/** Close the CSV; its write failure, else an interrupt, becomes r's. The kept samples stay. */
+void cli_series_finish(cli_series *s, cli_result *r);
+/** Free the kept samples. */
+void cli_series_free(cli_series *s);
 
 /**
  * Peak frequency of the spectrum of the kept Fz (which 0) or rim spin (which 1) in [f0, f1]
@@ -48,14 +54,13 @@ void cli_series_close(cli_series *s);
  */
 double cli_series_peak(const cli_series *s, int which, double f0, double f1);
 
-/** Run gnuplot on a script (when installed); returns 0 if a PNG was made. */
-int cli_gnuplot(const char *dir, const char *script_name, const char *script);
+/** The plank of `cleat` as a road file (ROAD_TYPE PLANK): the run can be repeated with roll.
+ *  -1 (r's failure) if it cannot be written. */
+int cli_write_plank(cli_result *r, const char *job, const char *path, double height, double start, double length,
+                    double bevel);
 
-/** Append `"key": value` pairs; finite numbers or null. */
-void cli_json_num(FILE *f, const char *key, double v, int last);
-void cli_json_str(FILE *f, const char *key, const char *v, int last);
-/** Open DIR/summary.json and write its head: "{", job, status and (on failure) message. NULL: not opened. */
-FILE *cli_summary_open(const char *dir, const char *job, int status, const char *message);
-void cli_json_stats(FILE *f, const rotyre_run_stats *st, int last);
+/** Write the gnuplot script and run gnuplot on it (when installed; no PNG is no error).
+ *  -1 (printed, and r's failure) if the script cannot be written. */
+int cli_gnuplot(cli_result *r, const char *job, const char *dir, const char *script_name, const char *script);
 
 #endif
