@@ -29,7 +29,8 @@ void rt_arpack_unlock(void);
 
 /** libc's rand()/random() state, saved while a library that reseeds it runs. */
 typedef struct rt_rand_guard {
-    char state[256]; /* private generator state for the library's draws */
+    char state[128]; /* private generator state: 128 bytes is glibc's default type (TYPE_3), so
+                      * a library that seeds it draws the sequence it drew before the guard */
     char *saved;     /* the state that was current (the host's) */
 } rt_rand_guard;
 
