@@ -1,5 +1,5 @@
 /*
- * Golden-tyre enveloping (docs/theory.md §18.6, DESIGN.md "Enveloping"): the road as a tyre
+ * Golden-tyre enveloping (docs/theory.md §18.6): the road as a tyre
  * actually touches it. A nonlinear tyre (the 'golden tyre', its own property file) rolls over
  * the road; every tread element in contact marks the road height under its tip in a regular
  * grid. Cells no element touched are gaps the tyre could not reach (a crack, the corners at a

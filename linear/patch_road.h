@@ -1,5 +1,5 @@
 /*
- * The phase-delayed road patch (docs/theory.md §18.4, DESIGN.md "Road patch"): how a road
+ * The phase-delayed road patch (docs/theory.md §18.4): how a road
  * reaches the linear model's patch inputs when the tyre rolls at speed v.
  *
  * The patch points are fixed under the carrier, point (i, j) at a_i = (i - (nx-1)/2) dx along

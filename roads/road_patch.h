@@ -1,5 +1,5 @@
 /*
- * The road patch (docs/theory.md §17.4, DESIGN.md "Road patch"): a small height perturbation
+ * The road patch (docs/theory.md §17.4, §18.4): a small height perturbation
  * fixed in space under the wheel carrier, laid over whatever road the tyre rolls on. It is
  * what the linear model's patch inputs are: the road heights u_ij at nx x ny points of a grid
  * in the carrier's ground plane, and their rates du_ij/dt.

@@ -19,7 +19,7 @@
  * The rest length L0 is chosen so that the inflated ring at rest is the circle of radius R on
  * unstressed springs: T0 = p b R cos(pi / N), L0 = 2 R sin(pi / N) / (1 + T0 / EA).
  *
- * Eulerian description (DESIGN.md): node = fixed slot, x the position and v the material
+ * Eulerian description (docs/theory.md §15): node = fixed slot, x the position and v the material
  * velocity there, D the periodic CENTRAL4 d/dpsi of linear/circ_diff.h applied to each
  * Cartesian component,
  *     dx/dt = v - Omega D x,      dv/dt = f(x) / m - Omega D v.

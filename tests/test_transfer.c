@@ -482,7 +482,7 @@ static void test_modal_dense(int kind)
         d = modal_vs_exact("all modes, no residual", &s, nall, lam, V, NULL, &none, f0, f1, NF, Gex, NULL, NULL);
         CHECK(d < 1e-8);
     }
-    /* the band with the static residual (the method of DESIGN.md) */
+    /* the band with the static residual (docs/theory.md §17.2) */
     rt_tf_modal mb;
     double fro_band;
     const double dband =
