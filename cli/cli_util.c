@@ -119,7 +119,10 @@ int cli_pair(const char *job, const char *opt, const char *s, double *a, double 
 int cli_mkdir_p(const char *path)
 {
     char buf[4096];
-    if (strlen(path) >= sizeof buf) return -1;
+    if (strlen(path) >= sizeof buf) {
+        errno = ENAMETOOLONG;
+        return -1;
+    }
     strcpy(buf, path);
     for (char *p = buf + 1; *p; ++p)
         if (*p == '/') {

@@ -45,7 +45,9 @@ typedef struct cli_optdef {
  */
 int cli_parse(const char *job, int argc, char **argv, const cli_optdef *defs, int n, void (*help)(FILE *));
 
-/** Create a folder (and parents) if missing; -1 with errno set if it cannot (a file in the way: ENOTDIR). */
+/** Create a folder (and parents) if missing; -1 with errno set if it cannot (a file in the way of a parent:
+ * ENOTDIR; a path too long: ENAMETOOLONG). A file at the last component is not detected here: the caller
+ * checks that the result is a folder (cli_outdir_prepare). */
 int cli_mkdir_p(const char *path);
 
 /** Is `gnuplot` on PATH? */

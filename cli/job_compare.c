@@ -453,12 +453,18 @@ static int poster_summary(const poster_args *a, const cli_result *r, const char 
 }
 
 /* the job's outcome from the speeds run: interrupted, else failed if one failed */
-static void speeds_outcome(cli_result *r, const int *status, const char *const *message, int nrun)
+static void speeds_outcome(cli_result *r, const int *status, const char *const *message, int nrun, int ns)
 {
     for (int s = 0; s < nrun; ++s)
         if (status[s] == CLI_INTERRUPTED) cli_result_fail(r, CLI_INTERRUPTED, "%s", message[s]);
     for (int s = 0; s < nrun; ++s)
         if (status[s] < 0) cli_result_fail(r, ROTYRE_E_SOLVER, "a speed failed (see runs)");
+    /* a signal between two speeds stops the loop with every run speed complete */
+    if (nrun < ns && !cli_result_failed(r)) {
+        char what[64];
+        snprintf(what, sizeof what, "after %d of %d speeds", nrun, ns);
+        cli_result_interrupted(r, what);
+    }
 }
 
 static int compare_poster(int argc, char **argv)
@@ -503,7 +509,7 @@ static int compare_poster(int argc, char **argv)
     cli_result_init(&r);
     char *peaks = NULL, *skipped = NULL;
     size_t np = 0, nk = 0;
-    cli_file pf, kf;
+    cli_file pf = {0}, kf = {0};
     speed_result res[MAX_SPEEDS];
     int first = 1, nskip = 0, nrun = 0, status[MAX_SPEEDS];
     const char *message[MAX_SPEEDS];
@@ -520,7 +526,7 @@ static int compare_poster(int argc, char **argv)
     }
     if (pf.opened) cli_result_close(&r, &pf);
     if (kf.opened) cli_result_close(&r, &kf);
-    speeds_outcome(&r, status, message, nrun);
+    speeds_outcome(&r, status, message, nrun, ns);
     const int summary_failed = poster_summary(&a, &r, peaks, skipped, res, nrun, rt_wall_seconds() - wall0);
     free(peaks), free(skipped);
     rotyre_tyre_free(t);
@@ -822,7 +828,7 @@ static int compare_road(int argc, char **argv)
         if (status[s] < 0) fprintf(stderr, "rotyre compare road: %g m/s: %s\n", speeds[s], res[s].message);
     }
     cli_result_report(&r, "compare road");
-    speeds_outcome(&r, status, message, nrun);
+    speeds_outcome(&r, status, message, nrun, ns);
     const int summary_failed = road_summary(&a, sine, &r, res, nrun, rt_wall_seconds() - wall0);
     rotyre_road_free(road);
     rotyre_tyre_free(t);

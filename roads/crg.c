@@ -683,10 +683,12 @@ static int decode_text(const src *s, int dbl, long want, dataset *d, rt_buf *w, 
             long ln = s->sep_line + rec;
             long nf = nch - k * per < per ? nch - k * per : per;
             size_t n = le - pos;
-            /* an unterminated last line that stops inside a field, on a digit: the file was cut
-               in a number (0.9999999 would read as 0.9) */
-            if (end == len && le == end && n > 0 && n < (size_t)(nf * width) && !isspace(b[pos + n - 1])) {
-                const size_t f0 = (n - 1) / (size_t)width * (size_t)width;
+            /* an unterminated last line that stops inside a right-aligned field (it begins with
+               a blank), on a digit: the file was cut in a number (0.9999999 would read as 0.9).
+               A left-aligned last field whose trailing blanks were trimmed is whole. */
+            const size_t f0 = n > 0 ? (n - 1) / (size_t)width * (size_t)width : 0;
+            if (end == len && le == end && n > 0 && n < (size_t)(nf * width) && !isspace(b[pos + n - 1]) &&
+                isspace(b[pos + f0])) {
                 return rt_err_set(e, ROTYRE_E_INPUT,
                                   "%s:%ld: data: the file ends inside record %ld, field %zu ('%.*s'): cut short?",
                                   s->path, ln, rec, f0 / (size_t)width + 1, (int)(n - f0), (const char *)b + pos + f0);

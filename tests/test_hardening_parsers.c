@@ -64,6 +64,11 @@ static void case_crg_cut(void)
     CHECK_MSG(st == ROTYRE_E_INPUT && strstr(e.msg, "straight.crg:99:") && strstr(e.msg, "ends inside"),
               "status %d, %s", st, e.msg);
     if (c) CHECK_MSG(0, "accepted, last height %.9g", (rt_crg_eval_uv(c, 22.0, 1.5, &z), z));
+    rt_crg_free(c), c = NULL;
+    /* a left-aligned last field with its trailing blank and the newline trimmed is whole */
+    memcpy(s + n - 11, "0.9999999 ", 10);
+    CHECK_MSG(rt_crg_load_mem(s, n - 2, "straight.crg", NULL, &c, &e) == ROTYRE_OK, "%s", e.msg);
+    CHECK(c && rt_crg_eval_uv(c, 22.0, 1.5, &z) == ROTYRE_OK && fabs(z - 0.9999999) < 1e-12);
     rt_crg_free(c);
     free(s);
 }
