@@ -48,6 +48,7 @@ struct rotyre_sim {
     int reproducible;          /* every advance restarts from the accepted state (default) */
     double h_acc, h_pend;      /* first step of the next advance (part of the accepted state) */
     rt_road_hint *hint_save;
+    rt_road_hint rim_hint;     /* the rim-in-road check's road search (its own: forces never see it) */
     double wall0, wall_start;
 };
 
@@ -107,19 +108,17 @@ static int check_wheel_state(rotyre_sim *sim, const rotyre_wheel_state *k, const
  * tyre describes (the tread would have to pass through the rim), and its forces would be
  * nonsense. Refused, so a host hears it instead of getting forces.
  */
-static int check_rim_clear(rotyre_sim *sim, double t, const rotyre_wheel_state *k, const rt_ground_state *gs,
-                           const char *who)
+static int check_rim_clear(rotyre_sim *sim, const rt_road *road, double rb, double t, const rotyre_wheel_state *k,
+                           const rt_ground_state *gs, const char *who)
 {
-    const rt_model *md = &sim->rig.md;
     const double *ya = &k->R[3]; /* the spin axis in world components */
     /* downwards in the wheel plane: -(e_z - (e_z . y) y), normalised */
     double d[3] = {ya[2] * ya[0], ya[2] * ya[1], ya[2] * ya[2] - 1.0};
     const double dn = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-    if (dn < 1e-6 || !md->road) return ROTYRE_OK; /* spin axis vertical: no lowest point */
-    const double rb = md->p->bead_radius;
+    if (dn < 1e-6 || !road) return ROTYRE_OK; /* spin axis vertical: no lowest point */
     const double p[3] = {k->c[0] + rb * d[0] / dn, k->c[1] + rb * d[1] / dn, k->c[2] + rb * d[2] / dn};
     rt_contact_sample c;
-    if (rt_road_contact(md->road, gs, t, p, NULL, &c) != ROTYRE_OK || c.gap >= 0.0)
+    if (rt_road_contact(road, gs, t, p, &sim->rim_hint, &c) != ROTYRE_OK || c.gap >= 0.0)
         return ROTYRE_OK; /* clear, or no road there (the contact reports that) */
     return rt_err_set(&sim->obj.err, ROTYRE_E_ARG,
                       "%s: the wheel centre at (%.4f, %.4f, %.4f) m puts the rim %.1f mm into the road at t = %.9g s "
@@ -214,13 +213,16 @@ int rotyre_sim_start(rotyre_sim *s, rotyre_tyre *tyre, rotyre_road *road, double
     s->wall0 = rt_wall_seconds();
     s->tyre = tyre;
     if (!road) {
-        road = s->own_road = rotyre_road_new();
+        if (!s->own_road) s->own_road = rotyre_road_new(); /* kept over a refused start */
+        road = s->own_road;
         if (!road) return rt_err_set(e, ROTYRE_E_NOMEM, "rotyre_sim_start: out of memory");
     }
+    /* a refused pose leaves the handle as it was: the caller may start again */
+    st = check_rim_clear(s, road, tyre->p.bead_radius, t0, k0, s->ground_set ? &s->g_next : NULL, "rotyre_sim_start");
+    if (st) return st;
     st = rt_rig_init(&s->rig, tyre, road, 1, e);
     if (st) return st;
     s->started = 1;
-    if ((st = check_rim_clear(s, t0, k0, s->ground_set ? &s->g_next : NULL, "rotyre_sim_start"))) return st;
     rt_model *md = &s->rig.md;
     md->carrier = sim_carrier, md->carrier_user = s;
     if (s->ground_set) {
@@ -305,7 +307,6 @@ int rotyre_sim_advance(rotyre_sim *s, double t, const rotyre_wheel_state *k, rot
     if (!isfinite(t) || t < s->t_acc)
         return rt_err_set(e, ROTYRE_E_STATE, "rotyre_sim_advance: t = %.9g s is before the last accepted time %.9g s",
                           t, s->t_acc);
-    if ((st = check_rim_clear(s, t, k, s->ground_set ? &s->g_next : NULL, "rotyre_sim_advance"))) return st;
     if (s->pending && t == s->t_pend && same_state(k, &s->k_pend) &&
         (!s->ground_set || !memcmp(&s->g_pend, &s->g_next, sizeof s->g_pend))) {
         if (out) *out = s->out_pend;
@@ -316,6 +317,8 @@ int rotyre_sim_advance(rotyre_sim *s, double t, const rotyre_wheel_state *k, rot
         return rotyre_sim_evaluate(s, k, out);
     }
     rt_model *md = &s->rig.md;
+    st = check_rim_clear(s, md->road, md->p->bead_radius, t, k, s->ground_set ? &s->g_next : NULL, "rotyre_sim_advance");
+    if (st) return st;
     s->pending = 0;
     s->k0 = s->k_acc, s->t0 = s->t_acc;
     s->k1 = *k, s->t1 = t;
@@ -365,7 +368,7 @@ int rotyre_sim_evaluate(rotyre_sim *s, const rotyre_wheel_state *k, rotyre_wheel
     const double t = s->pending ? s->t_pend : s->t_acc;
     const double *y = s->pending ? s->y_pend : s->y_acc;
     const rt_ground_state *gs = !s->ground_set ? NULL : s->pending ? &s->g_pend : &s->g_acc;
-    if ((st = check_rim_clear(s, t, k, gs, "rotyre_sim_evaluate"))) return st;
+    if ((st = check_rim_clear(s, md->road, md->p->bead_radius, t, k, gs, "rotyre_sim_evaluate"))) return st;
     /* the road-search warm starts are the only thing an evaluation writes that a later step
      * reads: keep them */
     memcpy(s->hint_save, md->hints, (size_t)md->mesh.ntread * sizeof *s->hint_save);

@@ -176,12 +176,11 @@ static int apply_ground(sti_instance *inst, sti_result *r)
 /* A fresh rotyre_sim for the instance (after a failed start, or for a re-init). */
 static int renew_sim(sti_instance *inst, sti_result *r)
 {
-    const int fail = sti_engine_renew(inst);
-    inst->started = inst->pending = inst->have_last = 0;
-    if (fail) {
+    if (sti_engine_renew(inst)) { /* the instance keeps its engine, and its flags with it */
         set_msg(r, ROTYRE_STI_FATAL, "out of memory");
         return -1;
     }
+    inst->started = inst->pending = inst->have_last = 0;
     inst->ground_dirty = inst->ground_set; /* the new simulation gets it before its start */
     return 0;
 }
@@ -304,7 +303,7 @@ static void do_init(sti_instance *inst, const sti_call *c, sti_result *r)
         set_msg(r, ROTYRE_STI_FATAL, "ISWTCH = %d: mirrored tyres (negative ISWTCH) are not supported", sw);
         return;
     }
-    const int road_digit = (sw / 100) % 10, model_digit = (sw / 10) % 10, rim_digit = sw % 10;
+    const int road_digit = (sw / 100) % 10, model_digit = (sw / 10) % 10, free_rim = sw % 10 == 2;
     if (road_digit > 2) {
         set_msg(r, ROTYRE_STI_FATAL,
                 "ISWTCH = %d: hundreds digit %d selects no road source (0 = [MODEL] ROAD_SOURCE of the property file, "
@@ -383,7 +382,7 @@ static void do_init(sti_instance *inst, const sti_call *c, sti_result *r)
     /* linear mode's MODEL_FILE, read before the live model is touched */
     if (linear && lin_file[0]) {
         char why[STI_MSG_MAX];
-        if (sti_engine_read_model(lin_file, rim_digit == 2, &lin, why, sizeof why) < 0) {
+        if (sti_engine_read_model(lin_file, free_rim, &lin, why, sizeof why) < 0) {
             set_msg(r, ROTYRE_STI_FATAL, "property file %s: %s", c->tir, why);
             goto fail;
         }
@@ -409,7 +408,7 @@ static void do_init(sti_instance *inst, const sti_call *c, sti_result *r)
     snprintf(inst->road_path, sizeof inst->road_path, "%s", is_flat(c->road) && !host_road ? "" : c->road);
     inst->host_road = host_road;
     inst->iswtch = sw;
-    inst->free_rim = rim_digit == 2;
+    inst->free_rim = free_rim;
     inst->unloaded_radius = json_number(json, "unloaded_radius_m", 0.0);
     inst->started = inst->pending = inst->explicit_accept = inst->have_last = 0;
     inst->ground_set = inst->ground_dirty = 0;
@@ -456,12 +455,8 @@ static void do_model_call(sti_instance *inst, const sti_call *c, sti_result *r)
         return;
     }
     if (jf == ROTYRE_STI_REINIT) {
-        const char *road_now = is_flat(c->road) && !inst->host_road ? "" : c->road;
-        if (c->tir[0] && (strcmp(c->tir, inst->tir_path) || strcmp(road_now, inst->road_path))) {
-            do_init(inst, c, r); /* other files: read them */
-            if (r->ierr >= ROTYRE_STI_ERROR) return;
-        }
-        /* check the call before the accepted state is given up: a refused re-init changes nothing */
+        /* check the call before anything is given up: a refused re-init changes nothing (the
+         * TIME first, so that a deferred start is checked too and the message says so) */
         const int deferred = c->tramat && all_zero(c->tramat, 9);
         if (!isfinite(c->time)) {
             set_msg(r, ROTYRE_STI_ERROR, "TIME is %g: not re-initialised, the tyre goes on from t = %.9g s", c->time,
@@ -469,6 +464,11 @@ static void do_model_call(sti_instance *inst, const sti_call *c, sti_result *r)
             return;
         }
         if (!deferred && kinematics(c, &k, r)) return;
+        const char *road_now = is_flat(c->road) && !inst->host_road ? "" : c->road;
+        if (c->tir[0] && (strcmp(c->tir, inst->tir_path) || strcmp(road_now, inst->road_path))) {
+            do_init(inst, c, r); /* other files: read them (a failure keeps the tyre) */
+            if (r->ierr >= ROTYRE_STI_ERROR) return;
+        }
         if (renew_sim(inst, r)) return;
         /* start now if the pose is given; otherwise at the next call that needs forces */
         if (deferred) {

@@ -583,6 +583,9 @@ static void test_hardening(host *H)
     w.dis[2] = NAN;
     call(H, ROTYRE_STI_REINIT, 3, 1, DT, &w, NULL, NULL, &r);
     EXPECT(r, ROTYRE_STI_ERROR, "DIS(3) is nan");
+    CHECK(write_tyre_b() == 0); /* the same refusal when the call names other files */
+    call(H, ROTYRE_STI_REINIT, 3, 1, DT, &w, tir_b, "", &r);
+    EXPECT(r, ROTYRE_STI_ERROR, "DIS(3) is nan");
     /* the wheel centre so low that the rim is in the road: refused, no forces */
     wheel_at(&flat, 2 * DT, &w);
     w.dis[2] = 0.10;
@@ -596,6 +599,22 @@ static void test_hardening(host *H)
     call(H, ROTYRE_STI_NORMAL, 4, 1, 0.0, &w, NULL, NULL, &r);
     EXPECT(r, ROTYRE_STI_ERROR, "puts the rim 265.0 mm into the road");
     call(H, ROTYRE_STI_END, 4, 1, 0.0, NULL, NULL, NULL, &r);
+    {
+        /* the library: a refused start leaves the handle ready for a start at a good pose */
+        rotyre_tyre *t = rotyre_tyre_new();
+        rotyre_sim *sim = rotyre_sim_new();
+        rotyre_wheel_state k = {0};
+        rotyre_wheel_output out;
+        k.R[0] = k.R[4] = k.R[8] = 1.0;
+        k.c[2] = -0.05;
+        CHECK(rotyre_tyre_load(t, tir_a) >= 0);
+        CHECK(rotyre_sim_start(sim, t, NULL, 0.0, &k, 0, &out) == ROTYRE_E_ARG);
+        k.c[2] = flat.h;
+        CHECK_MSG(rotyre_sim_start(sim, t, NULL, 0.0, &k, 0, &out) == ROTYRE_OK, "%s", rotyre_last_error(sim));
+        CHECK(out.F[2] > 1000.0);
+        rotyre_sim_free(sim);
+        rotyre_tyre_free(t);
+    }
     /* item 6: a failed re-init (JOBFLG 2, a LINEAR file without its model) keeps the live tyre */
     call(H, ROTYRE_STI_INIT, 3, 1, 0.0, NULL, linear_tir, "", &r);
     EXPECT(r, ROTYRE_STI_FATAL, "no_such_model.mat");

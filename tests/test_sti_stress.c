@@ -130,19 +130,15 @@ static void *thread_main(void *arg)
     return NULL;
 }
 
-/* the reference: each case once, alone, on the main thread */
+/* the reference: each case once, on the main thread (thread 0's tyres: case_of(0, k) = k) */
 static int sequential(host *H, const char *tir, const char *road, int iswtch, samples ref[NCASE])
 {
     static job j;
     memset(&j, 0, sizeof j);
-    j.H = H, j.tir = tir, j.road = road, j.iswtch = iswtch, j.cycles = 1;
-    for (int cs = 0; cs < NCASE; ++cs) {
-        /* thread index cs with one tyre: case_of(cs, 0) = cs */
-        j.thread = cs;
-        const int id[NTYRE] = {7000 + cs, 7100 + cs, 7200 + cs, 7300 + cs};
-        cycle(&j, 0, id);
-        ref[cs] = j.got[0][0];
-    }
+    j.H = H, j.tir = tir, j.road = road, j.iswtch = iswtch, j.cycles = 1, j.thread = 0;
+    const int id[NTYRE] = {7000, 7001, 7002, 7003};
+    cycle(&j, 0, id);
+    for (int k = 0; k < NCASE; ++k) ref[k] = j.got[0][k];
     if (j.errors) fprintf(stderr, "sequential run: %d errors, first: %s\n", j.errors, j.first_error);
     return j.errors ? -1 : 0;
 }
@@ -247,7 +243,7 @@ static void draws(unsigned s, long *v, int n)
 static void random_untouched(host *H)
 {
     enum { N = 8 };
-    long clean[N], around[N], mid[N];
+    long clean[N], around[N];
     draws(4242u, clean, N);
     /* the same seed, then a tyre start (its ordering runs METIS) between the draws */
     srandom(4242u);
@@ -268,7 +264,6 @@ static void random_untouched(host *H)
             around[1], around[2], around[3], around[4], around[5], around[6], around[7], same ? "same" : "DIFFERENT");
     CHECK(same);
     /* and a start does not depend on the host's state of random(): reseeded differently, same forces */
-    draws(1u, mid, N);
     double fz[2];
     for (int k = 0; k < 2; ++k) {
         srandom(k ? 99u : 1u);
