@@ -416,7 +416,11 @@ static int advance_failed(rt_transient *tr, int flag, double tret, rt_err *e)
                                               "element (outside a road whose border mode is 'error')",
                           tret);
     char why[RT_ERR_LEN];
-    const int ls = linear_solver_failure(tr, why, sizeof why);
+    int ls = linear_solver_failure(tr, why, sizeof why);
+    /* a recoverable linear-solver failure earlier in the call is not why IDA gave up on, say, its
+     * error test: name it only when IDA's failure is the linear solver's, or it was out of memory */
+    if (ls && ls != ROTYRE_E_NOMEM && flag != IDA_LSETUP_FAIL && flag != IDA_LSOLVE_FAIL && flag != IDA_CONV_FAIL)
+        ls = 0, why[0] = '\0';
     /* the linear solver's reason first: IDA's only says that its set-up or solve failed */
     return rt_err_set(e, ls == ROTYRE_E_NOMEM ? ROTYRE_E_NOMEM : ROTYRE_E_SOLVER,
                       "transient: IDA failed at t = %.6g s (flag %d): %s%s%s", tret, flag, why, ls ? "; " : "",
@@ -475,8 +479,8 @@ int rt_transient_reset(rt_transient *tr, double t, const double *y, rt_err *e)
     if (rt_model_rhs(tr->md, t, y, N_VGetArrayPointer(tr->yp)) < 0)
         return rt_err_set(e, ROTYRE_E_SOLVER, "transient reset at t = %g s: the state cannot be evaluated", t);
     tr->ida_msg[0] = '\0';
-    if (IDAReInit(tr->ida, t, tr->y, tr->yp))
-        return rt_err_set(e, ROTYRE_E_SOLVER, "transient reset: IDAReInit failed: %s", tr->ida_msg);
+    const int st = ida_check(tr, IDAReInit(tr->ida, t, tr->y, tr->yp), "IDAReInit", e);
+    if (st) return st;
     tr->t = t;
     return ROTYRE_OK;
 }
@@ -495,9 +499,8 @@ int rt_transient_restart(rt_transient *tr, double t, const double *y, double h0,
     int st = rt_transient_reset(tr, t, y, e);
     if (st) return st;
     tr->pc_ready = 0; /* rebuilt at the first step, from this state */
-    if (IDASetInitStep(tr->ida, h0 > 0 ? h0 : 0.0)) /* 0: IDA's own estimate */
-        return rt_err_set(e, ROTYRE_E_SOLVER, "transient restart: initial step %g s refused", h0);
-    return ROTYRE_OK;
+    tr->ida_msg[0] = '\0';
+    return ida_check(tr, IDASetInitStep(tr->ida, h0 > 0 ? h0 : 0.0), "IDASetInitStep", e); /* 0: IDA's own estimate */
 }
 
 double rt_transient_next_step(const rt_transient *tr)
