@@ -86,3 +86,7 @@ set_tests_properties(test_grid_phase PROPERTIES TIMEOUT 900)
 add_test(NAME test_grid_phase_shipped COMMAND test_grid_phase ${ROTYRE_SOURCE_DIR}/data/tyres/205_55R16.tir
          ${CMAKE_CURRENT_BINARY_DIR} --convergence)
 set_tests_properties(test_grid_phase_shipped PROPERTIES LABELS validation TIMEOUT 7200 ENVIRONMENT "${ROTYRE_TEST_ENV}")
+# the LU with the velocities eliminated against the full LU (random, coarse steady Jacobian, state matrix)
+rotyre_add_test(test_kinematic_lu SOURCES test_kinematic_lu.c LIBS rotyre_linear rotyre_core rotyre_roads rotyre_base
+                ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/205_55R16.tir)
+set_tests_properties(test_kinematic_lu PROPERTIES TIMEOUT 600)
