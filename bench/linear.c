@@ -1,21 +1,29 @@
 /*
- * bench/linear: the linear model of the tyre end to end on one core (issue 6, docs/theory.md
- * §15-§17), at a load and speed on a flat road:
- *   steady       steady free rolling (continuation from the static preload, Newton)
- *   linearise    A, B, B', C, D, D' (rim 6, ground 6, 9 x 5 patch heights; spindle 6)
- *   modes        all modes of A in 0-350 Hz (ARPACK shift-invert, UMFPACK complex)
- *   G exact      at nf frequencies in 0-350 Hz (one complex LU per frequency)
- *   G modal      build (left eigenvectors, dynamic residual K = 8 to 350 Hz) and evaluation
- *   linsim       5 s at 10 kHz of ground_z pink-ish input: full implicit (one LU) and modal
- * Targets of issue 6 (shipped mesh, one core): linearisation <= 10 s, modes <= 5 s,
- * exact G <= 5 s, modal G <= 0.1 s. Prints a table; --json one JSON object. Not a test.
- *   linear [--json] [--tyre FILE.tir] [--load N] [--speed V] [--nf N] [--coarse]
+ * bench/linear: the NVH route of the linear tyre end to end (issue 22, docs/theory.md §15-§17),
+ * at a load and speed on a flat road, one core unless said:
+ *   static          inflation and the static preload (core/static_solve.c)
+ *   steady          steady free rolling from the preload (bordered Newton, velocities eliminated)
+ *   next speed      the sweep's next point, +5 m/s from the steady state
+ *   linearise       A, B, B', C, D, D' (rim 6, ground 6, 9 x 5 patch heights; spindle 6)
+ *   modes           all modes of A in 0-350 Hz (ARPACK shift-invert)
+ *   exact G         at 100 frequencies in 5-350 Hz, one complex LU each, on --jobs threads
+ *   reduced G       build (modal: left eigenvectors, dynamic residual K = 8 to 350 Hz) and
+ *                   evaluation at 1000 frequencies; its largest error against exact G over the
+ *                   100 frequencies, every input, per output of that output's peak
+ *   linsim          5 s at 10 kHz of the reduced (modal) model, ground_z input
+ *   campbell        (--campbell) steady state, linear model and modes at 0, 5, ..., 40 m/s on
+ *                   --jobs threads (the ARPACK runs queue: one at a time per process)
+ * Peak memory: the process's resident peak after each figure. Prints a table; --json one JSON
+ * object. Not a test.
+ *   linear [--json] [--tyre FILE.tir] [--load N] [--speed V] [--jobs N] [--coarse] [--campbell]
  */
 #include <complex.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <time.h>
 
 #include "eig_band.h"
@@ -26,6 +34,10 @@
 #include "transfer.h"
 #include "tyre_internal.h"
 
+#define NF_EXACT 100
+#define NF_REDUCED 1000
+#define MODE_CAP 1500
+
 static double now(void)
 {
     struct timespec t;
@@ -33,100 +45,242 @@ static double now(void)
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
+static double peak_mb(void)
+{
+    struct rusage u;
+    getrusage(RUSAGE_SELF, &u);
+    return (double)u.ru_maxrss / 1024.0;
+}
+
+typedef struct figure {
+    const char *key, *what, *target;
+    double s, mb;
+    int done;
+} figure;
+
+enum { F_STATIC, F_STEADY, F_LIN, F_MODES, F_EXACT, F_RBUILD, F_REVAL, F_LINSIM, F_NEXT, F_CAMPBELL, F_N };
+
+static figure fig[F_N] = {
+    {"static_s", "static preload (inflation, 4000 N)", "<= 8 s", 0, 0, 0},
+    {"steady_s", "steady free rolling from the preload", "<= 10 s", 0, 0, 0},
+    {"linearise_s", "linearisation (9 x 5 patch)", "<= 2 s", 0, 0, 0},
+    {"modes_s", "modes 0-350 Hz", "<= 5 s", 0, 0, 0},
+    {"exact_G_100_s", "exact G, 100 frequencies", "<= 100 s on 2 cores", 0, 0, 0},
+    {"reduced_G_build_s", "reduced G build", "<= 10 s", 0, 0, 0},
+    {"reduced_G_1000_s", "reduced G, 1000 frequencies", "<= 0.1 s", 0, 0, 0},
+    {"linsim_5s_s", "reduced model 5 s at 10 kHz", "<= 0.5 s", 0, 0, 0},
+    {"steady_next_speed_s", "next speed of a sweep (+5 m/s)", "<= 3 s", 0, 0, 0},
+    {"campbell_9_s", "Campbell 0-40 m/s, 9 speeds", "<= 60 s on 2 cores", 0, 0, 0},
+};
+
+static void record(int k, double t0)
+{
+    fig[k].s = now() - t0, fig[k].mb = peak_mb(), fig[k].done = 1;
+}
+
+/* the tyre of the file, on the coarse interface-test mesh (tests/test_mesh.h) when asked */
+static rotyre_tyre *load_tyre(const char *path, int coarse, rt_err *e)
+{
+    rotyre_tyre *t = rotyre_tyre_new();
+    if (!t) return NULL;
+    if (rotyre_tyre_load(t, path) < 0) {
+        rt_err_set(e, ROTYRE_E_ARG, "%s", rotyre_last_error(t));
+        rotyre_tyre_free(t);
+        return NULL;
+    }
+    if (coarse) {
+        t->p.nc = 24, t->p.nl_bead = 1, t->p.nl_sidewall = 2, t->p.nl_shoulder = 1, t->p.nl_crown = 4;
+        if (rt_tyre_rederive(t)) {
+            rotyre_tyre_free(t);
+            return NULL;
+        }
+    }
+    return t;
+}
+
+/* ---- Campbell on threads: each thread continues its own steady state along its speeds ---- */
+typedef struct camp_job {
+    const char *tyre;
+    int coarse;
+    double load;
+    int tid, jobs, nspeeds, status, modes;
+    const double *speeds;
+    rt_err e;
+} camp_job;
+
+static void *camp_run(void *arg)
+{
+    camp_job *j = arg;
+    rt_rolling R;
+    memset(&R, 0, sizeof R);
+    rotyre_tyre *t = load_tyre(j->tyre, j->coarse, &j->e); /* each thread its own tyre */
+    j->status = t ? rt_rolling_init(&R, t, NULL, &j->e) : ROTYRE_E_ARG;
+    double complex *lam = malloc(MODE_CAP * sizeof *lam);
+    for (int k = j->tid; !j->status && k < j->nspeeds; k += j->jobs) {
+        rt_rolling_opts ro = {j->speeds[k], j->load, 0, 0};
+        j->status = rt_rolling_solve(&R, &ro, &j->e);
+        rt_linear L;
+        rt_lin_opts lo = {.rim = RT_LIN_RIM_FREE};
+        if (!j->status) j->status = rt_linearise(&R.E, R.y, &lo, &L, &j->e);
+        if (j->status) break;
+        const int n = L.sys.nx;
+        double complex *V = malloc((size_t)MODE_CAP * n * sizeof *V);
+        rt_sparse As = {n, L.sys.A.p, L.sys.A.i, L.sys.A.x};
+        rt_eig_opts eo = {.fmin_hz = 0, .fmax_hz = 350, .max_modes = MODE_CAP};
+        rt_eig_stats es;
+        int nm = 0;
+        j->status = V ? rt_eig_band(&As, &eo, &nm, lam, V, &es, &j->e) : ROTYRE_E_NOMEM;
+        j->modes += nm;
+        free(V);
+        rt_linear_free(&L);
+    }
+    free(lam);
+    rt_rolling_free(&R);
+    rotyre_tyre_free(t);
+    return NULL;
+}
+
+static int campbell(const char *tyre, int coarse, double load, int jobs, int *modes, rt_err *e)
+{
+    const double speeds[9] = {0, 5, 10, 15, 20, 25, 30, 35, 40};
+    camp_job J[16];
+    pthread_t th[16];
+    if (jobs > 9) jobs = 9;
+    for (int k = 0; k < jobs; ++k)
+        J[k] = (camp_job){.tyre = tyre, .coarse = coarse, .load = load, .tid = k, .jobs = jobs, .nspeeds = 9,
+                          .speeds = speeds};
+    int started = 1;
+    while (started < jobs && !pthread_create(&th[started], NULL, camp_run, &J[started])) ++started;
+    camp_run(&J[0]);
+    for (int k = started; k < jobs; ++k) camp_run(&J[k]);
+    for (int k = 1; k < started; ++k) pthread_join(th[k], NULL);
+    *modes = 0;
+    for (int k = 0; k < jobs; ++k) {
+        *modes += J[k].modes;
+        if (J[k].status) {
+            *e = J[k].e;
+            return J[k].status;
+        }
+    }
+    return ROTYRE_OK;
+}
+
 int main(int argc, char **argv)
 {
     const char *tyre = ROTYRE_DEFAULT_TYRE;
     double load = 4000, speed = 20;
-    int json = 0, nf = 1000, coarse = 0;
+    int json = 0, coarse = 0, jobs = 2, do_campbell = 0;
     for (int i = 1; i < argc; ++i) {
         if (!strcmp(argv[i], "--json")) json = 1;
         else if (!strcmp(argv[i], "--coarse")) coarse = 1;
+        else if (!strcmp(argv[i], "--campbell")) do_campbell = 1;
         else if (!strcmp(argv[i], "--tyre") && i + 1 < argc) tyre = argv[++i];
         else if (!strcmp(argv[i], "--load") && i + 1 < argc) load = atof(argv[++i]);
         else if (!strcmp(argv[i], "--speed") && i + 1 < argc) speed = atof(argv[++i]);
-        else if (!strcmp(argv[i], "--nf") && i + 1 < argc) nf = atoi(argv[++i]);
+        else if (!strcmp(argv[i], "--jobs") && i + 1 < argc) jobs = atoi(argv[++i]);
         else {
-            fprintf(stderr, "usage: linear [--json] [--tyre FILE.tir] [--load N] [--speed V] [--nf N] [--coarse]\n");
+            fprintf(stderr, "usage: linear [--json] [--tyre FILE.tir] [--load N] [--speed V] [--jobs N] [--coarse] "
+                            "[--campbell]\n");
             return 2;
         }
     }
-    rotyre_tyre *t = rotyre_tyre_new();
-    if (rotyre_tyre_load(t, tyre) < 0) {
-        fprintf(stderr, "linear: %s\n", rotyre_last_error(t));
+    if (jobs < 1 || jobs > 16) jobs = 2;
+    rt_err e = {{0}};
+    rotyre_tyre *t = load_tyre(tyre, coarse, &e);
+    if (!t) {
+        fprintf(stderr, "linear: %s\n", e.msg);
         return 1;
     }
-    if (coarse) { /* the interface-test mesh (tests/test_mesh.h) */
-        t->p.nc = 24, t->p.nl_bead = 1, t->p.nl_sidewall = 2, t->p.nl_shoulder = 1, t->p.nl_crown = 4;
-        if (rt_tyre_rederive(t)) return 1;
-    }
-    rt_err e = {{0}};
-    double w_steady = 0, w_lin = 0, w_modes = 0, w_exact = 0, w_build = 0, w_modal = 0, w_sim = 0, w_simm = 0;
+    /* static preload, steady rolling */
     double t0 = now();
     rt_rolling R;
     int st = rt_rolling_init(&R, t, NULL, &e);
+    if (!st) st = rt_rolling_preload(&R, load, &e);
+    record(F_STATIC, t0);
+    if (st) {
+        fprintf(stderr, "linear: static preload: %s\n", e.msg);
+        return 1;
+    }
+    t0 = now();
     rt_rolling_opts ro = {speed, load, 0, 0};
-    if (!st) st = rt_rolling_solve(&R, &ro, &e);
-    w_steady = now() - t0;
+    st = rt_rolling_solve(&R, &ro, &e);
+    record(F_STEADY, t0);
     if (st) {
         fprintf(stderr, "linear: steady state: %s\n", e.msg);
         return 1;
     }
+    const int steady_newton = R.newton, steady_fact = R.factorisations;
+    const double residual = R.residual, spin = R.omega0, rrc = R.rolling_resistance;
+    /* linearisation */
     rt_lin_opts lo = {.rim = RT_LIN_RIM_FREE, .patch_nx = 9, .patch_ny = 5};
     rt_linear L;
     t0 = now();
     st = rt_linearise(&R.E, R.y, &lo, &L, &e);
-    w_lin = now() - t0;
+    record(F_LIN, t0);
     if (st) {
         fprintf(stderr, "linear: linearise: %s\n", e.msg);
         return 1;
     }
     const rt_lti *s = &L.sys;
-    const int n = s->nx, cap = 1200;
+    const int n = s->nx;
+    /* modes */
     rt_sparse As = {n, s->A.p, s->A.i, s->A.x};
-    rt_eig_opts eo = {.fmin_hz = 0, .fmax_hz = 350, .max_modes = cap, .max_decay = 0.15 * 2 * M_PI * 350};
-    double complex *lam = malloc(cap * sizeof *lam), *V = malloc((size_t)cap * n * sizeof *V);
+    rt_eig_opts eo = {.fmin_hz = 0, .fmax_hz = 350, .max_modes = MODE_CAP, .max_decay = 0.15 * 2 * M_PI * 350};
+    double complex *lam = malloc(MODE_CAP * sizeof *lam), *V = malloc((size_t)MODE_CAP * n * sizeof *V);
     int nm = 0;
     rt_eig_stats es;
+    memset(&es, 0, sizeof es);
     t0 = now();
     st = rt_eig_band(&As, &eo, &nm, lam, V, &es, &e);
-    w_modes = now() - t0;
+    record(F_MODES, t0);
     if (st) fprintf(stderr, "linear: modes: %s\n", e.msg);
-    double *f = malloc((size_t)nf * sizeof *f);
-    for (int k = 0; k < nf; ++k) f[k] = 0.5 + 349.5 * k / (nf > 1 ? nf - 1 : 1);
+    /* exact G at 100 frequencies on `jobs` threads */
     const size_t blk = (size_t)s->ny * s->nu;
-    double complex *Ge = malloc((size_t)nf * blk * sizeof *Ge), *Gm = malloc((size_t)nf * blk * sizeof *Gm);
+    double fe[NF_EXACT], *fr = malloc(NF_REDUCED * sizeof *fr);
+    for (int k = 0; k < NF_EXACT; ++k) fe[k] = 5.0 + 345.0 * k / (NF_EXACT - 1);
+    for (int k = 0; k < NF_REDUCED; ++k) fr[k] = 0.5 + 349.5 * k / (NF_REDUCED - 1);
+    double complex *Ge = malloc(NF_EXACT * blk * sizeof *Ge), *Gr = malloc(NF_REDUCED * blk * sizeof *Gr);
+    double complex *Gc = malloc(NF_EXACT * blk * sizeof *Gc);
     rt_tf_stats ts;
+    memset(&ts, 0, sizeof ts);
     t0 = now();
-    int st_ex = rt_tf_exact_run(s, nf, f, RT_TF_SIDE_AUTO, Ge, &ts, &e);
-    w_exact = now() - t0;
-    double maxdiff = NAN;
+    const int st_ex = rt_tf_exact_run_jobs(s, NF_EXACT, fe, RT_TF_SIDE_AUTO, jobs, Ge, &ts, &e);
+    record(F_EXACT, t0);
+    if (st_ex) fprintf(stderr, "linear: exact G: %s\n", e.msg);
+    /* reduced G: the modal model with its dynamic residual */
     rt_tf_modal m;
     memset(&m, 0, sizeof m);
-    int st_m = st;
-    if (!st) {
+    double complex *W = malloc((size_t)MODE_CAP * n * sizeof *W);
+    int st_r = st || !W;
+    double max_err = NAN;
+    if (!st_r) {
         rt_tf_modal_opts mo = {.residual_points = 8, .residual_fmax_hz = 350};
         t0 = now();
-        st_m = rt_tf_modal_build(&m, s, nm, lam, V, NULL, &mo, &e);
-        w_build = now() - t0;
-        if (!st_m) {
+        st_r = rt_tf_left_vectors(s, nm, lam, V, W, &mo, NULL, &e);
+        if (!st_r) st_r = rt_tf_modal_build(&m, s, nm, lam, V, W, &mo, &e);
+        record(F_RBUILD, t0);
+        if (!st_r) {
             t0 = now();
-            st_m = rt_tf_modal_eval(&m, nf, f, Gm, &e);
-            w_modal = now() - t0;
+            st_r = rt_tf_modal_eval(&m, NF_REDUCED, fr, Gr, &e);
+            record(F_REVAL, t0);
         }
+        if (!st_r) st_r = rt_tf_modal_eval(&m, NF_EXACT, fe, Gc, &e);
+        if (st_r) fprintf(stderr, "linear: reduced G: %s\n", e.msg);
     }
-    const int gz = RT_LIN_NRIM + 2;
-    if (!st_ex && !st_m) {
-        maxdiff = 0;
+    if (!st_ex && !st_r) {
+        max_err = 0;
         for (int o = 0; o < s->ny; ++o) {
-            double gmax = 0, dmax = 0;
-            for (int k = 0; k < nf; ++k) {
-                const size_t q = (size_t)k * blk + (size_t)gz * s->ny + o;
-                gmax = fmax(gmax, cabs(Ge[q])), dmax = fmax(dmax, cabs(Gm[q] - Ge[q]));
-            }
-            if (gmax > 0) maxdiff = fmax(maxdiff, dmax / gmax);
+            double peak = 0, d = 0;
+            for (int k = 0; k < NF_EXACT; ++k)
+                for (int j = 0; j < s->nu; ++j) {
+                    const size_t q = (size_t)k * blk + (size_t)j * s->ny + o;
+                    peak = fmax(peak, cabs(Ge[q])), d = fmax(d, cabs(Gc[q] - Ge[q]));
+                }
+            if (peak > 0) max_err = fmax(max_err, d / peak);
         }
     }
-    /* 5 s at 10 kHz, ground_z a sum of sines (deterministic) */
+    /* linsim: the reduced model, 5 s at 10 kHz, ground_z a sum of sines (deterministic) */
+    const int gz = RT_LIN_NRIM + 2;
     const double h = 1e-4;
     const int64_t ns = 50000;
     double *u = calloc((size_t)ns * s->nu, sizeof *u), *y = malloc((size_t)ns * s->ny * sizeof *y);
@@ -135,48 +289,61 @@ int main(int argc, char **argv)
         for (int q = 1; q <= 50; ++q) z += 1e-5 * sin(2 * M_PI * 6.0 * q * k * h + q * q) / sqrt(q);
         u[(size_t)k * s->nu + gz] = z;
     }
-    rt_linsim *sim = NULL;
-    t0 = now();
-    int st_s = rt_linsim_create(&sim, s, h, NULL, &e);
-    if (!st_s) st_s = rt_linsim_run(sim, ns, u, y, &e);
-    w_sim = now() - t0;
-    if (st_s) fprintf(stderr, "linear: linsim: %s\n", e.msg);
-    rt_linsim_free(sim);
-    int st_sm = st_m;
-    if (!st_m) {
-        double complex *W = malloc((size_t)nm * n * sizeof *W);
+    if (!st_r) {
+        rt_linsim *sim = NULL;
+        rt_linsim_modes md = {nm, lam, V, W, NULL, NULL};
         t0 = now();
-        st_sm = rt_tf_left_vectors(s, nm, lam, V, W, NULL, NULL, &e);
-        rt_linsim_modes md = {nm, lam, V, W, NULL, NULL}; /* timing: the cost does not depend on the residual */
-        if (!st_sm) st_sm = rt_linsim_create_modal(&sim, s, &md, h, NULL, &e);
-        if (!st_sm) st_sm = rt_linsim_run(sim, ns, u, y, &e);
-        w_simm = now() - t0;
-        if (st_sm) fprintf(stderr, "linear: modal linsim: %s\n", e.msg);
+        int st_s = rt_linsim_create_modal(&sim, s, &md, h, NULL, &e);
+        if (!st_s) st_s = rt_linsim_run(sim, ns, u, y, &e);
+        record(F_LINSIM, t0);
+        if (st_s) fprintf(stderr, "linear: modal linsim: %s\n", e.msg), fig[F_LINSIM].done = 0;
         rt_linsim_free(sim);
-        free(W);
     }
+    /* the sweep's next speed */
+    t0 = now();
+    rt_rolling_opts rn = {speed + 5, load, 0, 0};
+    const int st_n = rt_rolling_solve(&R, &rn, &e);
+    record(F_NEXT, t0);
+    if (st_n) fprintf(stderr, "linear: next speed: %s\n", e.msg), fig[F_NEXT].done = 0;
+    int camp_modes = 0;
+    if (do_campbell) {
+        t0 = now();
+        const int st_c = campbell(tyre, coarse, load, jobs, &camp_modes, &e);
+        record(F_CAMPBELL, t0);
+        if (st_c) fprintf(stderr, "linear: campbell: %s\n", e.msg), fig[F_CAMPBELL].done = 0;
+    }
+    const double peak = peak_mb();
     if (json) {
-        printf("{\"mesh\": \"%s\", \"states\": %d, \"inputs\": %d, \"speed_mps\": %g, \"load_N\": %g, "
-               "\"steady_s\": %.3f, \"linearise_s\": %.3f, \"modes_s\": %.3f, \"modes\": %d, \"exact_G_s\": %.3f, "
-               "\"modal_build_s\": %.3f, \"modal_G_s\": %.4f, \"nf\": %d, \"modal_vs_exact\": %.3g, "
-               "\"linsim_5s_s\": %.3f, \"linsim_modal_5s_s\": %.3f}\n",
-               coarse ? "coarse" : "shipped", n, s->nu, speed, load, w_steady, w_lin, w_modes, nm, w_exact, w_build,
-               w_modal, nf, maxdiff, w_sim, w_simm);
+        printf("{\"mesh\": \"%s\", \"states\": %d, \"inputs\": %d, \"speed_mps\": %g, \"load_N\": %g, \"jobs\": %d, "
+               "\"steady_newton\": %d, \"steady_factorisations\": %d, \"steady_residual\": %.3g, \"spin_radps\": %.9g, "
+               "\"rolling_resistance\": %.6g, \"modes\": %d, \"mode_shifts\": %d, \"exact_G_lu_entries\": %.4g",
+               coarse ? "coarse" : "shipped", n, s->nu, speed, load, jobs, steady_newton, steady_fact, residual, spin,
+               rrc, nm, es.shifts, ts.lu_nnz);
+        for (int k = 0; k < F_N; ++k)
+            if (fig[k].done) printf(", \"%s\": %.4g, \"%.*s_peak_MB\": %.0f", fig[k].key, fig[k].s,
+                                    (int)strlen(fig[k].key) - 2, fig[k].key, fig[k].mb);
+        printf(", \"reduced_G_max_error\": %.3g, \"peak_memory_MB\": %.0f}\n", max_err, peak);
     } else {
-        printf("linear model, %s mesh, %g N at %g m/s: %d states, %d inputs, %d outputs\n", coarse ? "coarse" : "shipped",
-               load, speed, n, s->nu, s->ny);
-        printf("  %-34s %9.2f s\n", "steady state", w_steady);
-        printf("  %-34s %9.2f s   (target <= 10 s)\n", "linearisation", w_lin);
-        printf("  %-34s %9.2f s   (target <= 5 s; %d modes, %d shifts)\n", "modes 0-350 Hz", w_modes, nm, es.shifts);
-        printf("  %-34s %9.2f s   (target <= 5 s)\n", "exact G, frequencies:", w_exact);
-        printf("  %-34s %9.2f s\n", "modal G build", w_build);
-        printf("  %-34s %9.4f s   (target <= 0.1 s; ground_z, max diff %.2g of the peak)\n", "modal G evaluation",
-               w_modal, maxdiff);
-        printf("  %-34s %9.2f s\n", "linsim 5 s at 10 kHz, implicit", w_sim);
-        printf("  %-34s %9.2f s\n", "linsim 5 s at 10 kHz, modal", w_simm);
-        printf("  (%d frequencies in 0.5-350 Hz)\n", nf);
+        printf("linear model, %s mesh, %g N at %g m/s: %d states, %d inputs, %d outputs; %d job(s)\n",
+               coarse ? "coarse" : "shipped", load, speed, n, s->nu, s->ny, jobs);
+        printf("  steady: residual %.2g, spin %.6f rad/s, RRC %.5f, %d Newton, %d factorisations\n", residual, spin, rrc,
+               steady_newton, steady_fact);
+        printf("  %-40s %10s %9s  %s\n", "figure", "wall [s]", "peak MB", "target");
+        for (int k = 0; k < F_N; ++k) {
+            if (!fig[k].done) {
+                printf("  %-40s %10s %9s  %s\n", fig[k].what, "-", "-", fig[k].target);
+                continue;
+            }
+            printf("  %-40s %10.3f %9.0f  %s\n", fig[k].what, fig[k].s, fig[k].mb, fig[k].target);
+        }
+        printf("  modes: %d in 0-350 Hz from %d shifts; exact G: %d LUs of %.3g entries\n", nm, es.shifts,
+               ts.factorisations, ts.lu_nnz);
+        printf("  reduced G against exact, 100 frequencies 5-350 Hz, every input: largest error %.3g of an output's "
+               "peak (target <= 0.01)\n", max_err);
+        if (do_campbell) printf("  campbell: %d modes in all\n", camp_modes);
+        printf("  peak memory %.0f MB (target <= 4096)\n", peak);
     }
-    free(lam), free(V), free(f), free(Ge), free(Gm), free(u), free(y);
+    free(lam), free(V), free(W), free(fr), free(Ge), free(Gr), free(Gc), free(u), free(y);
     rt_tf_modal_free(&m);
     rt_linear_free(&L);
     rt_rolling_free(&R);

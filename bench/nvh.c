@@ -80,7 +80,7 @@ int main(int argc, char **argv)
            *Gi = malloc((size_t)nbins * info.nu * info.ny * sizeof *Gi);
     for (int k = 0; k < nbins; ++k) f[k] = (k + 1) * rate / 4096;
     t0 = now();
-    rotyre_tf_opts to = {ROTYRE_TF_MODAL, 0, 0};
+    rotyre_tf_opts to = {ROTYRE_TF_MODAL, 0, 0, 0};
     if (rotyre_linear_tf(m, &to, nbins, f, Gr, Gi, NULL) < 0) {
         fprintf(stderr, "nvh: %s\n", rotyre_last_error(m));
         return 1;

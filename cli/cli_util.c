@@ -1,7 +1,9 @@
+#define _GNU_SOURCE /* sched_getaffinity, CPU_COUNT */
 #include "cli_util.h"
 
 #include <errno.h>
 #include <math.h>
+#include <sched.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -154,3 +156,15 @@ int cli_have_gnuplot(void)
 }
 
 int cli_is_tty(void) { return isatty(2); }
+
+int cli_available_cores(void)
+{
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    if (sched_getaffinity(0, sizeof set, &set) == 0) {
+        const int n = CPU_COUNT(&set);
+        if (n > 0) return n;
+    }
+    const long n = sysconf(_SC_NPROCESSORS_ONLN);
+    return n > 0 ? (int)n : 1;
+}

@@ -56,4 +56,7 @@ int cli_have_gnuplot(void);
 /** Is stderr a terminal (progress output)? */
 int cli_is_tty(void);
 
+/** The cores this process may run on (sched_getaffinity; at least 1): the default of --jobs. */
+int cli_available_cores(void);
+
 #endif

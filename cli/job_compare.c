@@ -318,7 +318,7 @@ static int compare_speed(rotyre_tyre *t, const poster_args *a, double v, const c
     }
     for (int k = 1; k < nbins; ++k) fg[k - 1] = f[k];
     for (int k = 0; k < nfine; ++k) fg[nbins - 1 + k] = (k + 1) * dfg;
-    rotyre_tf_opts to = {ROTYRE_TF_MODAL, 0, 0};
+    rotyre_tf_opts to = {ROTYRE_TF_MODAL, 0, 0, 0};
     if ((st = rotyre_linear_tf(lin, &to, ng, fg, Gre, Gim, NULL)) < 0) {
         snprintf(res->message, sizeof res->message, "tf: %s", rotyre_last_error(lin));
         goto done;

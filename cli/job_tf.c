@@ -15,12 +15,13 @@ static void help(FILE *f)
 {
     fprintf(f, "usage: rotyre tf [--model DIR/model.mat | --tyre FILE.tir --load N --speed M_PER_S]\n"
                "                 [--inputs a,b,..] [--outputs a,b,..] [--fmin HZ] [--fmax HZ] [--nf N]\n"
-               "                 [--method exact|modal|both] [--out DIR]\n\n"
+               "                 [--method exact|modal|both] [--jobs N] [--out DIR]\n\n"
                "G(i w) = C (i w I - A)^-1 (B + i w B') + D + i w D' of the linear model (rotyre linearise), at\n"
                "NF frequencies from FMIN to FMAX (default 351 from 0 to 350 Hz), for the input and output names\n"
                "given (default inputs rim_z,ground_z, outputs Fx,Fz). exact: a sparse complex solve per\n"
                "frequency; modal: the modes of A up to max(350, 1.4 FMAX) Hz with a dynamic residual; both:\n"
-               "the two and their largest difference. Writes DIR (default out/tf): tf.csv (f_Hz, then per\n"
+               "the two and their largest difference. --jobs: threads over the frequencies (exact; default the\n"
+               "available cores; the result is the same). Writes DIR (default out/tf): tf.csv (f_Hz, then per\n"
                "pair magnitude and phase in degrees), summary.json, bode.png (gnuplot).\n");
 }
 
@@ -36,11 +37,12 @@ int job_tf(int argc, char **argv)
     const char *tyre_file = cli_default_tyre(), *out = "out/tf", *model = NULL, *method = "exact";
     const char *ins = "rim_z,ground_z", *outs = "Fx,Fz";
     double fmin = 0, ftop = 350, load = NAN, speed = 20, nfd = 351; /* load NAN: FNOMIN */
+    double jobsd = cli_available_cores();
     const cli_optdef defs[] = {
         {"--tyre", CLI_STR, &tyre_file}, {"--model", CLI_STR, &model},   {"--out", CLI_STR, &out},
         {"--inputs", CLI_STR, &ins},     {"--outputs", CLI_STR, &outs},  {"--method", CLI_STR, &method},
         {"--fmin", CLI_NUM, &fmin},      {"--fmax", CLI_NUM, &ftop},     {"--nf", CLI_NUM, &nfd},
-        {"--load", CLI_NUM, &load},      {"--speed", CLI_NUM, &speed},
+        {"--load", CLI_NUM, &load},      {"--speed", CLI_NUM, &speed},   {"--jobs", CLI_NUM, &jobsd},
     };
     const int pr = cli_parse("tf", argc, argv, defs, (int)(sizeof defs / sizeof defs[0]), help);
     if (pr) return pr == 1 ? 0 : 2;
@@ -50,6 +52,10 @@ int job_tf(int argc, char **argv)
     }
     if (!(nfd >= 1 && nfd <= 1e6) || nfd != floor(nfd)) {
         fprintf(stderr, "rotyre tf: --nf N, 1 to 1000000\n");
+        return 2;
+    }
+    if (!(jobsd >= 1 && jobsd <= 256) || jobsd != floor(jobsd)) {
+        fprintf(stderr, "rotyre tf: --jobs N, 1 to 256\n");
         return 2;
     }
     const int nf = (int)nfd;
@@ -120,7 +126,7 @@ int job_tf(int argc, char **argv)
         return 1;
     }
     for (int k = 0; k < nf; ++k) f[k] = nf > 1 ? fmin + (ftop - fmin) * k / (nf - 1) : fmin;
-    rotyre_tf_opts to = {modal ? ROTYRE_TF_MODAL : ROTYRE_TF_EXACT, 0, 0};
+    rotyre_tf_opts to = {modal ? ROTYRE_TF_MODAL : ROTYRE_TF_EXACT, 0, 0, (int)jobsd};
     rotyre_tf_stats s1, s2;
     memset(&s1, 0, sizeof s1);
     memset(&s2, 0, sizeof s2);

@@ -2,6 +2,8 @@
  * znaupd/zneupd in shift-invert about shifts on the imaginary axis with complex UMFPACK, merged
  * disk by disk; LAPACK dgeev for small matrices. */
 #include "eig_band.h"
+
+#include "kinematic_lu.h"
 #include "sparse_lu.h"
 
 #include <arpack.h>
@@ -236,11 +238,14 @@ typedef struct zop {
     int64_t *Bp, *Bi, *dpos; /* pattern of A plus the diagonal (rows sorted); position of (c, c) */
     double *Ba, *Bz;         /* A's values on that pattern; A - sigma I interleaved re/im */
     rt_lu lu;                /* UMFPACK complex (§15.4: KLU's kernel is ~20x slower on the tyre) */
+    rt_kin_lu kin;           /* instead, when A has kinematic rows: the velocities eliminated */
+    int use_kin;
 } zop;
 
 static void zop_free(zop *z)
 {
     rt_lu_free(&z->lu);
+    rt_kin_lu_free(&z->kin);
     free(z->Bp), free(z->Bi), free(z->dpos), free(z->Ba), free(z->Bz);
 }
 
@@ -250,6 +255,13 @@ static int zop_init(zop *z, const rt_sparse *A, rt_err *e)
     memset(z, 0, sizeof *z);
     z->n = n;
     rt_lu_init(&z->lu);
+    rt_kin_lu_init(&z->kin);
+    const char *lu_env = getenv("ROTYRE_EULER_LU");
+    const int64_t nk = lu_env && !strcmp(lu_env, "full") ? 0 : rt_kin_lu_detect(n, A->p, A->i, A->x);
+    if (nk > 0) {
+        z->use_kin = 1;
+        return rt_kin_lu_values(&z->kin, n, nk, A->p, A->i, A->x, e);
+    }
     int64_t missing = 0;
     for (int c = 0; c < n; ++c) {
         int has = 0;
@@ -290,6 +302,13 @@ static int zop_init(zop *z, const rt_sparse *A, rt_err *e)
 /* A - sigma I; 1 when the LU finds it singular (an eigenvalue on the shift), < 0 on error */
 static int zop_factor(zop *z, double complex sigma, rt_err *e)
 {
+    if (z->use_kin) {
+        const int st = rt_kin_lu_factor(&z->kin, sigma, 1, e);
+        if (!st) return 0;
+        if (z->kin.lu.singular) return 1;
+        return rt_err_prefix(e, st, "eig band: complex LU of A - (%g + %g i) I (velocities eliminated)", creal(sigma),
+                             cimag(sigma));
+    }
     const int64_t nnz = z->Bp[z->n];
     for (int64_t q = 0; q < nnz; ++q) z->Bz[2 * q] = z->Ba[q], z->Bz[2 * q + 1] = 0;
     for (int c = 0; c < z->n; ++c) z->Bz[2 * z->dpos[c]] -= creal(sigma), z->Bz[2 * z->dpos[c] + 1] = -cimag(sigma);
@@ -339,7 +358,8 @@ static int arpack_run(zop *zo, double complex sigma, double tol, uint64_t seed, 
         if (ido != -1 && ido != 1) break;
         const double complex *x = &workd[ipntr[0] - 1];
         double complex *y = &workd[ipntr[1] - 1];
-        if (rt_lu_solve(&zo->lu, zo->Bz, (const double *)x, (double *)y, 0, e)) {
+        if (zo->use_kin ? rt_kin_lu_solve(&zo->kin, (const double *)x, (double *)y, 0, e)
+                        : rt_lu_solve(&zo->lu, zo->Bz, (const double *)x, (double *)y, 0, e)) {
             status = rt_err_prefix(e, ROTYRE_E_SOLVER, "eig band: solve at shift %g + %g i", creal(sigma), cimag(sigma));
             goto unlock;
         }

@@ -39,15 +39,16 @@ void rt_kin_lu_init(rt_kin_lu *K)
 {
     memset(K, 0, sizeof *K);
     rt_lu_init(&K->lu);
+    K->refine = 1;
 }
 
 static void drop_pattern(rt_kin_lu *K)
 {
     rt_lu_free(&K->lu);
     free(K->Sp), free(K->Si), free(K->S0), free(K->S1), free(K->S2), free(K->Sx), free(K->dpos), free(K->w);
-    free(K->inv_d);
+    free(K->inv_d), free(K->w2);
     K->Sp = K->Si = K->dpos = NULL;
-    K->S0 = K->S1 = K->S2 = K->Sx = K->w = K->inv_d = NULL;
+    K->S0 = K->S1 = K->S2 = K->Sx = K->w = K->w2 = K->inv_d = NULL;
     K->have_lu = 0;
 }
 
@@ -100,10 +101,11 @@ static int build_pattern(rt_kin_lu *K, rt_err *e)
     K->Sp = malloc(((size_t)nr + 1) * sizeof *K->Sp);
     K->dpos = malloc((size_t)nr * sizeof *K->dpos);
     K->w = malloc(8 * (size_t)K->n * sizeof *K->w); /* a solve's vectors; the scatter map */
+    K->w2 = malloc(8 * (size_t)K->n * sizeof *K->w2); /* the refinement's vectors */
     int64_t cap = 2 * (K->Ap[K->n] + nr), nnz = 0;
     K->Si = malloc((size_t)cap * sizeof *K->Si);
     int st = ROTYRE_OK;
-    if (!mark || !list || !K->Sp || !K->dpos || !K->w || !K->Si) {
+    if (!mark || !list || !K->Sp || !K->dpos || !K->w || !K->w2 || !K->Si) {
         st = rt_err_set(e, ROTYRE_E_NOMEM, "kinematic LU (n = %lld): out of memory", (long long)K->n);
         goto done;
     }
@@ -239,9 +241,8 @@ static int reduced_solve(rt_kin_lu *K, const double complex *r, double complex *
     return ROTYRE_OK;
 }
 
-int rt_kin_lu_solve(rt_kin_lu *K, const double *b, double *x, int transpose, rt_err *e)
+static int solve_once(rt_kin_lu *K, const double *b, double *x, int transpose, rt_err *e)
 {
-    if (!K->have_lu) return rt_err_set(e, ROTYRE_E_STATE, "kinematic LU: solve without a factorisation");
     const int64_t n = K->n, nk = K->nk, nr = K->nr;
     const int64_t *Ap = K->Ap, *Ai = K->Ai;
     const double *Ax = K->Ax;
@@ -299,5 +300,39 @@ int rt_kin_lu_solve(rt_kin_lu *K, const double *b, double *x, int transpose, rt_
             else x[k] = creal(v);
         }
     }
+    return ROTYRE_OK;
+}
+
+/* r = b - op(A - sigma I) x (op: transpose 0, 1, 2), complex */
+static void residual(const rt_kin_lu *K, const double complex *b, const double complex *x, int transpose,
+                     double complex *r)
+{
+    const int64_t n = K->n;
+    const double complex s = transpose == 2 ? conj(K->sigma) : K->sigma;
+    for (int64_t k = 0; k < n; ++k) r[k] = b[k] + s * x[k];
+    for (int64_t c = 0; c < n; ++c)
+        for (int64_t q = K->Ap[c]; q < K->Ap[c + 1]; ++q) {
+            if (transpose) r[c] -= K->Ax[q] * x[K->Ai[q]];
+            else r[K->Ai[q]] -= K->Ax[q] * x[c];
+        }
+}
+
+int rt_kin_lu_solve(rt_kin_lu *K, const double *b, double *x, int transpose, rt_err *e)
+{
+    if (!K->have_lu) return rt_err_set(e, ROTYRE_E_STATE, "kinematic LU: solve without a factorisation");
+    int st = solve_once(K, b, x, transpose, e);
+    if (st || !K->refine) return st;
+    /* one step of iterative refinement on the whole system: the elimination's own round-off
+     * (the reduced solve is refined by UMFPACK on S only) */
+    const int64_t n = K->n;
+    double complex *bz = (double complex *)K->w2, *xz = bz + n, *rz = xz + n, *dz = rz + n;
+    load(K, b, bz);
+    load(K, x, xz);
+    residual(K, bz, xz, transpose, rz);
+    double *rr = (double *)rz, *dd = (double *)dz;
+    if (!K->is_complex)
+        for (int64_t k = 0; k < n; ++k) rr[k] = creal(rz[k]); /* in place: rr[k] overwrites only rz[k / 2], already read */
+    if ((st = solve_once(K, rr, dd, transpose, e))) return st;
+    for (int64_t k = 0; k < (K->is_complex ? 2 * n : n); ++k) x[k] += dd[k];
     return ROTYRE_OK;
 }

@@ -37,7 +37,9 @@ typedef struct rt_kin_lu {
     int is_complex, have_lu;
     rt_lu lu;
     double *inv_d;               /* 1 / A[k, nk + k] (1 up to the finite differences' error) */
-    double *w;                   /* work: a solve's vectors, the scatter map */
+    double *w, *w2;              /* work: a solve's vectors, the scatter map; the refinement's */
+    int refine;                  /* one step of iterative refinement on A - sigma I per solve
+                                  * (default 1; 0 where an outer iteration corrects: Newton) */
 } rt_kin_lu;
 
 /**

@@ -482,7 +482,7 @@ int rotyre_linear_tf(rotyre_linear *m, const rotyre_tf_opts *opts, int nf, const
             st = tf_modal(sys, &o, nf, f_hz, Gk, &tk, e);
         } else {
             rt_tf_stats xs;
-            st = rt_tf_exact_run(sys, nf, f_hz, RT_TF_SIDE_AUTO, Gk, &xs, e);
+            st = rt_tf_exact_run_jobs(sys, nf, f_hz, RT_TF_SIDE_AUTO, o.jobs > 0 ? o.jobs : 1, Gk, &xs, e);
             tk.wall_eval_s = rt_wall_seconds() - t1;
         }
         ts.modes += tk.modes, ts.wall_modes_s += tk.wall_modes_s, ts.wall_build_s += tk.wall_build_s;

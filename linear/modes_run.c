@@ -142,7 +142,7 @@ static int modes_unloaded(rotyre_tyre *t, const rotyre_modes_opts *o, rt_rolling
     if (!st) {
         rt_euler_set_operating(&E, o->spin, 0.0);
         rt_euler_stream_velocities(&E, rig.y);
-        rt_steady_opts so = {1e-10, 30, 1, 0, 0};
+        rt_steady_opts so = {1e-10, 30, 1, 0, 0, NULL, NULL};
         rt_steady_report rep;
         st = rt_steady_solve(&E, rig.y, &so, &rep, e);
         if (st) rt_err_prefix(e, st, "steady state");

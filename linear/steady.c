@@ -11,15 +11,66 @@
 #define STEADY_REUSE_RATIO 0.3
 
 typedef struct newton_ws {
-    rt_lu lu;
-    double *F, *dy, *rhs, *yt, *Ft;
+    rt_steady_cache own, *c;   /* c: the caller's cache or own */
+    int frozen_key;
+    double *F, *dy, *db, *rhs, *yt, *Ft;
     char *frozen;
 } newton_ws;
 
 static void ws_free(newton_ws *w)
 {
-    rt_lu_free(&w->lu);
-    free(w->F), free(w->dy), free(w->rhs), free(w->yt), free(w->Ft), free(w->frozen);
+    rt_steady_cache_free(&w->own);
+    free(w->F), free(w->dy), free(w->db), free(w->rhs), free(w->yt), free(w->Ft), free(w->frozen);
+}
+
+void rt_steady_cache_init(rt_steady_cache *c)
+{
+    memset(c, 0, sizeof *c);
+    rt_kin_lu_init(&c->kin);
+    c->kin.refine = 0; /* Newton corrects */
+    rt_lu_init(&c->full);
+    const char *v = getenv("ROTYRE_EULER_LU");
+    c->full_only = v && !strcmp(v, "full");
+}
+
+void rt_steady_cache_free(rt_steady_cache *c)
+{
+    rt_kin_lu_free(&c->kin);
+    rt_lu_free(&c->full);
+    free(c->Ax);
+    memset(c, 0, sizeof *c);
+}
+
+/* factor E's Newton matrix (E->Ax) into c: the velocities eliminated when E has its kinematic
+ * rows first (positions at 0, velocities at off_v), else the whole matrix */
+static int cache_factor(rt_steady_cache *c, const rt_euler *E, int frozen_key, rt_err *e)
+{
+    c->valid = 0;
+    if (c->nnz != E->nnz || !c->Ax) {
+        free(c->Ax);
+        c->nnz = 0;
+        if (!(c->Ax = malloc((size_t)E->nnz * sizeof *c->Ax)))
+            return rt_err_set(e, ROTYRE_E_NOMEM, "steady state: out of memory (%lld entries)", (long long)E->nnz);
+        c->nnz = E->nnz;
+    }
+    memcpy(c->Ax, E->Ax, (size_t)E->nnz * sizeof *c->Ax);
+    const rt_model *md = E->md;
+    c->use_kin = !c->full_only && md->off_x == 0 && rt_kin_lu_detect(E->n, E->Ap, E->Ai, c->Ax) == md->off_v;
+    int st;
+    if (c->use_kin) {
+        st = rt_kin_lu_values(&c->kin, E->n, md->off_v, E->Ap, E->Ai, c->Ax, e);
+        if (!st) st = rt_kin_lu_factor(&c->kin, 0.0, 0, e);
+    } else {
+        st = rt_lu_factor(&c->full, E->n, E->Ap, E->Ai, c->Ax, e);
+    }
+    if (st) return st;
+    c->valid = 1, c->frozen_key = frozen_key, c->E = E;
+    return ROTYRE_OK;
+}
+
+static int cache_solve(rt_steady_cache *c, const double *b, double *x, rt_err *e)
+{
+    return c->use_kin ? rt_kin_lu_solve(&c->kin, b, x, 0, e) : rt_lu_solve(&c->full, c->Ax, b, x, 0, e);
 }
 
 /* frozen rows become identity rows: their unknowns do not move */
@@ -54,25 +105,55 @@ static double active_residual(const rt_euler *E, const newton_ws *w, const doubl
     return worst;
 }
 
+/* the border's residual at the last rt_euler_rhs */
+static double border_residual(const rt_steady_border *b)
+{
+    return b ? fabs(b->measure(b->user) - b->target) / b->scale : 0.0;
+}
+
+/* directional derivative of the border's measure along d at y: (g(y + eps d) - g(y)) / eps */
+static double border_along(rt_euler *E, const rt_steady_border *b, const double *y, const double *d, double g0,
+                           double *yt, double *Ft)
+{
+    const int n = E->n;
+    double ny = 0, nd = 0;
+    for (int k = 0; k < n; ++k) ny = fmax(ny, fabs(y[k])), nd = fmax(nd, fabs(d[k]));
+    if (!(nd > 0)) return 0.0;
+    const double eps = 1e-7 * fmax(ny, 1e-3) / nd;
+    for (int k = 0; k < n; ++k) yt[k] = y[k] + eps * d[k];
+    rt_euler_rhs(E, yt, Ft);
+    return (b->measure(b->user) - g0) / eps;
+}
+
+/*
+ * One Newton solve at the current operating point; returns 0 when converged. With a border
+ * (p, g(y, p) = target): J dy = -F - F_p dp, g_y dy + g_p dp = target - g, by two solves with the
+ * same factorisation (dy = a + dp b) and differences of the residual along p, a and b.
+ */
 static int newton(rt_euler *E, double *y, const rt_steady_opts *o, newton_ws *w, rt_steady_report *r, rt_err *e)
 {
     const int n = E->n;
+    rt_steady_border *bd = o->border;
     rt_euler_rhs(E, y, w->F);
-    double res = active_residual(E, w, w->F, r->block);
+    double res = active_residual(E, w, w->F, r->block), bres = border_residual(bd);
+    const double btol = bd ? bd->tol_rel : 0.0;
     /* modified Newton: the factorisation is kept while each iteration cuts the residual at
-     * least STEADY_REUSE_RATIO times (as in statics, §10); a kept one that does not descend
+     * least STEADY_REUSE_RATIO times (as in statics, §10), also one from an earlier call on
+     * the same model and frozen blocks (the caller's cache); a kept one that does not descend
      * is replaced before giving up */
-    int fresh = 0, have = 0;
-    double ratio = 1.0;
+    rt_steady_cache *c = w->c;
+    int fresh = 0, have = c->valid && c->E == E && c->frozen_key == w->frozen_key;
+    double ratio = 0.0;
     for (int it = 0; it < o->maxit; ++it) {
         r->residual = res;
-        if (res <= o->tol) return ROTYRE_OK;
+        if (bd) bd->residual = bres;
+        if (res <= o->tol && bres <= btol) return ROTYRE_OK;
         int st;
         if (!have || ratio > STEADY_REUSE_RATIO) {
             st = rt_euler_jacobian(E, y, e);
             if (!st) st = freeze_rows(E, w->frozen, e);
             if (st) return st;
-            st = rt_lu_factor(&w->lu, n, E->Ap, E->Ai, E->Ax, e);
+            st = cache_factor(c, E, w->frozen_key, e);
             ++r->factorisations;
             if (st) return rt_err_prefix(e, st, "steady state: the Eulerian Jacobian");
             have = fresh = 1;
@@ -80,35 +161,64 @@ static int newton(rt_euler *E, double *y, const rt_steady_opts *o, newton_ws *w,
             fresh = 0;
         }
         for (int k = 0; k < n; ++k) w->rhs[k] = w->frozen[k] ? 0.0 : -w->F[k];
-        st = rt_lu_solve(&w->lu, E->Ax, w->rhs, w->dy, 0, e);
+        st = cache_solve(c, w->rhs, w->dy, e);
         if (st) return st;
-        /* backtracking on the relative residual */
-        double lam = 1.0, rt = INFINITY, blk[4];
+        double dp = 0.0;
+        if (bd) {
+            /* F_p and g_p by a difference in p; b = -J^-1 F_p; then dp from the border's row */
+            const double p0 = *bd->p, g0 = bd->measure(bd->user);
+            bd->set(bd->user, p0 + bd->step);
+            rt_euler_rhs(E, y, w->Ft);
+            const double gp = (bd->measure(bd->user) - g0) / bd->step;
+            for (int k = 0; k < n; ++k) w->rhs[k] = w->frozen[k] ? 0.0 : -(w->Ft[k] - w->F[k]) / bd->step;
+            bd->set(bd->user, p0);
+            st = cache_solve(c, w->rhs, w->db, e);
+            if (st) return st;
+            const double ga = border_along(E, bd, y, w->dy, g0, w->yt, w->Ft);
+            const double gb = border_along(E, bd, y, w->db, g0, w->yt, w->Ft);
+            const double den = gb + gp;
+            if (!(fabs(den) > 0) || !isfinite(den))
+                return rt_err_set(e, ROTYRE_E_SOLVER, "steady state: the border's equation does not depend on its unknown");
+            dp = (bd->target - g0 - ga) / den;
+            for (int k = 0; k < n; ++k) w->dy[k] += dp * w->db[k];
+        }
+        /* backtracking on the relative residual (and the border's) */
+        const double merit = fmax(res, bres);
+        double lam = 1.0, rt = INFINITY, brt = INFINITY, blk[4];
         for (int bt = 0; bt < 8; ++bt, lam *= 0.5) {
             for (int k = 0; k < n; ++k) w->yt[k] = y[k] + lam * w->dy[k];
+            if (bd) bd->set(bd->user, *bd->p + lam * dp);
             const int ms = rt_euler_rhs(E, w->yt, w->Ft);
             rt = ms < 0 ? INFINITY : active_residual(E, w, w->Ft, blk);
-            if (rt < res) break;
+            brt = ms < 0 ? INFINITY : border_residual(bd);
+            if (fmax(rt, brt) < merit) break;
         }
         ++r->newton;
-        if (!(rt < res) && !fresh) {
-            ratio = 1.0; /* a kept factorisation: try a fresh one */
-            continue;
+        const int descent = fmax(rt, brt) < merit;
+        if (!descent) {
+            if (bd) bd->set(bd->user, *bd->p); /* back to the accepted p */
+            if (!fresh) {
+                ratio = 1.0; /* a kept factorisation: try a fresh one */
+                continue;
+            }
+            rt_euler_rhs(E, y, w->F); /* the model's figures at the accepted state */
+            return ROTYRE_E_SOLVER;   /* no descent: the caller may continue in spin */
         }
-        if (!(rt < res)) return ROTYRE_E_SOLVER; /* no descent: the caller may continue in spin */
-        ratio = rt / res;
+        ratio = fmax(rt, brt) / merit;
         memcpy(y, w->yt, (size_t)n * sizeof *y);
         memcpy(w->F, w->Ft, (size_t)n * sizeof *w->F);
         memcpy(r->block, blk, sizeof blk);
-        res = rt;
+        if (bd) *bd->p += lam * dp;
+        res = rt, bres = brt;
     }
     r->residual = res;
-    return res <= o->tol ? ROTYRE_OK : ROTYRE_E_SOLVER;
+    if (bd) bd->residual = bres;
+    return res <= o->tol && bres <= btol ? ROTYRE_OK : ROTYRE_E_SOLVER;
 }
 
 int rt_steady_solve(rt_euler *E, double *y, const rt_steady_opts *opts, rt_steady_report *r, rt_err *e)
 {
-    rt_steady_opts o = {1e-10, 30, 0, 0, 0};
+    rt_steady_opts o = {1e-10, 30, 0, 0, 0, NULL, NULL};
     if (opts) {
         o = *opts;
         if (!(o.tol > 0)) o.tol = 1e-10;
@@ -120,13 +230,16 @@ int rt_steady_solve(rt_euler *E, double *y, const rt_steady_opts *opts, rt_stead
     const rt_model *md = E->md;
     newton_ws w;
     memset(&w, 0, sizeof w);
-    rt_lu_init(&w.lu);
+    rt_steady_cache_init(&w.own);
+    w.c = o.cache ? o.cache : &w.own;
+    w.frozen_key = (o.freeze_friction ? 1 : 0) | (o.freeze_bristles ? 2 : 0) | (o.freeze_rim ? 4 : 0);
     w.F = malloc((size_t)n * sizeof *w.F), w.dy = malloc((size_t)n * sizeof *w.dy);
+    w.db = malloc((size_t)n * sizeof *w.db);
     w.rhs = malloc((size_t)n * sizeof *w.rhs);
     w.yt = malloc((size_t)n * sizeof *w.yt), w.Ft = malloc((size_t)n * sizeof *w.Ft);
     w.frozen = calloc((size_t)n, 1);
     double *y0 = malloc((size_t)n * sizeof *y0);
-    if (!w.F || !w.dy || !w.rhs || !w.yt || !w.Ft || !w.frozen || !y0) {
+    if (!w.F || !w.dy || !w.db || !w.rhs || !w.yt || !w.Ft || !w.frozen || !y0) {
         ws_free(&w), free(y0);
         return rt_err_set(e, ROTYRE_E_NOMEM, "steady state: out of memory");
     }

@@ -1,8 +1,8 @@
 /*
  * Steady free rolling with the grid turned against the road, from a solved state on the
  * same grid at another phase (docs/theory.md §18.3): every Eulerian field moved to the new
- * slots by periodic linear interpolation around the tyre, then Newton with the secant on the
- * axle height (the last stage of the other paths). The direct path's static preload and
+ * slots by periodic linear interpolation around the tyre, then Newton with the axle height
+ * bordered (the last stage of the other paths). The direct path's static preload and
  * speed continuation are not repeated; nor are their failures at phases where the standing
  * grid is far from fore-aft symmetric.
  */
@@ -87,13 +87,13 @@ int rt_rolling_solve_from(rt_rolling *R, const rt_rolling *R0, rt_err *e)
     R->y[md->off_rim + 1] = R0->y[md0->off_rim + 1];
     rt_euler_stream_velocities(&R->E, R->y);
     /* the inner-friction fields first frozen, as on the transient path (steady_transient.c) */
-    rt_steady_opts so = {1e-10, 30, 1, 0, 0};
+    rt_steady_opts so = {1e-10, 30, 1, 0, 0, &R->cache, NULL};
     rt_steady_report rep;
     st = rt_steady_solve(&R->E, R->y, &so, &rep, e);
     R->newton += rep.newton;
     if (st) return rt_err_prefix(e, st, "steady rolling (from another grid phase): Newton with the inner friction frozen");
-    double h = R0->axle_height, slope = -2.5e5;
-    st = rt_rolling_solve_load(R, R0->load, 1e-4, &h, &slope, e);
+    double h = R0->axle_height;
+    st = rt_rolling_solve_load(R, R0->load, 1e-9, &h, e);
     if (st) return rt_err_prefix(e, st, "steady rolling (from another grid phase) at %g m/s", R0->speed);
     rt_rolling_results(R, R0->speed, h);
     return ROTYRE_OK;

@@ -1,4 +1,4 @@
-/* Steady free rolling: static preload, continuation in speed, Newton, secant on the axle height (§15.6). */
+/* Steady free rolling: static preload, continuation in speed, Newton with the axle height bordered (§15.6). */
 #include "steady_rolling.h"
 
 #include <math.h>
@@ -11,6 +11,7 @@
 int rt_rolling_init(rt_rolling *R, rotyre_tyre *t, const rt_road *road, rt_err *e)
 {
     memset(R, 0, sizeof *R);
+    rt_steady_cache_init(&R->cache);
     if (!road) {
         R->own_road = rt_road_new();
         if (!R->own_road) return rt_err_set(e, ROTYRE_E_NOMEM, "steady rolling: out of memory");
@@ -28,6 +29,7 @@ int rt_rolling_init(rt_rolling *R, rotyre_tyre *t, const rt_road *road, rt_err *
 
 void rt_rolling_free(rt_rolling *R)
 {
+    rt_steady_cache_free(&R->cache);
     rt_euler_free(&R->E);
     rt_rig_free(&R->rig);
     rt_road_free(R->own_road);
@@ -35,42 +37,39 @@ void rt_rolling_free(rt_rolling *R)
     memset(R, 0, sizeof *R);
 }
 
-/* Newton at the current axle height; then the spindle figures */
-static int solve_at_height(rt_rolling *R, double h, int *newton, rt_err *e)
+/* the border of the steady problem: the axle height, closed by Fz = load */
+static void set_axle_height(void *user, double h)
+{
+    rt_rolling *R = user;
+    R->rig.line.c0[2] = h;
+}
+
+static double spindle_fz(void *user)
+{
+    const rt_rolling *R = user;
+    return R->rig.md.spindle.F[2];
+}
+
+int rt_rolling_solve_load(rt_rolling *R, double load, double tol, double *h, rt_err *e)
 {
     rt_model *md = &R->rig.md;
-    const double dz = h - R->rig.line.c0[2];
-    for (int f = 0; f < md->mesh.nfree; ++f) R->y[md->off_x + 3 * f + 2] += dz; /* rigid predictor */
-    R->rig.line.c0[2] = h;
+    /* rigid predictor: the free nodes follow the rim to the start height */
+    const double dz = *h - R->rig.line.c0[2];
+    for (int f = 0; f < md->mesh.nfree; ++f) R->y[md->off_x + 3 * f + 2] += dz;
+    R->rig.line.c0[2] = *h;
     /* at rest the inner-friction and bristle rate equations hold for any state (no strain
      * rate, no slip, no transport): those states stay as they are (§15.3) */
     const int rest = R->E.omega0 == 0.0;
-    rt_steady_opts so = {1e-10, 30, rest, rest, rest};
+    rt_steady_border bd = {h, set_axle_height, spindle_fz, R, load, load, 1e-6, tol, 0.0};
+    rt_steady_opts so = {1e-10, 40, rest, rest, rest, &R->cache, &bd};
     rt_steady_report rep;
     const int st = rt_steady_solve(&R->E, R->y, &so, &rep, e);
-    *newton += rep.newton;
+    R->newton += rep.newton;
+    R->factorisations += rep.factorisations;
     R->residual = rep.residual;
-    return st;
-}
-
-int rt_rolling_solve_load(rt_rolling *R, double load, double tol, double *h, double *slope, rt_err *e)
-{
-    rt_model *md = &R->rig.md;
-    int st = solve_at_height(R, *h, &R->newton, e);
-    /* the load: secant on the axle height */
-    double hp = *h, Fp = md->spindle.F[2];
-    for (int it = 0; !st && it < 12 && fabs(md->spindle.F[2] - load) > tol * load; ++it) {
-        const double Fz = md->spindle.F[2];
-        const double hn = *h + (load - Fz) / *slope;
-        st = solve_at_height(R, hn, &R->newton, e);
-        if (st) break;
-        ++R->outer;
-        const double Fn = md->spindle.F[2];
-        if (hn != hp && Fn != Fp) *slope = (Fn - Fp) / (hn - hp);
-        hp = hn, Fp = Fn, *h = hn;
-    }
-    if (!st && fabs(md->spindle.F[2] - load) > tol * load)
-        st = rt_err_set(e, ROTYRE_E_SOLVER, "Fz %.6g N, not %g N after 12 secant steps", md->spindle.F[2], load);
+    R->rig.line.c0[2] = *h;
+    if (st == ROTYRE_E_SOLVER)
+        return rt_err_set(e, st, "%s; Fz %.6g N for %g N (relative %.2g)", e->msg, md->spindle.F[2], load, bd.residual);
     return st;
 }
 
@@ -89,48 +88,58 @@ void rt_rolling_results(rt_rolling *R, double speed, double h)
     rt_footprint_extent(md, R->rig.line.toe, &R->footprint_length, &R->footprint_width, ctr);
 }
 
+int rt_rolling_preload(rt_rolling *R, double load, rt_err *e)
+{
+    if (!(load > 0) || !isfinite(load)) return rt_err_set(e, ROTYRE_E_ARG, "steady rolling: load %g N", load);
+    if (R->ready) {
+        if (load == R->load) return ROTYRE_OK;
+        return rt_err_set(e, ROTYRE_E_STATE, "steady rolling: another load needs a fresh start");
+    }
+    rt_rig *rig = &R->rig;
+    rt_model *md = &rig->md;
+    int st = rt_rig_static_load(rig, load, 0, NULL, NULL, NULL, e);
+    if (st) return rt_err_prefix(e, st, "steady rolling: static preload");
+    /* the free-rim layout: rim angle (pinned) and spin appended */
+    const int rim_old = md->off_rim;
+    md->spin = RT_SPIN_FREE;
+    rt_model_layout(md, e);
+    R->y = calloc((size_t)md->n, sizeof *R->y);
+    if (!R->y) return rt_err_set(e, ROTYRE_E_NOMEM, "steady rolling: out of memory");
+    memcpy(R->y, rig->y, (size_t)rim_old * sizeof *R->y);
+    st = rt_euler_init(&R->E, md, &rig->line, e);
+    if (st) return st;
+    R->ready = 1;
+    R->load = load;
+    R->speed = 0.0;
+    R->axle_height = rig->axle_height;
+    R->effective_radius = md->p->unloaded_radius - (rig->inflated_radius - rig->axle_height) / 3.0;
+    /* the static state is the steady state at rest */
+    rt_euler_set_operating(&R->E, 0.0, 0.0);
+    R->at_rest_unpolished = 1;
+    return ROTYRE_OK;
+}
+
 int rt_rolling_solve(rt_rolling *R, const rt_rolling_opts *o, rt_err *e)
 {
     if (!(o->load > 0) || !(o->speed >= 0) || !isfinite(o->speed))
         return rt_err_set(e, ROTYRE_E_ARG, "steady rolling: load %g N, speed %g m/s", o->load, o->speed);
-    const double tol = o->load_tol > 0 ? o->load_tol : 1e-4;
+    const double tol = o->load_tol > 0 ? o->load_tol : 1e-9;
     rt_rig *rig = &R->rig;
     rt_model *md = &rig->md;
-    int st = ROTYRE_OK;
-    double Vgood = 0.0, h, re;
-    if (R->ready && o->load == R->load) {
-        /* continue from the last steady state (a speed list: Campbell) */
-        Vgood = R->speed;
-        h = R->axle_height;
-        re = R->effective_radius > 0 ? R->effective_radius : md->p->unloaded_radius;
-    } else {
-        if (R->ready) return rt_err_set(e, ROTYRE_E_STATE, "steady rolling: another load needs a fresh start");
-        st = rt_rig_static_load(rig, o->load, 0, NULL, NULL, NULL, e);
-        if (st) return rt_err_prefix(e, st, "steady rolling: static preload");
-        /* the free-rim layout: rim angle (pinned) and spin appended */
-        const int rim_old = md->off_rim;
-        md->spin = RT_SPIN_FREE;
-        rt_model_layout(md, e);
-        R->y = calloc((size_t)md->n, sizeof *R->y);
-        if (!R->y) return rt_err_set(e, ROTYRE_E_NOMEM, "steady rolling: out of memory");
-        memcpy(R->y, rig->y, (size_t)rim_old * sizeof *R->y);
-        st = rt_euler_init(&R->E, md, &rig->line, e);
-        if (st) return st;
-        R->ready = 1;
-        R->load = o->load;
-        h = rig->axle_height;
-        re = md->p->unloaded_radius - (rig->inflated_radius - h) / 3.0;
-        /* the static state is the steady state at rest */
-        rt_euler_set_operating(&R->E, 0.0, 0.0);
-        if (o->speed == 0.0) {
-            /* polish the static equilibrium into a fixed point of the Eulerian residual */
-            st = solve_at_height(R, h, &R->newton, e);
-            if (st) return rt_err_prefix(e, st, "steady rolling at rest");
-        }
+    int st = rt_rolling_preload(R, o->load, e);
+    if (st) return st;
+    /* continue from the last steady state (the preload, or the last speed of a list) */
+    double Vgood = R->speed, h = R->axle_height;
+    double re = R->effective_radius > 0 ? R->effective_radius : md->p->unloaded_radius;
+    if (o->speed == 0.0 && R->at_rest_unpolished) {
+        /* polish the static equilibrium into a fixed point of the Eulerian residual */
+        st = rt_rolling_solve_load(R, o->load, tol, &h, e);
+        if (st) return rt_err_prefix(e, st, "steady rolling at rest");
     }
-    const double span = fabs(o->speed - Vgood);
-    const int steps = o->speed_steps > 0 ? o->speed_steps : (int)fmax(span > 0 ? 2.0 : 1.0, ceil(span / 4.0));
-    double slope = -2.5e5; /* dFz/dh [N/m], refined by the secant */
+    /* one step from the last state (the velocities streamed, v = Omega0 D x, the axle height
+     * bordered): measured on the shipped tyre, rest to 20 m/s in one step; a failed step is
+     * halved */
+    const int steps = o->speed_steps > 0 ? o->speed_steps : 1;
     /* continuation in speed; a step that fails is retried from the last converged state with
      * half the increment (the stick/slip and contact-boundary laws are only piecewise smooth) */
     double *ygood = malloc((size_t)md->n * sizeof *ygood);
@@ -146,7 +155,7 @@ int rt_rolling_solve(rt_rolling *R, const rt_rolling_opts *o, rt_err *e)
         rt_euler_set_operating(&R->E, w, V);
         rt_euler_stream_velocities(&R->E, R->y);
         ++R->continuation;
-        st = rt_rolling_solve_load(R, o->load, tol, &h, &slope, e);
+        st = rt_rolling_solve_load(R, o->load, tol, &h, e);
         if (st == ROTYRE_E_SOLVER) rt_err_prefix(e, st, "steady rolling at %g m/s", V);
         if (st == ROTYRE_E_SOLVER && halvings < 6) {
             /* back to the last converged state, half the increment */
@@ -167,9 +176,11 @@ int rt_rolling_solve(rt_rolling *R, const rt_rolling_opts *o, rt_err *e)
         if (R->omega0 > 0) re = V / R->omega0;
         memcpy(ygood, R->y, (size_t)md->n * sizeof *ygood);
         Vgood = V, hgood = h;
+        R->at_rest_unpolished = 0;
     }
     free(ygood);
     if (st) return st;
+    if (o->speed == 0.0) R->at_rest_unpolished = 0;
     /* the spindle loads of the final state (a zero-speed request evaluates the static one) */
     rt_rolling_results(R, o->speed, h); /* Omega0: the transport spin, which follows the rim */
     return ROTYRE_OK;

@@ -2,7 +2,7 @@
  * Steady free rolling by the transient path (docs/theory.md §15.6): static preload, a free
  * roll of the Lagrangian tyre at the preload's axle height until it is nearly steady, stopped
  * where the rim has turned a whole number of grid steps, the state mapped into the Eulerian
- * slots, then Newton on the Eulerian residual with the secant on the axle height (the direct
+ * slots, then Newton on the Eulerian residual with the axle height bordered (the direct
  * path's last stage, steady_rolling.c).
  */
 #include <math.h>
@@ -125,13 +125,12 @@ int rt_rolling_solve_transient(rt_rolling *R, const rt_rolling_opts *o, double s
     /* the inner-friction fields are the least steady part of the roll (the transport's D on a
      * field that saturates within a cell or two of the footprint): Newton first with them
      * frozen, then on everything */
-    rt_steady_opts so = {1e-10, 30, 1, 0, 0};
+    rt_steady_opts so = {1e-10, 30, 1, 0, 0, &R->cache, NULL};
     rt_steady_report rep;
     st = rt_steady_solve(&R->E, R->y, &so, &rep, e);
     R->newton += rep.newton;
     if (st) return rt_err_prefix(e, st, "steady rolling (transient path): Newton with the inner friction frozen");
-    double slope = -2.5e5;
-    st = rt_rolling_solve_load(R, o->load, o->load_tol > 0 ? o->load_tol : 1e-4, &h, &slope, e);
+    st = rt_rolling_solve_load(R, o->load, o->load_tol > 0 ? o->load_tol : 1e-9, &h, e);
     if (st) return rt_err_prefix(e, st, "steady rolling (transient path) at %g m/s", V);
     rt_rolling_results(R, V, h);
     return ROTYRE_OK;

@@ -20,6 +20,7 @@ static void dense_of(const rt_csc *m, double *a) /* a zeroed, nrows x ncols colu
 void rt_tf_exact_free(rt_tf_exact *x)
 {
     rt_lu_free(&x->lu), rt_lu_free(&x->lu0);
+    rt_kin_lu_free(&x->kin);
     free(x->p), free(x->i), free(x->dpos), free(x->a), free(x->z);
     free(x->cp), free(x->cj), free(x->cx), free(x->d), free(x->dp), free(x->rhs), free(x->sol);
     memset(x, 0, sizeof *x);
@@ -29,6 +30,7 @@ int rt_tf_exact_init(rt_tf_exact *x, const rt_lti *s, int side, rt_err *e)
 {
     memset(x, 0, sizeof *x);
     rt_lu_init(&x->lu), rt_lu_init(&x->lu0);
+    rt_kin_lu_init(&x->kin);
     x->cur = &x->lu;
     if (!s) return rt_err_set(e, ROTYRE_E_ARG, "transfer function: no model");
     if (side < RT_TF_SIDE_AUTO || side > RT_TF_SIDE_OUTPUTS)
@@ -94,6 +96,36 @@ int rt_tf_exact_init(rt_tf_exact *x, const rt_lti *s, int side, rt_err *e)
         }
     free(next);
     dense_of(&s->D, x->d), dense_of(&s->Dp, x->dp);
+    /* the tyre's kinematic rows: factor with the velocities eliminated */
+    const char *lu_env = getenv("ROTYRE_EULER_LU");
+    const int64_t nk = lu_env && !strcmp(lu_env, "full") ? 0 : rt_kin_lu_detect(n, A->p, A->i, A->x);
+    if (nk > 0) {
+        st = rt_kin_lu_values(&x->kin, n, nk, A->p, A->i, A->x, e);
+        if (st) {
+            rt_tf_exact_free(x);
+            return rt_err_prefix(e, st, "transfer function");
+        }
+        x->use_kin = 1;
+    }
+    return ROTYRE_OK;
+}
+
+/* the kinematic path of ex_factor: A - s I with the velocities eliminated */
+static int ex_factor_kin(rt_tf_exact *x, double complex s, rt_err *e)
+{
+    if (x->have_lu && x->s_lu == s) return ROTYRE_OK;
+    x->have_lu = 0;
+    const double t0 = rt_wall_seconds();
+    const int st = rt_kin_lu_factor(&x->kin, s, 1, e);
+    x->st.seconds_factor += rt_wall_seconds() - t0;
+    if (st) {
+        x->singular = x->kin.lu.singular;
+        return rt_err_prefix(e, st, "transfer function: LU of s I - A at s = %g%+g i (f = %g Hz)%s", creal(s), cimag(s),
+                             cimag(s) / (2 * M_PI), x->singular ? " (s is an eigenvalue of A)" : "");
+    }
+    ++x->st.factorisations;
+    x->st.lu_nnz = x->kin.lu.lnz + x->kin.lu.unz, x->st.lu_flops = x->kin.lu.flops;
+    x->s_lu = s, x->have_lu = 1;
     return ROTYRE_OK;
 }
 
@@ -101,6 +133,7 @@ int rt_tf_exact_init(rt_tf_exact *x, const rt_lti *s, int side, rt_err *e)
 static int ex_factor(rt_tf_exact *x, double complex s, rt_err *e)
 {
     x->singular = 0;
+    if (x->use_kin) return ex_factor_kin(x, s, e);
     /* the values (also when the factorisation is reused: UMFPACK's refinement reads them) */
     const int64_t nnz = x->p[x->n];
     for (int64_t q = 0; q < nnz; ++q) x->z[2 * q] = -x->a[q], x->z[2 * q + 1] = 0;
@@ -130,7 +163,12 @@ static int ex_factor(rt_tf_exact *x, double complex s, rt_err *e)
 static int ex_solve(rt_tf_exact *x, int transpose, rt_err *e)
 {
     ++x->st.solves;
-    return rt_lu_solve(x->cur, x->z, (const double *)x->rhs, (double *)x->sol, transpose, e);
+    if (!x->use_kin) return rt_lu_solve(x->cur, x->z, (const double *)x->rhs, (double *)x->sol, transpose, e);
+    /* (s I - A)^-1 = -(A - s I)^-1, and so for the transposes */
+    const int st = rt_kin_lu_solve(&x->kin, (const double *)x->rhs, (double *)x->sol, transpose, e);
+    if (!st)
+        for (int r = 0; r < x->n; ++r) x->sol[r] = -x->sol[r];
+    return st;
 }
 
 /* sol = 0 when rhs = 0 (saves the solve) */
@@ -183,7 +221,7 @@ int rt_tf_exact_at(rt_tf_exact *x, double complex s, double complex *G, rt_err *
         }
     }
     x->st.seconds_solve += rt_wall_seconds() - t0;
-    if (s == 0) rt_lu_free(&x->lu0), rt_lu_init(&x->lu0), x->cur = &x->lu;
+    if (s == 0 && !x->use_kin) rt_lu_free(&x->lu0), rt_lu_init(&x->lu0), x->cur = &x->lu;
     if (st) return rt_err_prefix(e, st, "transfer function at s = %g%+g i", creal(s), cimag(s));
     return ROTYRE_OK;
 }

@@ -10,7 +10,8 @@
  *
  * Exact: per frequency one complex sparse LU (UMFPACK, linear/sparse_lu.h) of s I - A on the
  * pattern of A plus its diagonal (the symbolic analysis is done once per rt_tf_exact, and once
- * more for each s = 0), then min(nu, ny) solves: with nu <= ny  (sI - A) X = B + s Bp and
+ * more for each s = 0), or, when A has kinematic rows (the tyre's models), of the Schur
+ * complement with the velocities eliminated (linear/kinematic_lu.h), then min(nu, ny) solves: with nu <= ny  (sI - A) X = B + s Bp and
  * G = C X + D + s Dp; otherwise (sI - A)^T Z = C^T and G = Z^T (B + s Bp) + D + s Dp.
  * Cost per frequency: one numeric factorisation (rt_tf_stats.lu_flops; 65-85 ms at n = 20 000
  * for a banded test chain, bench/linear_tf: UMFPACK's per-column overhead; seconds for the
@@ -36,6 +37,7 @@
 #include <complex.h>
 #include <stdint.h>
 
+#include "kinematic_lu.h"
 #include "lti.h"
 #include "rt_error.h"
 #include "sparse_lu.h"
@@ -76,6 +78,10 @@ typedef struct rt_tf_exact {
                              * diagonal entries (x' = v rows) the pivots chosen for s != 0 are zero
                              * there, and a numeric LU on that analysis costs ~500 times more */
     rt_lu *cur;             /* the one of the last factorisation */
+    rt_kin_lu kin;          /* A with kinematic rows (the tyre's): A - s I with the velocities
+                             * eliminated (linear/kinematic_lu.h) instead of lu, lu0; the
+                             * environment's ROTYRE_EULER_LU=full keeps the full LU */
+    int use_kin;
     rt_tf_stats st;
 } rt_tf_exact;
 
@@ -92,6 +98,15 @@ int rt_tf_exact_eval(rt_tf_exact *x, int nf, const double *f_hz, double complex 
 /** One-shot: init, eval, free. st optional. */
 int rt_tf_exact_run(const rt_lti *s, int nf, const double *f_hz, int side, double complex *G, rt_tf_stats *st,
                     rt_err *e);
+
+/**
+ * rt_tf_exact_run on `jobs` threads (linear/transfer_jobs.c), each with its own factorisations:
+ * frequency k on thread k mod jobs. The result is the one thread's to the last bit. st (optional)
+ * sums the threads' counts and seconds (thread seconds, not wall). On failure, the message of
+ * the lowest failed frequency.
+ */
+int rt_tf_exact_run_jobs(const rt_lti *s, int nf, const double *f_hz, int side, int jobs, double complex *G,
+                         rt_tf_stats *st, rt_err *e);
 
 /**
  * Options of the modal model; a zero field takes its default. "scale" below is

@@ -90,3 +90,7 @@ set_tests_properties(test_grid_phase_shipped PROPERTIES LABELS validation TIMEOU
 rotyre_add_test(test_kinematic_lu SOURCES test_kinematic_lu.c LIBS rotyre_linear rotyre_core rotyre_roads rotyre_base
                 ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/205_55R16.tir)
 set_tests_properties(test_kinematic_lu PROPERTIES TIMEOUT 600)
+# the steady state, the modes and G against the reference of the full-LU, secant code (issue 22)
+rotyre_add_test(test_linear_reference SOURCES test_linear_reference.c LIBS rotyre_linear rotyre_core rotyre_roads rotyre_base
+                ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/205_55R16.tir ${ROTYRE_TEST_DATA}/linear_coarse_ref.txt)
+set_tests_properties(test_linear_reference PROPERTIES TIMEOUT 600)

@@ -7,7 +7,9 @@
  *      s = 2 pi i 80 Hz (transfer functions, shift-invert).
  * The agreement is limited by the two LUs' round-off: relative difference of the solutions
  * below 1e-9 (condition numbers up to ~1e5 here, eps 1e-16). Also: detection refuses a
- * matrix without the structure, and the reduced system is smaller than the full one.
+ * matrix without the structure, the reduced system is smaller than the full one, and G of the
+ * state matrix at five frequencies agrees with the full LU's (below 1e-9 of each output's
+ * peak) and is the same to the bit on 1 and 3 threads (rt_tf_exact_run_jobs).
  * Usage: test_kinematic_lu TYRE.tir
  */
 #include <complex.h>
@@ -21,6 +23,7 @@
 #include "sparse_lu.h"
 #include "steady_rolling.h"
 #include "test_mesh.h"
+#include "transfer.h"
 #include "tyre_internal.h"
 
 static uint64_t rng = 88172645463325252ull;
@@ -168,6 +171,27 @@ int main(int argc, char **argv)
             CHECK(nka == nk);
             CHECK(compare(A->nrows, nka, A->p, A->i, A->x, CMPLX(0, 2 * M_PI * 80), 1, "state matrix, s = 2 pi i 80 Hz") <
                   1e-9);
+            /* G through the kinematic LU against the full LU, and on 1 and 3 threads (bit for bit) */
+            const double f[5] = {5, 40, 87, 150, 300};
+            const size_t blk = (size_t)L.sys.nu * L.sys.ny;
+            double complex *G1 = malloc(5 * blk * sizeof *G1), *G3 = malloc(5 * blk * sizeof *G3);
+            double complex *Gf = malloc(5 * blk * sizeof *Gf);
+            CHECK(!rt_tf_exact_run_jobs(&L.sys, 5, f, RT_TF_SIDE_AUTO, 1, G1, NULL, &e));
+            CHECK(!rt_tf_exact_run_jobs(&L.sys, 5, f, RT_TF_SIDE_AUTO, 3, G3, NULL, &e));
+            CHECK(!memcmp(G1, G3, 5 * blk * sizeof *G1));
+            setenv("ROTYRE_EULER_LU", "full", 1);
+            CHECK(!rt_tf_exact_run(&L.sys, 5, f, RT_TF_SIDE_AUTO, Gf, NULL, &e));
+            unsetenv("ROTYRE_EULER_LU");
+            double worst = 0;
+            for (int out = 0; out < L.sys.ny; ++out) {
+                double peak = 0, d = 0;
+                for (size_t q = (size_t)out; q < 5 * blk; q += (size_t)L.sys.ny)
+                    peak = fmax(peak, cabs(Gf[q])), d = fmax(d, cabs(G1[q] - Gf[q]));
+                worst = fmax(worst, d / peak);
+            }
+            fprintf(stderr, "G: kinematic against full LU, largest difference %.2g of an output's peak\n", worst);
+            CHECK(worst < 1e-9);
+            free(G1), free(G3), free(Gf);
             rt_linear_free(&L);
         }
     }

@@ -102,7 +102,7 @@ int main(int argc, char **argv)
         const long nrec = 3000, pad = 5000, N = nrec + pad; /* 0.3 s of road, 0.5 s to die out */
         const int nfreq = (int)(260.0 * N * dt) + 1;       /* to 260 Hz */
         double *Yr = malloc((size_t)nfreq * ny * sizeof *Yr), *Yi = malloc((size_t)nfreq * ny * sizeof *Yi);
-        rotyre_tf_opts to = {ROTYRE_TF_MODAL, 0, 0};
+        rotyre_tf_opts to = {ROTYRE_TF_MODAL, 0, 0, 0};
         CHECK_MSG(rotyre_linear_road_spectrum(m, &to, road, s0, y0, dt, nrec, pad, nfreq, Yr, Yi) == ROTYRE_OK, "%s",
                   rotyre_last_error(m));
         /* the same record in the time domain: lanes windowed to the record, delayed by whole samples */

@@ -60,7 +60,7 @@ int main(int argc, char **argv)
     const double res0 = rt_euler_relative_residual(&E, F, blk);
     fprintf(stderr, "nc %d x nl %d, %d states; inflated state streamed at %g rad/s: relative residual %.3g\n",
             md->mesh.nc, md->mesh.nl, E.n, OMEGA, res0);
-    rt_steady_opts o = {1e-10, 30, 1, 0, 0};
+    rt_steady_opts o = {1e-10, 30, 1, 0, 0, NULL, NULL};
     rt_steady_report rep;
     const int st = rt_steady_solve(&E, rig.y, &o, &rep, &e);
     CHECK_MSG(st == ROTYRE_OK, "%s", e.msg);

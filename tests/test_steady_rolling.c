@@ -31,9 +31,9 @@ static int roll(rotyre_tyre *t, double V, rt_rolling *R)
     const double R0 = R->rig.inflated_radius, defl = R0 - R->axle_height, rule = R0 - defl / 3.0;
     fprintf(stderr,
             "%5.1f m/s: residual %.2g, spin %.5g rad/s, Re %.5f m (R - d/3 = %.5f), axle %.5f m, Fz %.3f N, Fx %.3f N, "
-            "My %.2g N m, RRC %.5f; %d Newton, %d secant, %d continuation steps\n",
+            "My %.2g N m, RRC %.5f; %d Newton, %d factorisations, %d continuation steps\n",
             V, R->residual, R->omega0, R->effective_radius, rule, R->axle_height, R->Fz, R->Fx, R->My,
-            R->rolling_resistance, R->newton, R->outer, R->continuation);
+            R->rolling_resistance, R->newton, R->factorisations, R->continuation);
     CHECK_MSG(R->residual < 1e-8, "residual %.3g", R->residual);
     CHECK_NEAR(R->Fz, LOAD, 1e-4 * LOAD);
     CHECK(fabs(R->My) < 1e-9 * LOAD * R0);

@@ -356,6 +356,7 @@ typedef struct rotyre_tf_opts {
     int method;            /**< ROTYRE_TF_EXACT (a sparse complex solve per frequency) or ROTYRE_TF_MODAL */
     double modal_fmax_hz;  /**< modal: modes up to this frequency (0: max(350, 1.4 x the top frequency)) */
     int max_modes;         /**< modal: capacity (0: 800) */
+    int jobs;              /**< exact: threads over the frequencies (0: 1); the result does not depend on it */
 } rotyre_tf_opts;
 
 typedef struct rotyre_tf_stats {
