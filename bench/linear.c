@@ -316,9 +316,10 @@ int main(int argc, char **argv)
     if (json) {
         printf("{\"mesh\": \"%s\", \"states\": %d, \"inputs\": %d, \"speed_mps\": %g, \"load_N\": %g, \"jobs\": %d, "
                "\"steady_newton\": %d, \"steady_factorisations\": %d, \"steady_residual\": %.3g, \"spin_radps\": %.9g, "
-               "\"rolling_resistance\": %.6g, \"modes\": %d, \"mode_shifts\": %d, \"exact_G_lu_entries\": %.4g",
+               "\"rolling_resistance\": %.6g, \"modes\": %d, \"mode_shifts\": %d, \"mode_solves\": %ld, "
+               "\"exact_G_lu_entries\": %.4g",
                coarse ? "coarse" : "shipped", n, s->nu, speed, load, jobs, steady_newton, steady_fact, residual, spin,
-               rrc, nm, es.shifts, ts.lu_nnz);
+               rrc, nm, es.shifts, es.op_applies, ts.lu_nnz);
         for (int k = 0; k < F_N; ++k)
             if (fig[k].done) printf(", \"%s\": %.4g, \"%.*s_peak_MB\": %.0f", fig[k].key, fig[k].s,
                                     (int)strlen(fig[k].key) - 2, fig[k].key, fig[k].mb);
@@ -336,8 +337,10 @@ int main(int argc, char **argv)
             }
             printf("  %-40s %10.3f %9.0f  %s\n", fig[k].what, fig[k].s, fig[k].mb, fig[k].target);
         }
-        printf("  modes: %d in 0-350 Hz from %d shifts; exact G: %d LUs of %.3g entries\n", nm, es.shifts,
-               ts.factorisations, ts.lu_nnz);
+        printf("  modes: %d in 0-350 Hz from %d shifts (%d LUs, %ld solves, %d restarts, nev up to %d, residual "
+               "%.2g); exact G: %d LUs of %.3g entries, %.1f s in them, %.1f s in the solves (thread seconds)\n",
+               nm, es.shifts, es.factorisations, es.op_applies, es.arpack_iters, es.nev_max, es.max_residual,
+               ts.factorisations, ts.lu_nnz, ts.seconds_factor, ts.seconds_solve);
         printf("  reduced G against exact, 100 frequencies 5-350 Hz, every input: largest error %.3g of an output's "
                "peak (target <= 0.01)\n", max_err);
         if (do_campbell) printf("  campbell: %d modes in all\n", camp_modes);

@@ -260,6 +260,8 @@ static int zop_init(zop *z, const rt_sparse *A, rt_err *e)
     const int64_t nk = lu_env && !strcmp(lu_env, "full") ? 0 : rt_kin_lu_detect(n, A->p, A->i, A->x);
     if (nk > 0) {
         z->use_kin = 1;
+        z->kin.refine = 0; /* Arnoldi tolerates the solves' round-off; each eigenpair's residual
+                            * is checked against A itself (and the run repeated when poor) */
         return rt_kin_lu_values(&z->kin, n, nk, A->p, A->i, A->x, e);
     }
     int64_t missing = 0;
