@@ -7,7 +7,9 @@
  *   linearise       A, B, B', C, D, D' (rim 6, ground 6, 9 x 5 patch heights; spindle 6)
  *   modes           all modes of A in 0-350 Hz (ARPACK shift-invert)
  *   exact G         at 100 frequencies in 5-350 Hz, one complex LU each, on --jobs threads
- *   reduced G       build (modal: left eigenvectors, dynamic residual K = 8 to 350 Hz) and
+ *   reduced G       build (modal: left eigenvectors by inverse iteration, one LU per mode, or
+ *                   with --left-transposed from the band search on A^T; dynamic residual
+ *                   K = 8 to 350 Hz) and
  *                   evaluation at 1000 frequencies; its largest error against exact G over the
  *                   100 frequencies, every input, per output of that output's peak
  *   linsim          5 s at 10 kHz of the reduced (modal) model, ground_z input
@@ -16,6 +18,7 @@
  * Peak memory: the process's resident peak after each figure. Prints a table; --json one JSON
  * object. Not a test.
  *   linear [--json] [--tyre FILE.tir] [--load N] [--speed V] [--jobs N] [--coarse] [--campbell]
+ *          [--left-transposed]
  */
 #include <complex.h>
 #include <math.h>
@@ -169,18 +172,19 @@ int main(int argc, char **argv)
 {
     const char *tyre = ROTYRE_DEFAULT_TYRE;
     double load = 4000, speed = 20;
-    int json = 0, coarse = 0, jobs = 2, do_campbell = 0;
+    int json = 0, coarse = 0, jobs = 2, do_campbell = 0, left_transposed = 0;
     for (int i = 1; i < argc; ++i) {
         if (!strcmp(argv[i], "--json")) json = 1;
         else if (!strcmp(argv[i], "--coarse")) coarse = 1;
         else if (!strcmp(argv[i], "--campbell")) do_campbell = 1;
+        else if (!strcmp(argv[i], "--left-transposed")) left_transposed = 1;
         else if (!strcmp(argv[i], "--tyre") && i + 1 < argc) tyre = argv[++i];
         else if (!strcmp(argv[i], "--load") && i + 1 < argc) load = atof(argv[++i]);
         else if (!strcmp(argv[i], "--speed") && i + 1 < argc) speed = atof(argv[++i]);
         else if (!strcmp(argv[i], "--jobs") && i + 1 < argc) jobs = atoi(argv[++i]);
         else {
             fprintf(stderr, "usage: linear [--json] [--tyre FILE.tir] [--load N] [--speed V] [--jobs N] [--coarse] "
-                            "[--campbell]\n");
+                            "[--campbell] [--left-transposed]\n");
             return 2;
         }
     }
@@ -256,7 +260,16 @@ int main(int argc, char **argv)
     if (!st_r) {
         rt_tf_modal_opts mo = {.residual_points = 8, .residual_fmax_hz = 350};
         t0 = now();
-        st_r = rt_tf_left_vectors(s, nm, lam, V, W, &mo, NULL, &e);
+        /* the left eigenvectors as the product takes them, one LU per mode (rt_tf_left_vectors);
+         * --left-transposed: from the band search on A^T (rt_eig_left_vectors, as many LUs as the
+         * modes' search) */
+        if (left_transposed) {
+            rt_eig_stats ls;
+            st_r = rt_eig_left_vectors(&As, &eo, nm, lam, W, &ls, &e);
+            if (!st_r) st_r = rt_tf_left_biorthonormalise(s, nm, lam, V, W, &mo, NULL, &e);
+        } else {
+            st_r = rt_tf_left_vectors(s, nm, lam, V, W, &mo, NULL, &e);
+        }
         if (!st_r) st_r = rt_tf_modal_build(&m, s, nm, lam, V, W, &mo, &e);
         record(F_RBUILD, t0);
         if (!st_r) {
@@ -342,7 +355,8 @@ int main(int argc, char **argv)
                nm, es.shifts, es.factorisations, es.op_applies, es.arpack_iters, es.nev_max, es.max_residual,
                ts.factorisations, ts.lu_nnz, ts.seconds_factor, ts.seconds_solve);
         printf("  reduced G against exact, 100 frequencies 5-350 Hz, every input: largest error %.3g of an output's "
-               "peak (target <= 0.01)\n", max_err);
+               "peak (target <= 0.01); left eigenvectors %s\n", max_err,
+               left_transposed ? "from the band search on A^T" : "by inverse iteration (one LU per mode)");
         if (do_campbell) printf("  campbell: %d modes in all\n", camp_modes);
         printf("  peak memory %.0f MB (target <= 4096)\n", peak);
     }

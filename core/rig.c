@@ -89,20 +89,42 @@ int rt_rig_static_load(rt_rig *rig, double L, int curve_max, double *curve_d, do
     const double R = rig->inflated_radius;
     int n = 0;
     double d_prev = 0.0, F_prev = 0.0, F = 0.0, d = 0.0;
-    /* displacement-controlled steps of ~1.5 mm until the load is passed */
-    const double step = 1.5e-3;
+    /* displacement-controlled steps until the load is passed: 1.5 mm for a load-deflection
+     * curve, else 4 mm (a preload: half the factorisations on the shipped tyre, §10), halved
+     * back towards 1.5 mm from the last equilibrium when a step does not converge */
+    const double fine = 1.5e-3;
+    double step = curve_d ? fine : 4e-3;
+    double *ylast = malloc((size_t)rig->md.n * sizeof *ylast), hlast = rig->line.c0[2];
+    if (!ylast) return rt_err_set(e, ROTYRE_E_NOMEM, "static load: out of memory");
+    memcpy(ylast, rig->y, (size_t)rig->md.n * sizeof *ylast);
     while (F < L) {
         d += step;
-        if (d > 0.5 * (R - rig->tyre->p.rim_radius))
+        if (d > 0.5 * (R - rig->tyre->p.rim_radius)) {
+            free(ylast);
             return rt_err_set(e, ROTYRE_E_SOLVER,
                               "static load: %g N not reached at a deflection of %g m (half the sidewall height): the "
                               "load is impossible for this tyre",
                               L, d);
+        }
         int st = rt_rig_static_at(rig, R - d, &F, e);
-        if (st) return st;
+        if (st == ROTYRE_E_SOLVER && step > fine) {
+            memcpy(rig->y, ylast, (size_t)rig->md.n * sizeof *ylast);
+            rig->line.c0[2] = hlast;
+            d -= step;
+            step = fmax(fine, 0.5 * step);
+            F = F_prev;
+            continue;
+        }
+        if (st) {
+            free(ylast);
+            return st;
+        }
+        memcpy(ylast, rig->y, (size_t)rig->md.n * sizeof *ylast);
+        hlast = rig->line.c0[2];
         if (curve_d && n < curve_max) curve_d[n] = d, curve_F[n] = F, ++n;
         if (F < L) d_prev = d, F_prev = F;
     }
+    free(ylast);
     /* secant on the axle height to the target load (0.01 % is far below the output digits) */
     double da = d_prev, Fa = F_prev, db = d, Fb = F;
     for (int k = 0; k < 30 && fabs(F - L) > 1e-4 * L; ++k) {

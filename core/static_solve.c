@@ -8,7 +8,7 @@
 #include "rotyre/rotyre.h"
 
 /* keep a factorisation while each iteration reduces the largest force at least this much */
-#define RT_STATIC_REUSE_RATIO 0.3
+#define RT_STATIC_REUSE_RATIO 0.5
 
 int rt_static_init(rt_static_solver *S, rt_model *md, rt_err *e)
 {

@@ -240,6 +240,7 @@ typedef struct zop {
     rt_lu lu;                /* UMFPACK complex (§15.4: KLU's kernel is ~20x slower on the tyre) */
     rt_kin_lu kin;           /* instead, when A has kinematic rows: the velocities eliminated */
     int use_kin;
+    int tr;                  /* solves with (A - sigma I)^T: the shift-invert of A^T */
 } zop;
 
 static void zop_free(zop *z)
@@ -360,8 +361,8 @@ static int arpack_run(zop *zo, double complex sigma, double tol, uint64_t seed, 
         if (ido != -1 && ido != 1) break;
         const double complex *x = &workd[ipntr[0] - 1];
         double complex *y = &workd[ipntr[1] - 1];
-        if (zo->use_kin ? rt_kin_lu_solve(&zo->kin, (const double *)x, (double *)y, 0, e)
-                        : rt_lu_solve(&zo->lu, zo->Bz, (const double *)x, (double *)y, 0, e)) {
+        if (zo->use_kin ? rt_kin_lu_solve(&zo->kin, (const double *)x, (double *)y, zo->tr, e)
+                        : rt_lu_solve(&zo->lu, zo->Bz, (const double *)x, (double *)y, zo->tr, e)) {
             status = rt_err_prefix(e, ROTYRE_E_SOLVER, "eig band: solve at shift %g + %g i", creal(sigma), cimag(sigma));
             goto unlock;
         }
@@ -535,11 +536,15 @@ static void columns_set(column *col, int K, const band *b, int nev)
     for (int j = 0; j < K; ++j) col[j].c = -b->h + (2 * j + 1) * hw, col[j].s_est = 0, col[j].nev = nev;
 }
 
-static int band_arpack(const rt_sparse *A, const band *b, store *S, rt_eig_stats *st, rt_err *e)
+/* A: the matrix whose eigenpairs are sought; F, tr: the one factored, and whether its solves are
+ * transposed (A = F^T) */
+static int band_arpack(const rt_sparse *A, const rt_sparse *F, int tr, const band *b, store *S, rt_eig_stats *st,
+                       rt_err *e)
 {
     const int n = A->n;
     zop zo;
-    int status = zop_init(&zo, A, e);
+    int status = zop_init(&zo, F, e);
+    zo.tr = tr;
     disk *dk = malloc(EIG_MAX_SHIFTS * sizeof *dk);
     double *lo = malloc(EIG_MAX_SHIFTS * sizeof *lo), *hi = malloc(EIG_MAX_SHIFTS * sizeof *hi);
     int *scol = malloc(EIG_MAX_SHIFTS * sizeof *scol);
@@ -679,6 +684,33 @@ static int by_imag(const void *pa, const void *pb)
     return (creal(a->lam) > creal(b->lam)) - (creal(a->lam) < creal(b->lam));
 }
 
+/* B = A^T, CSC with rows ascending (a counting sort by row) */
+static int csc_transpose(const rt_sparse *A, rt_sparse *B, rt_err *e)
+{
+    const int n = A->n;
+    const int64_t nnz = A->p[n];
+    B->n = n;
+    B->p = calloc((size_t)n + 1, sizeof *B->p);
+    B->i = malloc((size_t)(nnz ? nnz : 1) * sizeof *B->i);
+    B->x = malloc((size_t)(nnz ? nnz : 1) * sizeof *B->x);
+    int64_t *next = malloc((size_t)n * sizeof *next);
+    if (!B->p || !B->i || !B->x || !next) {
+        free(B->p), free(B->i), free(B->x), free(next);
+        memset(B, 0, sizeof *B);
+        return rt_err_set(e, ROTYRE_E_NOMEM, "eig band: out of memory for A^T (%lld entries)", (long long)nnz);
+    }
+    for (int64_t q = 0; q < nnz; ++q) B->p[A->i[q] + 1]++;
+    for (int r = 0; r < n; ++r) B->p[r + 1] += B->p[r];
+    for (int r = 0; r < n; ++r) next[r] = B->p[r];
+    for (int c = 0; c < n; ++c)
+        for (int64_t q = A->p[c]; q < A->p[c + 1]; ++q) {
+            const int64_t w = next[A->i[q]]++;
+            B->i[w] = c, B->x[w] = A->x[q];
+        }
+    free(next);
+    return ROTYRE_OK;
+}
+
 int rt_eig_band(const rt_sparse *A, const rt_eig_opts *o, int *nfound, double complex *lambda, double complex *vec,
                 rt_eig_stats *stats, rt_err *e)
 {
@@ -693,9 +725,17 @@ int rt_eig_band(const rt_sparse *A, const rt_eig_opts *o, int *nfound, double co
     if (status) return status;
     st->max_decay = b.h;
     const int n = A->n;
+    /* the transposed problem: residuals and the dense path on A^T, factorisations of A */
+    const rt_sparse *F = A;
+    rt_sparse AT = {0};
+    const int tr = o && o->transpose;
+    if (tr) {
+        if ((status = csc_transpose(A, &AT, e))) return status;
+        A = &AT;
+    }
     store S = {0};
     S.n = n;
-    status = n <= b.dense_max ? band_dense(A, &b, &S, st, e) : band_arpack(A, &b, &S, st, e);
+    status = n <= b.dense_max ? band_dense(A, &b, &S, st, e) : band_arpack(A, F, tr, &b, &S, st, e);
     ord *od = NULL;
     double complex *y = NULL;
     if (!status) {
@@ -721,5 +761,51 @@ int rt_eig_band(const rt_sparse *A, const rt_eig_opts *o, int *nfound, double co
     }
     free(od), free(y);
     store_free(&S);
+    free(AT.p), free(AT.i), free(AT.x);
+    return status;
+}
+
+int rt_eig_left_vectors(const rt_sparse *A, const rt_eig_opts *o, int nm, const double complex *lambda,
+                        double complex *W, rt_eig_stats *stats, rt_err *e)
+{
+    if (nm <= 0) return ROTYRE_OK;
+    if (!A || !o || !lambda || !W) return rt_err_set(e, ROTYRE_E_ARG, "left eigenvectors: no matrix, options or arrays");
+    rt_eig_opts ot = *o;
+    ot.transpose = 1;
+    if (ot.max_modes < nm) ot.max_modes = nm;
+    const int n = A->n, cap = ot.max_modes;
+    double complex *mu = malloc((size_t)cap * sizeof *mu), *U = malloc((size_t)cap * n * sizeof *U);
+    char *used = calloc((size_t)cap, 1);
+    int status = ROTYRE_OK, nmu = 0;
+    if (!mu || !U || !used) {
+        status = rt_err_set(e, ROTYRE_E_NOMEM, "left eigenvectors: out of memory (%d vectors of %d)", cap, n);
+        goto done;
+    }
+    if ((status = rt_eig_band(A, &ot, &nmu, mu, U, stats, e))) {
+        status = rt_err_prefix(e, status, "left eigenvectors (the band search on A^T)");
+        goto done;
+    }
+    const double floor_ = 1e-3 * 2 * M_PI * ot.fmax_hz;
+    for (int k = 0; k < nm && !status; ++k) {
+        int best = -1;
+        double bd = INFINITY;
+        for (int j = 0; j < nmu; ++j) {
+            const double d = cabs(mu[j] - lambda[k]);
+            if (!used[j] && d < bd) bd = d, best = j;
+        }
+        if (best < 0 || bd > 1e-6 * fmax(cabs(lambda[k]), floor_)) {
+            status = rt_err_set(e, ROTYRE_E_SOLVER,
+                                "left eigenvectors: no eigenvalue of A^T within 1e-6 of %g%+g i (nearest %g away; %d "
+                                "found for %d)",
+                                creal(lambda[k]), cimag(lambda[k]), bd, nmu, nm);
+            break;
+        }
+        used[best] = 1;
+        const double complex *u = U + (size_t)best * n;
+        double complex *w = W + (size_t)k * n;
+        for (int q = 0; q < n; ++q) w[q] = conj(u[q]);
+    }
+done:
+    free(mu), free(U), free(used);
     return status;
 }

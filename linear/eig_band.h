@@ -38,6 +38,8 @@ typedef struct rt_eig_opts {
     double tol;              /* ARPACK relative tolerance; 0: 1e-12 */
     int nev_per_shift;       /* eigenvalues requested per shift; 0: 40 (grows to 4x where they are dense) */
     int dense_max;           /* LAPACK dgeev for n <= dense_max; 0: 600; negative: never */
+    int transpose;           /* 1: the eigenpairs of A^T (A's left eigenvectors, conjugated), from A's own
+                              * factorisations with transposed solves (the kinematic LU serves) */
 } rt_eig_opts;
 
 /** One ARPACK run (for reports): shift re + i 2 pi f_hz, trusted radius [1/s], covered slab of the band. */
@@ -77,5 +79,17 @@ typedef struct rt_eig_stats {
  */
 int rt_eig_band(const rt_sparse *A, const rt_eig_opts *o, int *nfound, double complex *lambda, double complex *vec,
                 rt_eig_stats *stats, rt_err *e);
+
+/**
+ * Left eigenvectors of A for the eigenvalues lambda[0..nm-1] (as rt_eig_band returned them, with
+ * the options o it was given): the band search on A^T (o->transpose) with the same options,
+ * each lambda matched to the nearest eigenvalue found within 1e-6 of its modulus (and of the
+ * band's scale); W[k] = conj(u) of that eigenvector (w^H A = lambda w^H), unit 2-norm, not yet
+ * biorthonormalised (rt_tf_modal_build does that). ROTYRE_E_SOLVER names an eigenvalue that
+ * found no partner. Costs one more band search (the same number of factorisations), instead
+ * of one complex LU per mode (rt_tf_left_vectors).
+ */
+int rt_eig_left_vectors(const rt_sparse *A, const rt_eig_opts *o, int nm, const double complex *lambda,
+                        double complex *W, rt_eig_stats *stats, rt_err *e);
 
 #endif

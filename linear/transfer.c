@@ -533,6 +533,27 @@ done:
     return st;
 }
 
+int rt_tf_left_biorthonormalise(const rt_lti *s, int nmodes, const double complex *lambda, const double complex *V,
+                                double complex *W, const rt_tf_modal_opts *o, double *max_residual, rt_err *e)
+{
+    if (!s || nmodes < 0 || (nmodes > 0 && (!lambda || !V || !W)))
+        return rt_err_set(e, ROTYRE_E_ARG, "left eigenvectors: bad arguments");
+    const double clus_tol = o && o->cluster_tol > 0 ? o->cluster_tol : 1e-6;
+    double scale = 0;
+    for (int k = 0; k < nmodes; ++k) scale = fmax(scale, cabs(lambda[k]));
+    if (!(scale > 0) || !isfinite(scale)) scale = 1;
+    rt_tf_exact x;
+    int st = rt_tf_exact_init(&x, s, RT_TF_SIDE_AUTO, e);
+    if (st) return st;
+    double res = 0, cond = 0;
+    int clustered = 0;
+    /* W in and out: left_pass reads a cluster's vectors before it writes them */
+    st = left_pass(&x, s, nmodes, lambda, V, W, W, scale, clus_tol, NULL, &res, &cond, &clustered, e);
+    if (max_residual) *max_residual = res;
+    rt_tf_exact_free(&x);
+    return st;
+}
+
 int rt_tf_left_vectors(const rt_lti *s, int nmodes, const double complex *lambda, const double complex *V,
                        double complex *W, const rt_tf_modal_opts *o, double *max_residual, rt_err *e)
 {

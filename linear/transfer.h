@@ -181,6 +181,15 @@ void rt_tf_modal_free(rt_tf_modal *m);
 int rt_tf_left_vectors(const rt_lti *s, int nmodes, const double complex *lambda, const double complex *V,
                        double complex *W, const rt_tf_modal_opts *o, double *max_residual, rt_err *e);
 
+/**
+ * Left eigenvectors W found otherwise (rt_eig_left_vectors: the band search on A^T) made
+ * biorthonormal to V as rt_tf_left_vectors leaves them (W^H V = I, clusters of close
+ * eigenvalues together), in place. max_residual (optional): the largest |A^T w - conj(lambda) w|
+ * relative.
+ */
+int rt_tf_left_biorthonormalise(const rt_lti *s, int nmodes, const double complex *lambda, const double complex *V,
+                                double complex *W, const rt_tf_modal_opts *o, double *max_residual, rt_err *e);
+
 /** G_m(s) at one s (ny x nu); ROTYRE_E_ARG when s is one of the poles. */
 int rt_tf_modal_at(const rt_tf_modal *m, double complex s, double complex *G, rt_err *e);
 

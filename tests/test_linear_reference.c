@@ -6,7 +6,9 @@
  * LUs, the secant on Fz run to 1e-10; tests/data/linear_coarse_ref.txt): the steady state
  * within 1e-6 of its largest entry (measured 1e-13), each eigenvalue within 1e-6 of its
  * modulus (4e-8), G within 5e-6 of each output's peak (7e-7; the bound is the linearisation's
- * round-off, below).
+ * round-off, below). Also: the left eigenvectors from the band search on A^T
+ * (rt_eig_left_vectors) against inverse iteration (one LU per mode), biorthonormalised, and
+ * the modal G built with each (round-off).
  * Usage: test_linear_reference TYRE.tir REF.txt       compare
  *        test_linear_reference TYRE.tir REF.txt --write   write the reference (run once, old code)
  */
@@ -61,6 +63,50 @@ static int compute(rotyre_tyre *t, figures *f)
     rt_eig_stats es;
     st = rt_eig_band(&A, &eo, &f->nm, f->lam, V, &es, &e);
     CHECK_MSG(!st, "modes: %s", e.msg);
+    /* the left eigenvectors two ways: the band search on A^T, and inverse iteration (one LU
+     * per mode); the modal G of the one within round-off of the other's */
+    if (!st) {
+        const int n = s->nx;
+        double complex *W1 = malloc((size_t)f->nm * n * sizeof *W1), *W2 = malloc((size_t)f->nm * n * sizeof *W2);
+        st = rt_eig_left_vectors(&A, &eo, f->nm, f->lam, W1, NULL, &e);
+        CHECK_MSG(!st, "left eigenvectors (A^T): %s", e.msg);
+        rt_tf_modal_opts mo = {.residual_points = 8, .residual_fmax_hz = 350};
+        if (!st) st = rt_tf_left_vectors(s, f->nm, f->lam, V, W2, &mo, NULL, &e);
+        CHECK_MSG(!st, "left eigenvectors (inverse iteration): %s", e.msg);
+        /* biorthonormal to V, a simple eigenvalue's left eigenvector is unique */
+        if (!st) st = rt_tf_left_biorthonormalise(s, f->nm, f->lam, V, W1, &mo, NULL, &e);
+        CHECK_MSG(!st, "biorthonormalise: %s", e.msg);
+        double wd = 0;
+        for (int k = 0; !st && k < f->nm; ++k) {
+            double d = 0, w = 0;
+            for (int q = 0; q < n; ++q)
+                d = fmax(d, cabs(W1[(size_t)k * n + q] - W2[(size_t)k * n + q])), w = fmax(w, cabs(W2[(size_t)k * n + q]));
+            wd = fmax(wd, d / w);
+        }
+        fprintf(stderr, "left eigenvectors, A^T against inverse iteration: largest difference %.2g\n", wd);
+        CHECK(!st && wd < 1e-7);
+        rt_tf_modal m1, m2;
+        memset(&m1, 0, sizeof m1), memset(&m2, 0, sizeof m2);
+        if (!st) st = rt_tf_modal_build(&m1, s, f->nm, f->lam, V, W1, &mo, &e);
+        if (!st) st = rt_tf_modal_build(&m2, s, f->nm, f->lam, V, W2, &mo, &e);
+        CHECK_MSG(!st, "modal G: %s", e.msg);
+        const size_t blk = (size_t)s->nu * s->ny;
+        double complex *G1 = malloc(NF * blk * sizeof *G1), *G2 = malloc(NF * blk * sizeof *G2);
+        if (!st) st = rt_tf_modal_eval(&m1, NF, freqs, G1, &e);
+        if (!st) st = rt_tf_modal_eval(&m2, NF, freqs, G2, &e);
+        double worst = 0;
+        for (int out = 0; !st && out < s->ny; ++out) {
+            double peak = 0, d = 0;
+            for (size_t q = (size_t)out; q < NF * blk; q += (size_t)s->ny)
+                peak = fmax(peak, cabs(G2[q])), d = fmax(d, cabs(G1[q] - G2[q]));
+            worst = fmax(worst, d / peak);
+        }
+        fprintf(stderr, "modal G with the left eigenvectors of A^T against inverse iteration: %.2g of an output's peak\n",
+                worst);
+        CHECK(!st && worst < 1e-8);
+        rt_tf_modal_free(&m1), rt_tf_modal_free(&m2);
+        free(W1), free(W2), free(G1), free(G2);
+    }
     free(V);
     f->nu = s->nu, f->ny = s->ny;
     f->G = malloc((size_t)NF * s->nu * s->ny * sizeof *f->G);
