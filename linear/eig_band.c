@@ -257,8 +257,7 @@ static int zop_init(zop *z, const rt_sparse *A, rt_err *e)
     z->n = n;
     rt_lu_init(&z->lu);
     rt_kin_lu_init(&z->kin);
-    const char *lu_env = getenv("ROTYRE_EULER_LU");
-    const int64_t nk = lu_env && !strcmp(lu_env, "full") ? 0 : rt_kin_lu_detect(n, A->p, A->i, A->x);
+    const int64_t nk = rt_kin_lu_rows(n, A->p, A->i, A->x);
     if (nk > 0) {
         z->use_kin = 1;
         z->kin.refine = 0; /* Arnoldi tolerates the solves' round-off; each eigenpair's residual

@@ -35,6 +35,12 @@ int64_t rt_kin_lu_detect(int64_t n, const int64_t *Ap, const int64_t *Ai, const 
     return 0;
 }
 
+int64_t rt_kin_lu_rows(int64_t n, const int64_t *Ap, const int64_t *Ai, const double *Ax)
+{
+    const char *v = getenv("ROTYRE_EULER_LU");
+    return v && !strcmp(v, "full") ? 0 : rt_kin_lu_detect(n, Ap, Ai, Ax);
+}
+
 void rt_kin_lu_init(rt_kin_lu *K)
 {
     memset(K, 0, sizeof *K);

@@ -48,6 +48,12 @@ typedef struct rt_kin_lu {
  */
 int64_t rt_kin_lu_detect(int64_t n, const int64_t *Ap, const int64_t *Ai, const double *Ax);
 
+/**
+ * The nk the linear route factors with: rt_kin_lu_detect's, or 0 (the LU of the whole matrix,
+ * the reference) when the environment sets ROTYRE_EULER_LU=full.
+ */
+int64_t rt_kin_lu_rows(int64_t n, const int64_t *Ap, const int64_t *Ai, const double *Ax);
+
 void rt_kin_lu_init(rt_kin_lu *K);
 void rt_kin_lu_free(rt_kin_lu *K);
 

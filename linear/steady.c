@@ -29,8 +29,6 @@ void rt_steady_cache_init(rt_steady_cache *c)
     rt_kin_lu_init(&c->kin);
     c->kin.refine = 0; /* Newton corrects */
     rt_lu_init(&c->full);
-    const char *v = getenv("ROTYRE_EULER_LU");
-    c->full_only = v && !strcmp(v, "full");
 }
 
 void rt_steady_cache_free(rt_steady_cache *c)
@@ -55,7 +53,7 @@ static int cache_factor(rt_steady_cache *c, const rt_euler *E, int frozen_key, r
     }
     memcpy(c->Ax, E->Ax, (size_t)E->nnz * sizeof *c->Ax);
     const rt_model *md = E->md;
-    c->use_kin = !c->full_only && md->off_x == 0 && rt_kin_lu_detect(E->n, E->Ap, E->Ai, c->Ax) == md->off_v;
+    c->use_kin = md->off_x == 0 && rt_kin_lu_rows(E->n, E->Ap, E->Ai, c->Ax) == md->off_v;
     int st;
     if (c->use_kin) {
         st = rt_kin_lu_values(&c->kin, E->n, md->off_v, E->Ap, E->Ai, c->Ax, e);

@@ -19,7 +19,7 @@ typedef struct rt_steady_cache {
     rt_lu full;
     double *Ax;            /* the factorised matrix's values (E->Ax moves on) */
     int64_t nnz;
-    int valid, use_kin, full_only;
+    int valid, use_kin;
     int frozen_key;        /* the frozen blocks the factorisation was made with */
     const rt_euler *E;     /* ... and for which model */
 } rt_steady_cache;

@@ -97,8 +97,7 @@ int rt_tf_exact_init(rt_tf_exact *x, const rt_lti *s, int side, rt_err *e)
     free(next);
     dense_of(&s->D, x->d), dense_of(&s->Dp, x->dp);
     /* the tyre's kinematic rows: factor with the velocities eliminated */
-    const char *lu_env = getenv("ROTYRE_EULER_LU");
-    const int64_t nk = lu_env && !strcmp(lu_env, "full") ? 0 : rt_kin_lu_detect(n, A->p, A->i, A->x);
+    const int64_t nk = rt_kin_lu_rows(n, A->p, A->i, A->x);
     if (nk > 0) {
         st = rt_kin_lu_values(&x->kin, n, nk, A->p, A->i, A->x, e);
         if (st) {
@@ -533,29 +532,11 @@ done:
     return st;
 }
 
-int rt_tf_left_biorthonormalise(const rt_lti *s, int nmodes, const double complex *lambda, const double complex *V,
-                                double complex *W, const rt_tf_modal_opts *o, double *max_residual, rt_err *e)
-{
-    if (!s || nmodes < 0 || (nmodes > 0 && (!lambda || !V || !W)))
-        return rt_err_set(e, ROTYRE_E_ARG, "left eigenvectors: bad arguments");
-    const double clus_tol = o && o->cluster_tol > 0 ? o->cluster_tol : 1e-6;
-    double scale = 0;
-    for (int k = 0; k < nmodes; ++k) scale = fmax(scale, cabs(lambda[k]));
-    if (!(scale > 0) || !isfinite(scale)) scale = 1;
-    rt_tf_exact x;
-    int st = rt_tf_exact_init(&x, s, RT_TF_SIDE_AUTO, e);
-    if (st) return st;
-    double res = 0, cond = 0;
-    int clustered = 0;
-    /* W in and out: left_pass reads a cluster's vectors before it writes them */
-    st = left_pass(&x, s, nmodes, lambda, V, W, W, scale, clus_tol, NULL, &res, &cond, &clustered, e);
-    if (max_residual) *max_residual = res;
-    rt_tf_exact_free(&x);
-    return st;
-}
-
-int rt_tf_left_vectors(const rt_lti *s, int nmodes, const double complex *lambda, const double complex *V,
-                       double complex *W, const rt_tf_modal_opts *o, double *max_residual, rt_err *e)
+/* left_pass for the public entries: Win NULL computes W by inverse iteration, else W (= Win,
+ * in place: left_pass reads a cluster's vectors before it writes them) is biorthonormalised */
+static int left_vectors_run(const rt_lti *s, int nmodes, const double complex *lambda, const double complex *V,
+                            const double complex *Win, double complex *W, const rt_tf_modal_opts *o,
+                            double *max_residual, rt_err *e)
 {
     if (!s || nmodes < 0 || (nmodes > 0 && (!lambda || !V || !W)))
         return rt_err_set(e, ROTYRE_E_ARG, "left eigenvectors: bad arguments");
@@ -572,10 +553,22 @@ int rt_tf_left_vectors(const rt_lti *s, int nmodes, const double complex *lambda
     if (st) return st;
     double res = 0, cond = 0;
     int clustered = 0;
-    st = left_pass(&x, s, nmodes, lambda, V, NULL, W, scale, clus_tol, NULL, &res, &cond, &clustered, e);
+    st = left_pass(&x, s, nmodes, lambda, V, Win, W, scale, clus_tol, NULL, &res, &cond, &clustered, e);
     if (max_residual) *max_residual = res;
     rt_tf_exact_free(&x);
     return st;
+}
+
+int rt_tf_left_biorthonormalise(const rt_lti *s, int nmodes, const double complex *lambda, const double complex *V,
+                                double complex *W, const rt_tf_modal_opts *o, double *max_residual, rt_err *e)
+{
+    return left_vectors_run(s, nmodes, lambda, V, W, W, o, max_residual, e);
+}
+
+int rt_tf_left_vectors(const rt_lti *s, int nmodes, const double complex *lambda, const double complex *V,
+                       double complex *W, const rt_tf_modal_opts *o, double *max_residual, rt_err *e)
+{
+    return left_vectors_run(s, nmodes, lambda, V, NULL, W, o, max_residual, e);
 }
 
 /* a small reference frequency: 1e-3 scale, halved while an eigenvalue lies within half of it */
