@@ -238,6 +238,10 @@ static void load(const rt_kin_lu *K, const double *b, double complex *z)
 /* S y = r (or its transposes); real arithmetic through the real buffers rr, yy (nr each) */
 static int reduced_solve(rt_kin_lu *K, const double complex *r, double complex *y, int transpose, rt_err *e)
 {
+    /* no refinement of S alone: UMFPACK's takes 4-5 solves' time (shipped mesh, complex: 64.5
+     * against 11.7 ms) and the whole-system step below (refine), or the caller's outer
+     * iteration, corrects the reduced solve's round-off as well as the elimination's */
+    K->lu.no_refinement = 1;
     if (K->is_complex) return rt_lu_solve(&K->lu, K->Sx, (const double *)r, (double *)y, transpose, e);
     double *rr = (double *)(K->w + 6 * K->n), *yy = rr + K->n;
     for (int64_t k = 0; k < K->nr; ++k) rr[k] = creal(r[k]);
