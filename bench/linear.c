@@ -7,9 +7,10 @@
  *   linearise       A, B, B', C, D, D' (rim 6, ground 6, 9 x 5 patch heights; spindle 6)
  *   modes           all modes of A in 0-350 Hz (ARPACK shift-invert)
  *   exact G         at 100 frequencies in 5-350 Hz, one complex LU each, on --jobs threads
- *   reduced G       build (modal: left eigenvectors by inverse iteration, one LU per mode, or
- *                   with --left-transposed from the band search on A^T; dynamic residual
- *                   K = 8 to 350 Hz) and
+ *   reduced G       build (modal: left eigenvectors of A^T at the modes' shifts by transposed
+ *                   solves of their kept factorisations, as the product does; --left-transposed
+ *                   from a band search on A^T of their own, --left-inverse by inverse iteration,
+ *                   one LU per mode; dynamic residual K = 8 to 350 Hz) and
  *                   evaluation at 1000 frequencies; its largest error against exact G over the
  *                   100 frequencies, every input, per output of that output's peak
  *   linsim          5 s at 10 kHz of the reduced (modal) model, ground_z input
@@ -18,7 +19,7 @@
  * Peak memory: the process's resident peak after each figure. Prints a table; --json one JSON
  * object. Not a test.
  *   linear [--json] [--tyre FILE.tir] [--load N] [--speed V] [--jobs N] [--coarse] [--campbell]
- *          [--left-transposed]
+ *          [--left-transposed | --left-inverse]
  */
 #include <complex.h>
 #include <math.h>
@@ -172,19 +173,20 @@ int main(int argc, char **argv)
 {
     const char *tyre = ROTYRE_DEFAULT_TYRE;
     double load = 4000, speed = 20;
-    int json = 0, coarse = 0, jobs = 2, do_campbell = 0, left_transposed = 0;
+    int json = 0, coarse = 0, jobs = 2, do_campbell = 0, left = 0; /* 0 kept shifts, 1 own A^T search, 2 inverse */
     for (int i = 1; i < argc; ++i) {
         if (!strcmp(argv[i], "--json")) json = 1;
         else if (!strcmp(argv[i], "--coarse")) coarse = 1;
         else if (!strcmp(argv[i], "--campbell")) do_campbell = 1;
-        else if (!strcmp(argv[i], "--left-transposed")) left_transposed = 1;
+        else if (!strcmp(argv[i], "--left-transposed")) left = 1;
+        else if (!strcmp(argv[i], "--left-inverse")) left = 2;
         else if (!strcmp(argv[i], "--tyre") && i + 1 < argc) tyre = argv[++i];
         else if (!strcmp(argv[i], "--load") && i + 1 < argc) load = atof(argv[++i]);
         else if (!strcmp(argv[i], "--speed") && i + 1 < argc) speed = atof(argv[++i]);
         else if (!strcmp(argv[i], "--jobs") && i + 1 < argc) jobs = atoi(argv[++i]);
         else {
             fprintf(stderr, "usage: linear [--json] [--tyre FILE.tir] [--load N] [--speed V] [--jobs N] [--coarse] "
-                            "[--campbell] [--left-transposed]\n");
+                            "[--campbell] [--left-transposed | --left-inverse]\n");
             return 2;
         }
     }
@@ -235,7 +237,8 @@ int main(int argc, char **argv)
     rt_eig_stats es;
     memset(&es, 0, sizeof es);
     t0 = now();
-    st = rt_eig_band(&As, &eo, &nm, lam, V, &es, &e);
+    rt_eig_kept *kept = NULL;
+    st = rt_eig_band_kept(&As, &eo, &nm, lam, V, &es, &kept, &e);
     record(F_MODES, t0);
     if (st) fprintf(stderr, "linear: modes: %s\n", e.msg);
     /* exact G at 100 frequencies on `jobs` threads */
@@ -256,20 +259,22 @@ int main(int argc, char **argv)
     memset(&m, 0, sizeof m);
     double complex *W = malloc((size_t)MODE_CAP * n * sizeof *W);
     int st_r = st || !W;
-    double max_err = NAN;
+    double max_err = NAN, left_s = NAN;
     if (!st_r) {
         rt_tf_modal_opts mo = {.residual_points = 8, .residual_fmax_hz = 350};
         t0 = now();
-        /* the left eigenvectors as the product takes them, one LU per mode (rt_tf_left_vectors);
-         * --left-transposed: from the band search on A^T (rt_eig_left_vectors, as many LUs as the
-         * modes' search) */
-        if (left_transposed) {
+        /* the left eigenvectors as the product takes them: A^T at the modes' kept shifts (no
+         * factorisation); --left-transposed: a band search on A^T of their own; --left-inverse:
+         * inverse iteration, one LU per mode (rt_tf_left_vectors) */
+        if (left < 2) {
             rt_eig_stats ls;
-            st_r = rt_eig_left_vectors(&As, &eo, nm, lam, W, &ls, &e);
+            st_r = rt_eig_left_vectors(&As, &eo, left ? NULL : kept, nm, lam, W, &ls, &e);
             if (!st_r) st_r = rt_tf_left_biorthonormalise(s, nm, lam, V, W, &mo, NULL, &e);
         } else {
             st_r = rt_tf_left_vectors(s, nm, lam, V, W, &mo, NULL, &e);
         }
+        rt_eig_kept_free(kept), kept = NULL;
+        left_s = now() - t0;
         if (!st_r) st_r = rt_tf_modal_build(&m, s, nm, lam, V, W, &mo, &e);
         record(F_RBUILD, t0);
         if (!st_r) {
@@ -354,12 +359,17 @@ int main(int argc, char **argv)
                "%.2g); exact G: %d LUs of %.3g entries, %.1f s in them, %.1f s in the solves (thread seconds)\n",
                nm, es.shifts, es.factorisations, es.op_applies, es.arpack_iters, es.nev_max, es.max_residual,
                ts.factorisations, ts.lu_nnz, ts.seconds_factor, ts.seconds_solve);
+        printf("  reduced G build: left eigenvectors %.2f s, modal build %.2f s (%d complex LUs: the dynamic residual)\n",
+               left_s, m.seconds, m.factorisations);
         printf("  reduced G against exact, 100 frequencies 5-350 Hz, every input: largest error %.3g of an output's "
                "peak (target <= 0.01); left eigenvectors %s\n", max_err,
-               left_transposed ? "from the band search on A^T" : "by inverse iteration (one LU per mode)");
+               left == 0   ? "of A^T at the modes' kept shifts"
+               : left == 1 ? "from a band search on A^T"
+                           : "by inverse iteration (one LU per mode)");
         if (do_campbell) printf("  campbell: %d modes in all\n", camp_modes);
         printf("  peak memory %.0f MB (target <= 4096)\n", peak);
     }
+    rt_eig_kept_free(kept);
     free(lam), free(V), free(W), free(fr), free(Ge), free(Gr), free(Gc), free(u), free(y);
     rt_tf_modal_free(&m);
     rt_linear_free(&L);

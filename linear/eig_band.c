@@ -1,6 +1,7 @@
-/* Eigenvalues of a real nonsymmetric sparse matrix in a band (docs/theory.md §16): ARPACK
- * znaupd/zneupd in shift-invert about shifts on the imaginary axis with complex UMFPACK, merged
- * disk by disk; LAPACK dgeev for small matrices. */
+/* Eigenvalues of a real nonsymmetric sparse matrix in a band (docs/theory.md §16): ARPACK in
+ * shift-invert, dnaupd/dneupd about a real shift at the bottom of the band (real LU) and
+ * znaupd/zneupd about shifts on the imaginary axis (complex LU), merged disk by disk; the
+ * factorisations optionally kept for the left eigenvectors; LAPACK dgeev for small matrices. */
 #include "eig_band.h"
 
 #include "kinematic_lu.h"
@@ -16,14 +17,15 @@
 #include "rotyre/rotyre.h"
 #include "wall_clock.h"
 
-#define EIG_NEV_DEFAULT 40
+#define EIG_NEV_DEFAULT 32 /* shipped tyre, modes 0-350 Hz: nev 24/28/32/36/40 took 13.6/11.3/9.5/11.5/12.1 s */
 #define EIG_DENSE_DEFAULT 600
 #define EIG_TOL_DEFAULT 1e-12
 #define EIG_DECAY_DEFAULT 0.05 /* of 2 pi fmax */
 #define EIG_MAX_SHIFTS 2000
 #define EIG_MAX_COLUMNS 64    /* columns of shifts across a strip too wide for one */
 #define EIG_MAXIT 500         /* ARPACK restarts per run (shift-invert needs tens) */
-#define EIG_PLACE 0.8         /* next shift: lowest uncovered point + 0.8 x predicted slab half-height */
+#define EIG_PLACE 0.65        /* next shift: lowest uncovered point + 0.65 x predicted slab half-height (the
+                                 * density grows up the band: 0.8 left gaps on the tyre) */
 #define EIG_RHO_SAFE (1 - 1e-8) /* trusted radius: just inside the farthest converged eigenvalue */
 #define EIG_MATCH_REL 1e-8    /* copies of one eigenvalue from two runs agree to this (relative) */
 #define EIG_SNAP_REL 1e-10    /* |Im| below this (relative) is a real eigenvalue */
@@ -236,18 +238,19 @@ done:
 typedef struct zop {
     int n;
     int64_t *Bp, *Bi, *dpos; /* pattern of A plus the diagonal (rows sorted); position of (c, c) */
-    double *Ba, *Bz;         /* A's values on that pattern; A - sigma I interleaved re/im */
+    double *Ba, *Bz, *Br;    /* A's values on that pattern; A - sigma I interleaved re/im; real */
     rt_lu lu;                /* UMFPACK complex (§15.4: KLU's kernel is ~20x slower on the tyre) */
     rt_kin_lu kin;           /* instead, when A has kinematic rows: the velocities eliminated */
     int use_kin;
     int tr;                  /* solves with (A - sigma I)^T: the shift-invert of A^T */
+    int is_real;             /* the last factorisation is real (a real shift) */
 } zop;
 
 static void zop_free(zop *z)
 {
     rt_lu_free(&z->lu);
     rt_kin_lu_free(&z->kin);
-    free(z->Bp), free(z->Bi), free(z->dpos), free(z->Ba), free(z->Bz);
+    free(z->Bp), free(z->Bi), free(z->dpos), free(z->Ba), free(z->Bz), free(z->Br);
 }
 
 static int zop_init(zop *z, const rt_sparse *A, rt_err *e)
@@ -276,7 +279,8 @@ static int zop_init(zop *z, const rt_sparse *A, rt_err *e)
     z->dpos = malloc((size_t)n * sizeof *z->dpos);
     z->Ba = malloc((size_t)nnz * sizeof *z->Ba);
     z->Bz = malloc(2 * (size_t)nnz * sizeof *z->Bz);
-    if (!z->Bp || !z->Bi || !z->dpos || !z->Ba || !z->Bz)
+    z->Br = malloc((size_t)nnz * sizeof *z->Br);
+    if (!z->Bp || !z->Bi || !z->dpos || !z->Ba || !z->Bz || !z->Br)
         return rt_err_set(e, ROTYRE_E_NOMEM, "eig band: out of memory for the shifted matrix (%ld entries)", (long)nnz);
     int64_t k = 0;
     for (int c = 0; c < n; ++c) {
@@ -301,17 +305,27 @@ static int zop_init(zop *z, const rt_sparse *A, rt_err *e)
     return ROTYRE_OK;
 }
 
-/* A - sigma I; 1 when the LU finds it singular (an eigenvalue on the shift), < 0 on error */
-static int zop_factor(zop *z, double complex sigma, rt_err *e)
+/* A - sigma I, in real arithmetic when is_real (sigma real); 1 when the LU finds it singular
+ * (an eigenvalue on the shift), < 0 on error */
+static int zop_factor(zop *z, double complex sigma, int is_real, rt_err *e)
 {
+    z->is_real = is_real;
     if (z->use_kin) {
-        const int st = rt_kin_lu_factor(&z->kin, sigma, 1, e);
+        const int st = rt_kin_lu_factor(&z->kin, is_real ? creal(sigma) : sigma, !is_real, e);
         if (!st) return 0;
         if (z->kin.lu.singular) return 1;
-        return rt_err_prefix(e, st, "eig band: complex LU of A - (%g + %g i) I (velocities eliminated)", creal(sigma),
-                             cimag(sigma));
+        return rt_err_prefix(e, st, "eig band: %s LU of A - (%g + %g i) I (velocities eliminated)",
+                             is_real ? "real" : "complex", creal(sigma), cimag(sigma));
     }
     const int64_t nnz = z->Bp[z->n];
+    if (is_real) {
+        memcpy(z->Br, z->Ba, (size_t)nnz * sizeof *z->Br);
+        for (int c = 0; c < z->n; ++c) z->Br[z->dpos[c]] -= creal(sigma);
+        const int st = rt_lu_factor(&z->lu, z->n, z->Bp, z->Bi, z->Br, e);
+        if (!st) return 0;
+        if (z->lu.singular) return 1;
+        return rt_err_prefix(e, st, "eig band: real LU of A - %g I", creal(sigma));
+    }
     for (int64_t q = 0; q < nnz; ++q) z->Bz[2 * q] = z->Ba[q], z->Bz[2 * q + 1] = 0;
     for (int c = 0; c < z->n; ++c) z->Bz[2 * z->dpos[c]] -= creal(sigma), z->Bz[2 * z->dpos[c] + 1] = -cimag(sigma);
     const int st = rt_lu_factor_complex(&z->lu, z->n, z->Bp, z->Bi, z->Bz, e);
@@ -324,13 +338,104 @@ static int zop_factor(zop *z, double complex sigma, rt_err *e)
 
 typedef struct arun {
     int nev, ncv, nconv;
-    double complex *d, *z; /* nev + 1 values, n x nev vectors */
+    double complex *d, *z; /* nev + 1 values, n x (nev + 1) vectors */
 } arun;
+
+/* one solve with the shift's factorisation: real vectors after a real factorisation, else
+ * complex (re, im pairs) */
+static int zop_solve(zop *zo, const double *x, double *y, rt_err *e)
+{
+    if (zo->use_kin) return rt_kin_lu_solve(&zo->kin, x, y, zo->tr, e);
+    return rt_lu_solve(&zo->lu, zo->is_real ? zo->Br : zo->Bz, x, y, zo->tr, e);
+}
+
+/* arpack_run for a real shift: dnaupd/dneupd in real arithmetic on (A - sigma I)^-1; a complex
+ * pair of eigenvalues (two Ritz values) comes out as both members, with v and conj(v), so that
+ * ar holds the same as a complex run would (prepare_run keeps one of each pair) */
+static int arpack_run_real(zop *zo, double sigma, double tol, uint64_t seed, arun *ar, rt_eig_stats *st, rt_err *e)
+{
+    const int n = zo->n, nev = ar->nev, ncv = ar->ncv;
+    const int lworkl = 3 * ncv * ncv + 6 * ncv;
+    double *resid = malloc((size_t)n * sizeof *resid), *v = malloc((size_t)n * ncv * sizeof *v);
+    double *workd = malloc(3 * (size_t)n * sizeof *workd), *workl = malloc((size_t)lworkl * sizeof *workl);
+    double *workev = malloc(3 * (size_t)ncv * sizeof *workev);
+    double *dr = malloc(((size_t)nev + 1) * sizeof *dr), *di = malloc(((size_t)nev + 1) * sizeof *di);
+    double *z = malloc((size_t)n * (nev + 1) * sizeof *z);
+    int *select = calloc((size_t)ncv, sizeof *select);
+    int status = ROTYRE_OK;
+    if (!resid || !v || !workd || !workl || !workev || !dr || !di || !z || !select) {
+        status = rt_err_set(e, ROTYRE_E_NOMEM, "eig band: out of memory for ARPACK (%d vectors of %d)", ncv, n);
+        goto done;
+    }
+    uint64_t s = 0x9E3779B97F4A7C15ull ^ (seed * 0xD1B54A32D192ED03ull);
+    if (!s) s = 1;
+    for (int k = 0; k < n; ++k) resid[k] = rng_pm1(&s);
+    int iparam[11] = {0}, ipntr[14] = {0};
+    iparam[0] = 1, iparam[2] = EIG_MAXIT, iparam[6] = 3; /* exact shifts, restarts, shift-invert */
+    int ido = 0, info = 1;
+    rt_arpack_lock();
+    for (;;) {
+        dnaupd_c(&ido, "I", n, "LM", nev, tol, resid, ncv, v, n, iparam, ipntr, workd, workl, lworkl, &info);
+        if (ido != -1 && ido != 1) break;
+        if (zop_solve(zo, &workd[ipntr[0] - 1], &workd[ipntr[1] - 1], e)) {
+            status = rt_err_prefix(e, ROTYRE_E_SOLVER, "eig band: solve at the real shift %g", sigma);
+            goto unlock;
+        }
+    }
+    st->arpack_iters += iparam[2];
+    st->op_applies += iparam[8];
+    if (info == 1 || info == 3) {
+        status = 1;
+        goto unlock;
+    }
+    if (info < 0) {
+        status = rt_err_set(e, ROTYRE_E_SOLVER, "eig band: ARPACK dnaupd error %d at the real shift %g (nev %d, ncv %d, n %d)",
+                            info, sigma, nev, ncv, n);
+        goto unlock;
+    }
+    dneupd_c(1, "A", select, dr, di, z, n, sigma, 0, workev, "I", n, "LM", nev, tol, resid, ncv, v, n, iparam, ipntr,
+             workd, workl, lworkl, &info);
+    if (info) {
+        status = rt_err_set(e, ROTYRE_E_SOLVER, "eig band: ARPACK dneupd error %d at the real shift %g (nev %d, ncv %d)",
+                            info, sigma, nev, ncv);
+        goto unlock;
+    }
+    /* dneupd: a pair (j, j + 1), di[j + 1] = -di[j], has the vector of dr[j] + i di[j] in columns j
+     * (real part) and j + 1 (imaginary); in shift-invert the first of a pair may have di < 0 */
+    const int nc = iparam[4] < nev ? iparam[4] : nev;
+    int m = 0;
+    for (int j = 0; j < nc && m < nev; ++j) {
+        const double *zr = z + (size_t)n * j;
+        if (di[j] == 0) {
+            ar->d[m] = dr[j];
+            for (int q = 0; q < n; ++q) ar->z[(size_t)n * m + q] = zr[q];
+            ++m;
+        } else if (j + 1 <= nev) {
+            const double *zi = z + (size_t)n * (j + 1);
+            ar->d[m] = CMPLX(dr[j], di[j]);
+            for (int q = 0; q < n; ++q) ar->z[(size_t)n * m + q] = CMPLX(zr[q], zi[q]);
+            ++m;
+            if (m < nev + 1) {
+                ar->d[m] = CMPLX(dr[j], -di[j]);
+                for (int q = 0; q < n; ++q) ar->z[(size_t)n * m + q] = CMPLX(zr[q], -zi[q]);
+                ++m;
+            }
+            ++j; /* its conjugate */
+        }
+    }
+    ar->nconv = m;
+unlock:
+    rt_arpack_unlock();
+done:
+    free(resid), free(v), free(workd), free(workl), free(workev), free(dr), free(di), free(z), free(select);
+    return status;
+}
 
 /* Returns ROTYRE_OK with nconv set, 1 when ARPACK stalled (restart limit or no shifts:
  * retry with a larger ncv), or an error. */
 static int arpack_run(zop *zo, double complex sigma, double tol, uint64_t seed, arun *ar, rt_eig_stats *st, rt_err *e)
 {
+    if (zo->is_real) return arpack_run_real(zo, creal(sigma), tol, seed, ar, st, e);
     const int n = zo->n, nev = ar->nev, ncv = ar->ncv;
     const int lworkl = 3 * ncv * ncv + 5 * ncv;
     double complex *resid = malloc((size_t)n * sizeof *resid), *v = malloc((size_t)n * ncv * sizeof *v);
@@ -360,8 +465,7 @@ static int arpack_run(zop *zo, double complex sigma, double tol, uint64_t seed, 
         if (ido != -1 && ido != 1) break;
         const double complex *x = &workd[ipntr[0] - 1];
         double complex *y = &workd[ipntr[1] - 1];
-        if (zo->use_kin ? rt_kin_lu_solve(&zo->kin, (const double *)x, (double *)y, zo->tr, e)
-                        : rt_lu_solve(&zo->lu, zo->Bz, (const double *)x, (double *)y, zo->tr, e)) {
+        if (zop_solve(zo, (const double *)x, (double *)y, e)) {
             status = rt_err_prefix(e, ROTYRE_E_SOLVER, "eig band: solve at shift %g + %g i", creal(sigma), cimag(sigma));
             goto unlock;
         }
@@ -492,21 +596,24 @@ static double lowest_uncovered(const double *lo, const double *hi, const int *co
     return u;
 }
 
-/* factorise A - (c + i w) I (stepping off an eigenvalue that makes it singular) and run ARPACK */
-static int shift_run(zop *zo, const band *b, double c, double *w, arun *ar, rt_eig_stats *st, rt_err *e)
+/* factorise A - sigma I (stepping off an eigenvalue that makes it singular: up the imaginary
+ * axis, or left along the real one for a real shift) and run ARPACK */
+static int shift_run(zop *zo, const band *b, double complex *sig, int is_real, arun *ar, rt_eig_stats *st, rt_err *e)
 {
     const int n = zo->n;
     for (int tries = 0;; ++tries) {
-        const int f = zop_factor(zo, CMPLX(c, *w), e);
+        const int f = zop_factor(zo, *sig, is_real, e);
         ++st->factorisations;
         if (f < 0) return f;
         if (f == 0) break;
         if (tries == 3)
             return rt_err_set(e, ROTYRE_E_SOLVER, "eig band: A - sigma I singular at sigma = %g + %g i after 3 steps off",
-                              c, *w);
-        *w += 1e-6 * (b->w1 - b->w0) * (tries + 1);
+                              creal(*sig), cimag(*sig));
+        const double step = 1e-6 * (b->w1 - b->w0) * (tries + 1);
+        *sig += is_real ? -step : CMPLX(0, step);
     }
-    const double complex sigma = CMPLX(c, *w);
+    const double complex sigma = *sig;
+    const double w = cimag(sigma);
     const uint64_t seed = (uint64_t)st->shifts + 1;
     int status = arpack_run(zo, sigma, b->tol, seed, ar, st, e);
     if (status == 1 && ar->ncv < n) {
@@ -515,11 +622,11 @@ static int shift_run(zop *zo, const band *b, double c, double *w, arun *ar, rt_e
     }
     if (status == 1)
         return rt_err_set(e, ROTYRE_E_SOLVER, "eig band: ARPACK did not converge at %g Hz (nev %d, ncv %d, %d restarts)",
-                          *w / (2 * M_PI), ar->nev, ar->ncv, EIG_MAXIT);
+                          w / (2 * M_PI), ar->nev, ar->ncv, EIG_MAXIT);
     if (status) return status;
     ++st->shifts;
     if (ar->nconv < 1)
-        return rt_err_set(e, ROTYRE_E_SOLVER, "eig band: ARPACK converged no eigenvalue at %g Hz", *w / (2 * M_PI));
+        return rt_err_set(e, ROTYRE_E_SOLVER, "eig band: ARPACK converged no eigenvalue at %g Hz", w / (2 * M_PI));
     return ROTYRE_OK;
 }
 
@@ -535,10 +642,48 @@ static void columns_set(column *col, int K, const band *b, int nev)
     for (int j = 0; j < K; ++j) col[j].c = -b->h + (2 * j + 1) * hw, col[j].s_est = 0, col[j].nev = nev;
 }
 
+/* ---- the factorisations kept for the left eigenvectors ---------------------------------------- */
+
+typedef struct kept_shift {
+    zop zo;
+    double complex sigma;
+    int nev, ncv, is_real;
+} kept_shift;
+
+struct rt_eig_kept {
+    int n, cnt, cap;
+    kept_shift *k;
+};
+
+void rt_eig_kept_free(rt_eig_kept *kp)
+{
+    if (!kp) return;
+    for (int j = 0; j < kp->cnt; ++j) zop_free(&kp->k[j].zo);
+    free(kp->k);
+    free(kp);
+}
+
+/* the run's factorisation moves into kp; zo is then initialised anew for the next shift */
+static int kept_push(rt_eig_kept *kp, zop *zo, const rt_sparse *F, double complex sigma, const arun *ar, rt_err *e)
+{
+    if (kp->cnt == kp->cap) {
+        const int cap = kp->cap ? 2 * kp->cap : 8;
+        kept_shift *k = realloc(kp->k, (size_t)cap * sizeof *k);
+        if (!k) return rt_err_set(e, ROTYRE_E_NOMEM, "eig band: out of memory for the kept factorisations");
+        kp->k = k, kp->cap = cap;
+    }
+    kept_shift *k = &kp->k[kp->cnt++];
+    k->zo = *zo, k->sigma = sigma, k->nev = ar->nev, k->ncv = ar->ncv, k->is_real = zo->is_real;
+    const int tr = zo->tr;
+    const int st = zop_init(zo, F, e);
+    zo->tr = tr;
+    return st;
+}
+
 /* A: the matrix whose eigenpairs are sought; F, tr: the one factored, and whether its solves are
- * transposed (A = F^T) */
+ * transposed (A = F^T); kp (optional): receives the accepted shifts' factorisations */
 static int band_arpack(const rt_sparse *A, const rt_sparse *F, int tr, const band *b, store *S, rt_eig_stats *st,
-                       rt_err *e)
+                       rt_eig_kept *kp, rt_err *e)
 {
     const int n = A->n;
     zop zo;
@@ -549,8 +694,8 @@ static int band_arpack(const rt_sparse *A, const rt_sparse *F, int tr, const ban
     int *scol = malloc(EIG_MAX_SHIFTS * sizeof *scol);
     const int nev_cap = b->nev0 * EIG_NEV_GROWTH < n - 2 ? b->nev0 * EIG_NEV_GROWTH : n - 2;
     double complex *y = malloc((size_t)n * sizeof *y);
-    int *keep = malloc((size_t)nev_cap * sizeof *keep);
-    double *res = malloc((size_t)nev_cap * sizeof *res);
+    int *keep = malloc(((size_t)nev_cap + 1) * sizeof *keep);
+    double *res = malloc(((size_t)nev_cap + 1) * sizeof *res);
     arun ar = {0};
     if (!status && (!dk || !lo || !hi || !scol || !y || !keep || !res))
         status = rt_err_set(e, ROTYRE_E_NOMEM, "eig band: out of memory");
@@ -584,15 +729,19 @@ static int band_arpack(const rt_sparse *A, const rt_sparse *F, int tr, const ban
             break;
         }
         column *C = &col[j];
-        /* at least 1 % of the band above u: off a rigid-body eigenvalue at 0 when fmin = 0, and
-         * never the same shift twice */
-        double w = fmin(u + fmax(EIG_PLACE * C->s_est, 0.01 * (b->w1 - b->w0)), b->w1);
+        /* the first run of a band from 0 about a real shift just left of 0, in real arithmetic:
+         * its disk holds both members of each pair at half the cost of a complex run (one
+         * real LU, real solves); after it, shifts on the imaginary axis, at least 1 % of the
+         * band above u (never the same shift twice) */
+        const int is_real = nrun == 0 && K == 1 && b->w0 == 0;
+        double complex sig = is_real ? -0.01 * (b->w1 - b->w0)
+                                     : CMPLX(C->c, fmin(u + fmax(EIG_PLACE * C->s_est, 0.01 * (b->w1 - b->w0)), b->w1));
         const int nev = C->nev;
         ar.nev = nev;
         ar.ncv = EIG_NCV(nev) < n ? EIG_NCV(nev) : n;
         free(ar.d), free(ar.z);
         ar.d = malloc(((size_t)nev + 1) * sizeof *ar.d);
-        ar.z = malloc((size_t)n * nev * sizeof *ar.z);
+        ar.z = malloc((size_t)n * (nev + 1) * sizeof *ar.z);
         if (!ar.d || !ar.z) {
             status = rt_err_set(e, ROTYRE_E_NOMEM, "eig band: out of memory for %d eigenvectors of %d", nev, n);
             break;
@@ -600,26 +749,25 @@ static int band_arpack(const rt_sparse *A, const rt_sparse *F, int tr, const ban
         const int r = nrun;
         const double t0 = rt_wall_seconds();
         for (int attempt = 0;; ++attempt) {
-            status = shift_run(&zo, b, C->c, &w, &ar, st, e);
+            status = shift_run(&zo, b, &sig, is_real, &ar, st, e);
             if (status) break;
-            const double complex sigma = CMPLX(C->c, w);
             double rfar = 0, dmin = INFINITY;
             for (int k = 0; k < ar.nconv; ++k) {
-                const double d = cabs(ar.d[k] - sigma);
+                const double d = cabs(ar.d[k] - sig);
                 rfar = fmax(rfar, d), dmin = fmin(dmin, d);
             }
-            dk[r].sigma = sigma, dk[r].rho = rfar * EIG_RHO_SAFE;
+            dk[r].sigma = sig, dk[r].rho = rfar * EIG_RHO_SAFE;
             const double worst = prepare_run(A, b, &dk[r], &ar, keep, res, y);
             if (dmin >= 1e-3 * rfar && worst <= res_bad) break;
             if (attempt == 2) {
                 status = rt_err_set(e, ROTYRE_E_SOLVER,
                                     "eig band: inaccurate eigenpairs near %g Hz after 3 shifts (nearest eigenvalue %g "
                                     "1/s from the shift, %g to the farthest; relative residual up to %g)",
-                                    w / (2 * M_PI), dmin, rfar, worst);
+                                    cimag(sig) / (2 * M_PI), dmin, rfar, worst);
                 break;
             }
             ++st->moves;
-            w += 0.05 * rfar; /* step away from the eigenvalue on the shift */
+            sig += is_real ? -0.05 * rfar : CMPLX(0, 0.05 * rfar); /* step away from the eigenvalue on the shift */
         }
         if (status) break;
         ++nrun;
@@ -627,11 +775,14 @@ static int band_arpack(const rt_sparse *A, const rt_sparse *F, int tr, const ban
         int in_disk = 0, added = 0;
         status = merge_run(A, b, S, dk, r, &ar, keep, res, &in_disk, &added, e);
         if (status) break;
-        const double rho = dk[r].rho, s = rho > hw ? sqrt(rho * rho - hw * hw) : 0;
+        if (kp && (status = kept_push(kp, &zo, F, sig, &ar, e))) break;
+        /* the slab of the column's strip the disk covers (a real shift sits off the strip's centre) */
+        const double w = cimag(sig), rho = dk[r].rho, off = hw + fabs(creal(sig) - C->c);
+        const double s = rho > off ? sqrt(rho * rho - off * off) : 0;
         if (s > 0) lo[nslab] = w - s, hi[nslab] = w + s, scol[nslab++] = j;
         if (st->nlog < RT_EIG_LOG) {
             rt_eig_shift *L = &st->log[st->nlog++];
-            L->re = C->c, L->f_hz = w / (2 * M_PI), L->radius = rho;
+            L->re = creal(sig), L->f_hz = w / (2 * M_PI), L->radius = rho;
             L->lo_hz = (w - s) / (2 * M_PI), L->hi_hz = (w + s) / (2 * M_PI);
             L->nev = nev, L->nconv = ar.nconv, L->in_disk = in_disk, L->added = added;
             L->seconds = rt_wall_seconds() - t0;
@@ -665,6 +816,57 @@ static int band_arpack(const rt_sparse *A, const rt_sparse *F, int tr, const ban
     st->columns = K;
     free(ar.d), free(ar.z), free(dk), free(lo), free(hi), free(scol), free(y), free(keep), free(res);
     zop_free(&zo);
+    return status;
+}
+
+/* the left search: the eigenpairs of A^T at each kept shift, transposed solves of its kept
+ * factorisation, the same nev (no factorisation, no placement); AT for the residuals */
+static int band_replay(const rt_sparse *AT, rt_eig_kept *kp, const band *b, store *S, rt_eig_stats *st, rt_err *e)
+{
+    const int n = AT->n;
+    int nev_max = 1;
+    for (int j = 0; j < kp->cnt; ++j) nev_max = kp->k[j].nev > nev_max ? kp->k[j].nev : nev_max;
+    disk *dk = malloc((size_t)(kp->cnt ? kp->cnt : 1) * sizeof *dk);
+    double complex *y = malloc((size_t)n * sizeof *y);
+    int *keep = malloc(((size_t)nev_max + 1) * sizeof *keep);
+    double *res = malloc(((size_t)nev_max + 1) * sizeof *res);
+    arun ar = {0};
+    ar.d = malloc(((size_t)nev_max + 1) * sizeof *ar.d);
+    ar.z = malloc((size_t)n * (nev_max + 1) * sizeof *ar.z);
+    int status = ROTYRE_OK;
+    if (!dk || !y || !keep || !res || !ar.d || !ar.z) status = rt_err_set(e, ROTYRE_E_NOMEM, "eig band: out of memory");
+    for (int j = 0; j < kp->cnt && !status; ++j) {
+        kept_shift *k = &kp->k[j];
+        const double t0 = rt_wall_seconds();
+        k->zo.tr = 1;
+        ar.nev = k->nev, ar.ncv = k->ncv;
+        const uint64_t seed = (uint64_t)st->shifts + 1;
+        status = arpack_run(&k->zo, k->sigma, b->tol, seed, &ar, st, e);
+        if (status == 1 && ar.ncv < n) {
+            ar.ncv = 2 * ar.ncv < n ? 2 * ar.ncv : n;
+            status = arpack_run(&k->zo, k->sigma, b->tol, seed + 1000, &ar, st, e);
+        }
+        k->zo.tr = 0;
+        if (status == 1)
+            status = rt_err_set(e, ROTYRE_E_SOLVER, "eig band: ARPACK on A^T did not converge at %g Hz (nev %d, ncv %d)",
+                                cimag(k->sigma) / (2 * M_PI), ar.nev, ar.ncv);
+        if (status) break;
+        ++st->shifts;
+        double rfar = 0;
+        for (int q = 0; q < ar.nconv; ++q) rfar = fmax(rfar, cabs(ar.d[q] - k->sigma));
+        dk[j].sigma = k->sigma, dk[j].rho = rfar * EIG_RHO_SAFE;
+        prepare_run(AT, b, &dk[j], &ar, keep, res, y);
+        int in_disk = 0, added = 0;
+        if ((status = merge_run(AT, b, S, dk, j, &ar, keep, res, &in_disk, &added, e))) break;
+        if (st->nlog < RT_EIG_LOG) {
+            rt_eig_shift *L = &st->log[st->nlog++];
+            L->re = creal(k->sigma), L->f_hz = cimag(k->sigma) / (2 * M_PI), L->radius = dk[j].rho;
+            L->lo_hz = L->hi_hz = NAN;
+            L->nev = ar.nev, L->nconv = ar.nconv, L->in_disk = in_disk, L->added = added;
+            L->seconds = rt_wall_seconds() - t0;
+        }
+    }
+    free(dk), free(y), free(keep), free(res), free(ar.d), free(ar.z);
     return status;
 }
 
@@ -710,8 +912,9 @@ static int csc_transpose(const rt_sparse *A, rt_sparse *B, rt_err *e)
     return ROTYRE_OK;
 }
 
-int rt_eig_band(const rt_sparse *A, const rt_eig_opts *o, int *nfound, double complex *lambda, double complex *vec,
-                rt_eig_stats *stats, rt_err *e)
+/* rt_eig_band (kp: keep the factorisations, or NULL), or with replay the left search on kp's shifts */
+static int band_search(const rt_sparse *A, const rt_eig_opts *o, int *nfound, double complex *lambda,
+                       double complex *vec, rt_eig_stats *stats, rt_eig_kept *kp, int replay, rt_err *e)
 {
     rt_eig_stats st0;
     rt_eig_stats *st = stats ? stats : &st0;
@@ -727,14 +930,15 @@ int rt_eig_band(const rt_sparse *A, const rt_eig_opts *o, int *nfound, double co
     /* the transposed problem: residuals and the dense path on A^T, factorisations of A */
     const rt_sparse *F = A;
     rt_sparse AT = {0};
-    const int tr = o && o->transpose;
+    const int tr = replay || (o && o->transpose);
     if (tr) {
         if ((status = csc_transpose(A, &AT, e))) return status;
         A = &AT;
     }
     store S = {0};
     S.n = n;
-    status = n <= b.dense_max ? band_dense(A, &b, &S, st, e) : band_arpack(A, F, tr, &b, &S, st, e);
+    if (replay) status = band_replay(A, kp, &b, &S, st, e);
+    else status = n <= b.dense_max ? band_dense(A, &b, &S, st, e) : band_arpack(A, F, tr, &b, &S, st, kp, e);
     ord *od = NULL;
     double complex *y = NULL;
     if (!status) {
@@ -764,8 +968,26 @@ int rt_eig_band(const rt_sparse *A, const rt_eig_opts *o, int *nfound, double co
     return status;
 }
 
-int rt_eig_left_vectors(const rt_sparse *A, const rt_eig_opts *o, int nm, const double complex *lambda,
-                        double complex *W, rt_eig_stats *stats, rt_err *e)
+int rt_eig_band(const rt_sparse *A, const rt_eig_opts *o, int *nfound, double complex *lambda, double complex *vec,
+                rt_eig_stats *stats, rt_err *e)
+{
+    return band_search(A, o, nfound, lambda, vec, stats, NULL, 0, e);
+}
+
+int rt_eig_band_kept(const rt_sparse *A, const rt_eig_opts *o, int *nfound, double complex *lambda,
+                     double complex *vec, rt_eig_stats *stats, rt_eig_kept **kept, rt_err *e)
+{
+    if (!kept) return rt_err_set(e, ROTYRE_E_ARG, "eig band: no place for the kept factorisations");
+    *kept = calloc(1, sizeof **kept);
+    if (!*kept) return rt_err_set(e, ROTYRE_E_NOMEM, "eig band: out of memory");
+    (*kept)->n = A ? A->n : 0;
+    const int st = band_search(A, o, nfound, lambda, vec, stats, *kept, 0, e);
+    if (st) rt_eig_kept_free(*kept), *kept = NULL;
+    return st;
+}
+
+int rt_eig_left_vectors(const rt_sparse *A, const rt_eig_opts *o, rt_eig_kept *kept, int nm,
+                        const double complex *lambda, double complex *W, rt_eig_stats *stats, rt_err *e)
 {
     if (nm <= 0) return ROTYRE_OK;
     if (!A || !o || !lambda || !W) return rt_err_set(e, ROTYRE_E_ARG, "left eigenvectors: no matrix, options or arrays");
@@ -780,8 +1002,16 @@ int rt_eig_left_vectors(const rt_sparse *A, const rt_eig_opts *o, int nm, const 
         status = rt_err_set(e, ROTYRE_E_NOMEM, "left eigenvectors: out of memory (%d vectors of %d)", cap, n);
         goto done;
     }
-    if ((status = rt_eig_band(A, &ot, &nmu, mu, U, stats, e))) {
-        status = rt_err_prefix(e, status, "left eigenvectors (the band search on A^T)");
+    /* kept factorisations (none when the dense path served): replayed with transposed solves */
+    const int replay = kept && kept->cnt > 0;
+    if (replay && kept->n != n) {
+        status = rt_err_set(e, ROTYRE_E_ARG, "left eigenvectors: kept factorisations of n = %d for a matrix of n = %d",
+                            kept->n, n);
+        goto done;
+    }
+    if ((status = band_search(A, &ot, &nmu, mu, U, stats, kept, replay, e))) {
+        status = rt_err_prefix(e, status, "left eigenvectors (the band search on A^T%s)",
+                               replay ? ", at the kept shifts" : "");
         goto done;
     }
     const double floor_ = 1e-3 * 2 * M_PI * ot.fmax_hz;

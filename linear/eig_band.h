@@ -6,8 +6,11 @@
  * Wanted: every eigenvalue lambda in the rectangle
  *     2 pi fmin <= Im(lambda) <= 2 pi fmax,   |Re(lambda)| <= max_decay,
  * one of each conjugate pair (Im >= 0; real eigenvalues once, when fmin = 0).
- * Method: ARPACK znaupd/zneupd, shift-invert about shifts sigma_k = i w_k on the imaginary
- * axis, (A - sigma_k I)^-1 through a complex UMFPACK factorisation; each run's nev nearest
+ * Method: ARPACK shift-invert; for a band from 0 the first run about a real shift just left
+ * of 0 (dnaupd/dneupd, a real LU: both members of each pair at half a complex run's cost),
+ * then znaupd/zneupd about shifts sigma_k = i w_k on the imaginary axis, (A - sigma_k I)^-1
+ * through a complex UMFPACK factorisation (velocities eliminated when A has the tyre's
+ * kinematic rows: linear/kinematic_lu.h); each run's nev nearest
  * eigenvalues are trusted inside the disk they fill, disks are merged (one-to-one matching
  * of the copies two runs share) until their slabs of the rectangle cover the band. When
  * even 4 nev_per_shift eigenvalues do not reach across the strip, the strip is split into
@@ -36,7 +39,7 @@ typedef struct rt_eig_opts {
     double max_decay;        /* |Re(lambda)| bound [1/s]; 0: 0.05 * 2 pi fmax (5 % damping at fmax) */
     int max_modes;           /* capacity of lambda[] and vec[] (required, >= 1) */
     double tol;              /* ARPACK relative tolerance; 0: 1e-12 */
-    int nev_per_shift;       /* eigenvalues requested per shift; 0: 40 (grows to 4x where they are dense) */
+    int nev_per_shift;       /* eigenvalues requested per shift; 0: 32 (grows to 4x where they are dense) */
     int dense_max;           /* LAPACK dgeev for n <= dense_max; 0: 600; negative: never */
     int transpose;           /* 1: the eigenpairs of A^T (A's left eigenvectors, conjugated), from A's own
                               * factorisations with transposed solves (the kinematic LU serves) */
@@ -80,16 +83,31 @@ typedef struct rt_eig_stats {
 int rt_eig_band(const rt_sparse *A, const rt_eig_opts *o, int *nfound, double complex *lambda, double complex *vec,
                 rt_eig_stats *stats, rt_err *e);
 
+/** The factorisations of a band search's shifts (rt_eig_band_kept), for rt_eig_left_vectors. */
+typedef struct rt_eig_kept rt_eig_kept;
+
+/**
+ * rt_eig_band, and the accepted shifts' factorisations (with their nev) kept in *kept (free
+ * with rt_eig_kept_free; NULL on error). They refer to A's arrays, which must outlive *kept.
+ * Memory: one LU per shift (about 150 MB each on the shipped mesh).
+ */
+int rt_eig_band_kept(const rt_sparse *A, const rt_eig_opts *o, int *nfound, double complex *lambda,
+                     double complex *vec, rt_eig_stats *stats, rt_eig_kept **kept, rt_err *e);
+
+void rt_eig_kept_free(rt_eig_kept *kept);
+
 /**
  * Left eigenvectors of A for the eigenvalues lambda[0..nm-1] (as rt_eig_band returned them, with
  * the options o it was given): the band search on A^T (o->transpose) with the same options,
  * each lambda matched to the nearest eigenvalue found within 1e-6 of its modulus (and of the
  * band's scale); W[k] = conj(u) of that eigenvector (w^H A = lambda w^H), unit 2-norm, not yet
  * biorthonormalised (rt_tf_modal_build does that). ROTYRE_E_SOLVER names an eigenvalue that
- * found no partner. Costs one more band search (the same number of factorisations), instead
- * of one complex LU per mode (rt_tf_left_vectors).
+ * found no partner. With kept (from rt_eig_band_kept on this A with these options): ARPACK on
+ * A^T at the same shifts with the same nev, by transposed solves of the kept factorisations
+ * (no factorisation at all); without: one more band search (as many factorisations as the
+ * modes' own). Either instead of one complex LU per mode (rt_tf_left_vectors).
  */
-int rt_eig_left_vectors(const rt_sparse *A, const rt_eig_opts *o, int nm, const double complex *lambda,
-                        double complex *W, rt_eig_stats *stats, rt_err *e);
+int rt_eig_left_vectors(const rt_sparse *A, const rt_eig_opts *o, rt_eig_kept *kept, int nm,
+                        const double complex *lambda, double complex *W, rt_eig_stats *stats, rt_err *e);
 
 #endif

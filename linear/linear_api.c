@@ -395,9 +395,10 @@ int rotyre_linear_output_index(const rotyre_linear *m, const char *name)
     return m && m->have ? name_index(m->output_names, m->sys.ny, name) : -1;
 }
 
-/* every mode of A in 0-band Hz (lam, V malloc'd) */
+/* every mode of A in 0-band Hz (lam, V malloc'd); kept (optional): the search's factorisations,
+ * for left_from_kept */
 static int modes_of(const rt_lti *sys, double band, double decay, int cap, int *nm, double complex **lam,
-                    double complex **V, rt_err *e)
+                    double complex **V, rt_eig_kept **kept, rt_err *e)
 {
     const int n = sys->nx;
     *nm = 0;
@@ -410,9 +411,26 @@ static int modes_of(const rt_lti *sys, double band, double decay, int cap, int *
     rt_sparse As = {n, sys->A.p, sys->A.i, sys->A.x};
     rt_eig_opts eo = {.fmin_hz = 0, .fmax_hz = band, .max_modes = cap, .max_decay = decay};
     rt_eig_stats es;
-    const int st = rt_eig_band(&As, &eo, nm, *lam, *V, &es, e);
+    const int st = kept ? rt_eig_band_kept(&As, &eo, nm, *lam, *V, &es, kept, e) : rt_eig_band(&As, &eo, nm, *lam, *V, &es, e);
     if (st) free(*lam), free(*V), *lam = *V = NULL;
     return st;
+}
+
+/* the left eigenvectors from modes_of's kept factorisations, biorthonormal to V as
+ * rt_tf_left_vectors gives them (malloc'd), or NULL when that search fails to pair every mode:
+ * inverse iteration (one LU per mode) takes over */
+static double complex *left_from_kept(const rt_lti *sys, rt_eig_kept *kept, double band, double decay, int cap, int nm,
+                                      const double complex *lam, const double complex *V)
+{
+    double complex *W = nm > 0 ? malloc((size_t)nm * sys->nx * sizeof *W) : NULL;
+    if (!W) return NULL;
+    rt_sparse As = {sys->nx, sys->A.p, sys->A.i, sys->A.x};
+    rt_eig_opts eo = {.fmin_hz = 0, .fmax_hz = band, .max_modes = cap, .max_decay = decay};
+    rt_err le = {{0}};
+    if (rt_eig_left_vectors(&As, &eo, kept, nm, lam, W, NULL, &le) ||
+        rt_tf_left_biorthonormalise(sys, nm, lam, V, W, NULL, NULL, &le))
+        free(W), W = NULL;
+    return W;
 }
 
 /* modal: every mode of A up to modal_fmax_hz (default 1.4 x the top frequency, at least 350
@@ -426,14 +444,20 @@ static int tf_modal(const rt_lti *sys, const rotyre_tf_opts *o, int nf, const do
     double complex *lam, *V;
     int nm = 0;
     double t0 = rt_wall_seconds();
-    int st = modes_of(sys, band, 0.15 * 2 * M_PI * band, o->max_modes > 0 ? o->max_modes : 800, &nm, &lam, &V, e);
+    const int cap = o->max_modes > 0 ? o->max_modes : 800;
+    const double decay = 0.15 * 2 * M_PI * band;
+    rt_eig_kept *kept = NULL;
+    int st = modes_of(sys, band, decay, cap, &nm, &lam, &V, &kept, e);
     ts->wall_modes_s = rt_wall_seconds() - t0;
     ts->modes = nm;
     if (!st) {
         rt_tf_modal md;
         rt_tf_modal_opts mo = {.residual_points = 8, .residual_fmax_hz = ftop > 0 ? ftop : band};
         t0 = rt_wall_seconds();
-        st = rt_tf_modal_build(&md, sys, nm, lam, V, NULL, &mo, e);
+        double complex *W = left_from_kept(sys, kept, band, decay, cap, nm, lam, V);
+        rt_eig_kept_free(kept), kept = NULL;
+        st = rt_tf_modal_build(&md, sys, nm, lam, V, W, &mo, e);
+        free(W);
         ts->wall_build_s = rt_wall_seconds() - t0;
         if (!st) {
             t0 = rt_wall_seconds();
@@ -511,7 +535,10 @@ int rt_linear_modal_linsim(const rt_lti *sys, const rotyre_linsim_opts *opts, rt
     /* a wide strip (damping ratios to 0.5 at the top of the band): the heavily damped
      * modes near the band (tread and bristles) are not quasi-static there, and a first-order
      * residual cannot stand in for them (theory §17.3; 0.15 gave 28 % too much Fx rms) */
-    int st = modes_of(sys, band, 0.5 * 2 * M_PI * band, opts->max_modes > 0 ? opts->max_modes : 800, &nm, &lam, &V, e);
+    const int cap = opts->max_modes > 0 ? opts->max_modes : 800;
+    const double decay = 0.5 * 2 * M_PI * band;
+    rt_eig_kept *kept = NULL;
+    int st = modes_of(sys, band, decay, cap, &nm, &lam, &V, &kept, e);
     if (ts) ts->wall_modes_s = rt_wall_seconds() - t1, ts->modes = nm;
     rt_tf_modal md;
     memset(&md, 0, sizeof md);
@@ -519,9 +546,12 @@ int rt_linear_modal_linsim(const rt_lti *sys, const rotyre_linsim_opts *opts, rt
     /* left eigenvectors once, then the residual of the modes left out to first order,
      * R0 + s R1 matched at 0.7 of the band (a D and a D' correction: time-domain ready) */
     rt_tf_modal_opts mo = {.residual_points = 1, .residual_fmax_hz = 0.7 * band};
-    if (!st && !(W = malloc((size_t)nm * sys->nx * sizeof *W)))
-        st = rt_err_set(e, ROTYRE_E_NOMEM, "modal linear simulation: out of memory");
-    if (!st) st = rt_tf_left_vectors(sys, nm, lam, V, W, NULL, NULL, e);
+    if (!st && !(W = left_from_kept(sys, kept, band, decay, cap, nm, lam, V))) {
+        if (!(W = malloc((size_t)nm * sys->nx * sizeof *W)))
+            st = rt_err_set(e, ROTYRE_E_NOMEM, "modal linear simulation: out of memory");
+        if (!st) st = rt_tf_left_vectors(sys, nm, lam, V, W, NULL, NULL, e);
+    }
+    rt_eig_kept_free(kept);
     if (!st) st = rt_tf_modal_build(&md, sys, nm, lam, V, W, &mo, e);
     rt_linsim_modes mb = {nm, lam, V, W, md.nres ? md.pres : md.r, md.nres ? md.qres : NULL};
     if (!st) st = rt_linsim_create_modal(sim, sys, &mb, opts->dt, NULL, e);

@@ -6,9 +6,10 @@
  * LUs, the secant on Fz run to 1e-10; tests/data/linear_coarse_ref.txt): the steady state
  * within 1e-6 of its largest entry (measured 1e-13), each eigenvalue within 1e-6 of its
  * modulus (4e-8), G within 5e-6 of each output's peak (7e-7; the bound is the linearisation's
- * round-off, below). Also: the left eigenvectors from the band search on A^T
- * (rt_eig_left_vectors) against inverse iteration (one LU per mode), biorthonormalised, and
- * the modal G built with each (round-off).
+ * round-off, below). Also: the left eigenvectors of A^T (rt_eig_left_vectors) at the band
+ * search's kept shifts (transposed solves of its factorisations) and from a band search of
+ * their own, each against inverse iteration (one LU per mode), biorthonormalised, and the
+ * modal G built with each (round-off).
  * Usage: test_linear_reference TYRE.tir REF.txt       compare
  *        test_linear_reference TYRE.tir REF.txt --write   write the reference (run once, old code)
  */
@@ -61,15 +62,19 @@ static int compute(rotyre_tyre *t, figures *f)
     f->lam = malloc(CAP * sizeof *f->lam);
     double complex *V = malloc((size_t)CAP * s->nx * sizeof *V);
     rt_eig_stats es;
-    st = rt_eig_band(&A, &eo, &f->nm, f->lam, V, &es, &e);
+    rt_eig_kept *kept = NULL;
+    st = rt_eig_band_kept(&A, &eo, &f->nm, f->lam, V, &es, &kept, &e);
     CHECK_MSG(!st, "modes: %s", e.msg);
     /* the left eigenvectors two ways: the band search on A^T, and inverse iteration (one LU
      * per mode); the modal G of the one within round-off of the other's */
-    if (!st) {
+    for (int way = 0; !st && way < 2; ++way) {
         const int n = s->nx;
+        const char *how = way ? "a band search of A^T" : "A^T at the kept shifts";
         double complex *W1 = malloc((size_t)f->nm * n * sizeof *W1), *W2 = malloc((size_t)f->nm * n * sizeof *W2);
-        st = rt_eig_left_vectors(&A, &eo, f->nm, f->lam, W1, NULL, &e);
-        CHECK_MSG(!st, "left eigenvectors (A^T): %s", e.msg);
+        rt_eig_stats ls;
+        st = rt_eig_left_vectors(&A, &eo, way ? NULL : kept, f->nm, f->lam, W1, &ls, &e);
+        CHECK_MSG(!st, "left eigenvectors (%s): %s", how, e.msg);
+        if (!way) CHECK_MSG(ls.factorisations == 0, "the kept shifts' left search factorised %d times", ls.factorisations);
         rt_tf_modal_opts mo = {.residual_points = 8, .residual_fmax_hz = 350};
         if (!st) st = rt_tf_left_vectors(s, f->nm, f->lam, V, W2, &mo, NULL, &e);
         CHECK_MSG(!st, "left eigenvectors (inverse iteration): %s", e.msg);
@@ -83,7 +88,7 @@ static int compute(rotyre_tyre *t, figures *f)
                 d = fmax(d, cabs(W1[(size_t)k * n + q] - W2[(size_t)k * n + q])), w = fmax(w, cabs(W2[(size_t)k * n + q]));
             wd = fmax(wd, d / w);
         }
-        fprintf(stderr, "left eigenvectors, A^T against inverse iteration: largest difference %.2g\n", wd);
+        fprintf(stderr, "left eigenvectors, %s against inverse iteration: largest difference %.2g\n", how, wd);
         CHECK(!st && wd < 1e-7);
         rt_tf_modal m1, m2;
         memset(&m1, 0, sizeof m1), memset(&m2, 0, sizeof m2);
@@ -101,12 +106,13 @@ static int compute(rotyre_tyre *t, figures *f)
                 peak = fmax(peak, cabs(G2[q])), d = fmax(d, cabs(G1[q] - G2[q]));
             worst = fmax(worst, d / peak);
         }
-        fprintf(stderr, "modal G with the left eigenvectors of A^T against inverse iteration: %.2g of an output's peak\n",
-                worst);
+        fprintf(stderr, "modal G with the left eigenvectors (%s) against inverse iteration: %.2g of an output's peak\n",
+                how, worst);
         CHECK(!st && worst < 1e-8);
         rt_tf_modal_free(&m1), rt_tf_modal_free(&m2);
         free(W1), free(W2), free(G1), free(G2);
     }
+    rt_eig_kept_free(kept);
     free(V);
     f->nu = s->nu, f->ny = s->ny;
     f->G = malloc((size_t)NF * s->nu * s->ny * sizeof *f->G);
