@@ -19,7 +19,7 @@
  * Peak memory: the process's resident peak after each figure. Prints a table; --json one JSON
  * object. Not a test.
  *   linear [--json] [--tyre FILE.tir] [--load N] [--speed V] [--jobs N] [--coarse] [--campbell]
- *          [--left-transposed | --left-inverse]
+ *          [--left-transposed | --left-inverse] [--residual-points K (8)]
  */
 #include <complex.h>
 #include <math.h>
@@ -174,19 +174,21 @@ int main(int argc, char **argv)
     const char *tyre = ROTYRE_DEFAULT_TYRE;
     double load = 4000, speed = 20;
     int json = 0, coarse = 0, jobs = 2, do_campbell = 0, left = 0; /* 0 kept shifts, 1 own A^T search, 2 inverse */
+    int res_points = 8; /* the dynamic residual's nodes, as rotyre tf --method modal */
     for (int i = 1; i < argc; ++i) {
         if (!strcmp(argv[i], "--json")) json = 1;
         else if (!strcmp(argv[i], "--coarse")) coarse = 1;
         else if (!strcmp(argv[i], "--campbell")) do_campbell = 1;
         else if (!strcmp(argv[i], "--left-transposed")) left = 1;
         else if (!strcmp(argv[i], "--left-inverse")) left = 2;
+        else if (!strcmp(argv[i], "--residual-points") && i + 1 < argc) res_points = atoi(argv[++i]);
         else if (!strcmp(argv[i], "--tyre") && i + 1 < argc) tyre = argv[++i];
         else if (!strcmp(argv[i], "--load") && i + 1 < argc) load = atof(argv[++i]);
         else if (!strcmp(argv[i], "--speed") && i + 1 < argc) speed = atof(argv[++i]);
         else if (!strcmp(argv[i], "--jobs") && i + 1 < argc) jobs = atoi(argv[++i]);
         else {
             fprintf(stderr, "usage: linear [--json] [--tyre FILE.tir] [--load N] [--speed V] [--jobs N] [--coarse] "
-                            "[--campbell] [--left-transposed | --left-inverse]\n");
+                            "[--campbell] [--left-transposed | --left-inverse] [--residual-points K]\n");
             return 2;
         }
     }
@@ -261,7 +263,7 @@ int main(int argc, char **argv)
     int st_r = st || !W;
     double max_err = NAN, left_s = NAN;
     if (!st_r) {
-        rt_tf_modal_opts mo = {.residual_points = 8, .residual_fmax_hz = 350};
+        rt_tf_modal_opts mo = {.residual_points = res_points, .residual_fmax_hz = 350};
         t0 = now();
         /* the left eigenvectors as the product takes them: A^T at the modes' kept shifts (no
          * factorisation); --left-transposed: a band search on A^T of their own; --left-inverse:
