@@ -263,7 +263,7 @@ int main(int argc, char **argv)
     int st_r = st || !W;
     double max_err = NAN, left_s = NAN;
     if (!st_r) {
-        rt_tf_modal_opts mo = {.residual_points = res_points, .residual_fmax_hz = 350};
+        rt_tf_modal_opts mo = {.residual_points = res_points, .residual_fmax_hz = 350, .jobs = jobs};
         t0 = now();
         /* the left eigenvectors as the product takes them: A^T at the modes' kept shifts (no
          * factorisation); --left-transposed: a band search on A^T of their own; --left-inverse:

@@ -452,7 +452,8 @@ static int tf_modal(const rt_lti *sys, const rotyre_tf_opts *o, int nf, const do
     ts->modes = nm;
     if (!st) {
         rt_tf_modal md;
-        rt_tf_modal_opts mo = {.residual_points = 8, .residual_fmax_hz = ftop > 0 ? ftop : band};
+        rt_tf_modal_opts mo = {.residual_points = 8, .residual_fmax_hz = ftop > 0 ? ftop : band,
+                               .jobs = o->jobs > 0 ? o->jobs : 1};
         t0 = rt_wall_seconds();
         double complex *W = left_from_kept(sys, kept, band, decay, cap, nm, lam, V);
         rt_eig_kept_free(kept), kept = NULL;

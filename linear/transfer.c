@@ -668,14 +668,35 @@ int rt_tf_modal_build(rt_tf_modal *m, const rt_lti *s, int nmodes, const double 
         }
         m->nres = K, m->w_res = 2 * M_PI * o->residual_fmax_hz;
         if (K == 1 && !(m->w_res > 0)) m->w_res = auto_wref(nmodes, lambda, scale);
-        for (int j = 0; j < K && !st; ++j) {
+        double fj[RT_TF_MAX_RES];
+        for (int j = 0; j < K; ++j) {
             const double th = (2 * j + 1) * M_PI / (2 * K);
             m->xres[j] = K == 1 ? m->w_res * m->w_res : m->w_res * m->w_res * 0.5 * (1 + cos(th));
             m->bres[j] = (j % 2 ? -1 : 1) * sin(th);
+            fj[j] = sqrt(m->xres[j]) / (2 * M_PI);
+        }
+        /* the nodes' exact G first, on o->jobs threads, each with its own factorisations (at
+         * s = i 2 pi f_j: the same G for any number of threads, to the last bit) */
+        double complex *Gn = malloc((size_t)K * blk * sizeof *Gn);
+        if (!Gn) {
+            st = rt_err_set(e, ROTYRE_E_NOMEM, "modal transfer function: out of memory");
+            goto done;
+        }
+        rt_tf_stats ns;
+        memset(&ns, 0, sizeof ns);
+        st = rt_tf_exact_run_jobs(s, K, fj, RT_TF_SIDE_AUTO, o->jobs > 1 ? o->jobs : 1, Gn, &ns, e);
+        m->factorisations += ns.factorisations;
+        if (st) {
+            free(Gn);
+            rt_err_prefix(e, st, "modal transfer function: the dynamic residual's nodes");
+            goto done;
+        }
+        for (int j = 0; j < K && !st; ++j) {
             const double wj = sqrt(m->xres[j]);
-            st = rt_tf_exact_at(&x, CMPLX(0, wj), G1, e);
+            memcpy(G1, Gn + (size_t)j * blk, blk * sizeof *G1);
             if (!st) st = modal_at(m, CMPLX(0, wj), 0, G2, e);
             if (st) {
+                free(Gn);
                 rt_err_prefix(e, st, "modal transfer function: the dynamic residual at %g Hz", wj / (2 * M_PI));
                 goto done;
             }
@@ -684,6 +705,7 @@ int rt_tf_modal_build(rt_tf_modal *m, const rt_lti *s, int nmodes, const double 
                 m->qres[(size_t)j * blk + q] = cimag(G1[q] - G2[q]) / wj;
             }
         }
+        free(Gn);
         m->s_ref = CMPLX(0, m->w_res), m->corrected = 1;
     }
     /* the residual: static */
@@ -707,7 +729,7 @@ int rt_tf_modal_build(rt_tf_modal *m, const rt_lti *s, int nmodes, const double 
         m->s_ref = s0, m->corrected = 1;
     }
 done:
-    m->factorisations = x.st.factorisations;
+    m->factorisations += x.st.factorisations;
     rt_tf_exact_free(&x);
     free(G1), free(G2);
     if (st) rt_tf_modal_free(m);

@@ -132,6 +132,8 @@ typedef struct rt_tf_modal_opts {
      * All w_j > 0: no evaluation at s = 0, so a singular A needs no special care. */
     int residual_points;
     double residual_fmax_hz;
+    int jobs; /* threads for the dynamic residual's exact evaluations (rt_tf_exact_run_jobs: the
+               * same model for any number, to the last bit); 0 or 1: one */
 } rt_tf_modal_opts;
 
 /** The modal model: everything G_m(s) needs, independent of nx. */

@@ -109,6 +109,26 @@ static int compute(rotyre_tyre *t, figures *f)
         fprintf(stderr, "modal G with the left eigenvectors (%s) against inverse iteration: %.2g of an output's peak\n",
                 how, worst);
         CHECK(!st && worst < 1e-8);
+        /* the dynamic residual's nodes on 2 threads: the same model to the last bit */
+        if (!st && !way) {
+            rt_tf_modal m3;
+            memset(&m3, 0, sizeof m3);
+            rt_tf_modal_opts mo2 = mo;
+            mo2.jobs = 2;
+            st = rt_tf_modal_build(&m3, s, f->nm, f->lam, V, W1, &mo2, &e);
+            CHECK_MSG(!st, "modal G, residual on 2 threads: %s", e.msg);
+            double wj = 0;
+            if (!st) st = rt_tf_modal_eval(&m3, NF, freqs, G2, &e);
+            for (int out = 0; !st && out < s->ny; ++out) {
+                double peak = 0, d = 0;
+                for (size_t q = (size_t)out; q < NF * blk; q += (size_t)s->ny)
+                    peak = fmax(peak, cabs(G1[q])), d = fmax(d, cabs(G1[q] - G2[q]));
+                wj = fmax(wj, d / peak);
+            }
+            fprintf(stderr, "modal G, the residual's nodes on 2 threads against one: %.2g of an output's peak\n", wj);
+            CHECK(!st && wj == 0); /* each node's G is one thread's computation, whichever thread */
+            rt_tf_modal_free(&m3);
+        }
         rt_tf_modal_free(&m1), rt_tf_modal_free(&m2);
         free(W1), free(W2), free(G1), free(G2);
     }
