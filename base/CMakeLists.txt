@@ -2,7 +2,7 @@
 # the Welch spectral estimator (FFTW) and spectral peak picking used by roads, linear and
 # the validation jobs.
 add_library(rotyre_base STATIC rt_error.c rt_file.c teim.c name_set.c api_common.c welch.c spectrum_peak.c resonance_peaks.c
-            libguard.c)
+            libguard.c malloc_policy.c)
 target_include_directories(rotyre_base PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # libfftw3_threads: fftw_make_planner_thread_safe (libguard.c); Threads: the guards' mutexes
 find_package(Threads REQUIRED)

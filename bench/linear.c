@@ -19,7 +19,9 @@
  * Peak memory: the process's resident peak after each figure. Prints a table; --json one JSON
  * object. Not a test.
  *   linear [--json] [--tyre FILE.tir] [--load N] [--speed V] [--jobs N] [--coarse] [--campbell]
- *          [--left-transposed | --left-inverse] [--residual-points K (8)]
+ *          [--left-transposed | --left-inverse] [--residual-points K (8)] [--system-malloc]
+ * (--system-malloc: glibc's default allocator policy instead of the programs' one,
+ * base/malloc_policy.h, for the before/after of that policy in one session)
  */
 #include <complex.h>
 #include <math.h>
@@ -30,6 +32,7 @@
 #include <sys/resource.h>
 #include <time.h>
 
+#include "malloc_policy.h"
 #include "eig_band.h"
 #include "linearise.h"
 #include "linsim.h"
@@ -171,6 +174,10 @@ static int campbell(const char *tyre, int coarse, double load, int jobs, int *mo
 
 int main(int argc, char **argv)
 {
+    /* the programs' allocator policy (base/malloc_policy.h); --system-malloc measures without */
+    int system_malloc = 0;
+    for (int i = 1; i < argc; ++i) system_malloc |= !strcmp(argv[i], "--system-malloc");
+    if (!system_malloc) rt_malloc_policy_for_programs();
     const char *tyre = ROTYRE_DEFAULT_TYRE;
     double load = 4000, speed = 20;
     int json = 0, coarse = 0, jobs = 2, do_campbell = 0, left = 0; /* 0 kept shifts, 1 own A^T search, 2 inverse */
@@ -182,13 +189,14 @@ int main(int argc, char **argv)
         else if (!strcmp(argv[i], "--left-transposed")) left = 1;
         else if (!strcmp(argv[i], "--left-inverse")) left = 2;
         else if (!strcmp(argv[i], "--residual-points") && i + 1 < argc) res_points = atoi(argv[++i]);
+        else if (!strcmp(argv[i], "--system-malloc")) continue;
         else if (!strcmp(argv[i], "--tyre") && i + 1 < argc) tyre = argv[++i];
         else if (!strcmp(argv[i], "--load") && i + 1 < argc) load = atof(argv[++i]);
         else if (!strcmp(argv[i], "--speed") && i + 1 < argc) speed = atof(argv[++i]);
         else if (!strcmp(argv[i], "--jobs") && i + 1 < argc) jobs = atoi(argv[++i]);
         else {
             fprintf(stderr, "usage: linear [--json] [--tyre FILE.tir] [--load N] [--speed V] [--jobs N] [--coarse] "
-                            "[--campbell] [--left-transposed | --left-inverse] [--residual-points K]\n");
+                            "[--campbell] [--left-transposed | --left-inverse] [--residual-points K] [--system-malloc]\n");
             return 2;
         }
     }

@@ -16,6 +16,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "malloc_policy.h"
 #include "rotyre/rotyre.h"
 
 static double now(void)
@@ -86,6 +87,7 @@ static double drive(const stepper_ops *ops, void *sim, long n, double dt, double
 
 int main(int argc, char **argv)
 {
+    rt_malloc_policy_for_programs(); /* base/malloc_policy.h */
     const char *tyre = ROTYRE_DEFAULT_TYRE;
     double duration = 1.0, host_step = 1e-3, shell_duration = 0.05;
     int json = 0, modal = 0;

@@ -20,6 +20,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "malloc_policy.h"
 #include "eig_band.h"
 #include "lti.h"
 #include "rotyre/rotyre.h"
@@ -137,6 +138,7 @@ static int build(int N, double f_hi, rt_lti *s, rt_err *e)
 
 int main(int argc, char **argv)
 {
+    rt_malloc_policy_for_programs(); /* base/malloc_policy.h */
     int json = 0, N = 5000, nf = 1000;
     for (int i = 1; i < argc; ++i) {
         if (!strcmp(argv[i], "--json")) json = 1;

@@ -15,6 +15,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "malloc_policy.h"
 #include "poster_signal.h"
 #include "rotyre/rotyre.h"
 #include "welch.h"
@@ -42,6 +43,7 @@ static int keep(void *user, const rotyre_sample *s)
 
 int main(int argc, char **argv)
 {
+    rt_malloc_policy_for_programs(); /* base/malloc_policy.h */
     const char *tyre = ROTYRE_DEFAULT_TYRE;
     double load = 4000, speed = 0, duration = 2.0;
     int json = 0, exact = 0;

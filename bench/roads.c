@@ -13,6 +13,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "malloc_policy.h"
 #include "road.h"
 #include "rotyre/rotyre.h"
 
@@ -113,6 +114,7 @@ static void run_grid(const rt_grid *g, const pts *p, double secs, const char *ro
 
 int main(int argc, char **argv)
 {
+    rt_malloc_policy_for_programs(); /* base/malloc_policy.h */
     int json = 0;
     double secs = 0.5;
     const char *crg = ROTYRE_SOURCE_DIR "/tests/data/opencrg/crg-bin/belgian_block.crg";

@@ -15,6 +15,7 @@
 #include <string.h>
 #include <sys/resource.h>
 
+#include "malloc_policy.h"
 #include "rotyre/rotyre.h"
 
 #ifndef ROTYRE_SOURCE_DIR
@@ -55,6 +56,7 @@ static void run(result *r, const char *tyre_file, rotyre_road *road, const rotyr
 
 int main(int argc, char **argv)
 {
+    rt_malloc_policy_for_programs(); /* base/malloc_policy.h */
     int json = 0;
     double poster_T = 1.0;
     const char *tyre = ROTYRE_SOURCE_DIR "/data/tyres/205_55R16.tir";

@@ -1,11 +1,13 @@
 /*
- * rotyre demo: the whole chain on the default tyre into one folder with report.md (issue 7):
+ * rotyre demo: the whole chain on the default tyre into one folder with report.md (issues 7, 22):
  * static, steady rolling at 20 m/s, modes, Campbell, the linear model's G, and the linear
  * model against the nonlinear tyre on the poster, a sine road and the cleat. Two worker
- * processes (2 cores). The static load runs on the tyre's own mesh; everything after it on the
- * default tyre's coarse mesh (data/tyres/test_coarse.tir, the same tyre on 24 x 13 nodes) so that
- * the demo stays in minutes: on the shipped mesh one steady state at 20 m/s alone takes about
- * 400 s with two running. `make validation` runs the chain on the shipped mesh.
+ * processes (2 cores). The linear route (static, steady, modes, Campbell, the linear model and
+ * its transfer functions) runs on the tyre's own mesh (seconds each since issue 22); the
+ * comparisons, nonlinear transient and its linear model both, on the default tyre's coarse mesh
+ * (data/tyres/test_coarse.tir, the same tyre on 24 x 13 nodes), since the shipped transient runs
+ * about 600 x slower than real time (issue 24). `make validation` runs the whole chain on the
+ * shipped mesh.
  */
 #include <ctype.h>
 #include <math.h>
@@ -150,11 +152,11 @@ static int run_step(const step *s, const char *tyre, const char *coarse, const c
 static const step CHAIN_A[] = {
     {"static load", job_static, BOTH, NULL, {"static", "--tyre", "{T}", "--load", "4000", "--out", "{O}/static", NULL}},
     {"steady rolling at 20 m/s", job_steady, BOTH, NULL,
-     {"steady", "--tyre", "{C}", "--load", "4000", "--speed", "20", "--out", "{O}/steady", NULL}},
+     {"steady", "--tyre", "{T}", "--load", "4000", "--speed", "20", "--out", "{O}/steady", NULL}},
     {"modes at 20 m/s", job_modes, BOTH, NULL,
-     {"modes", "--tyre", "{C}", "--load", "4000", "--speed", "20", "--fmax", "250", "--out", "{O}/modes", NULL}},
+     {"modes", "--tyre", "{T}", "--load", "4000", "--speed", "20", "--fmax", "250", "--out", "{O}/modes", NULL}},
     {"Campbell table", job_campbell, BOTH, NULL,
-     {"campbell", "--tyre", "{C}", "--load", "4000", "--speeds", "0,20", "--out", "{O}/campbell", NULL}},
+     {"campbell", "--tyre", "{T}", "--load", "4000", "--speeds", "0,20", "--out", "{O}/campbell", NULL}},
     {"road at 10 m/s: nonlinear roll against the linear patch model", job_compare, BOTH, NULL,
      {"compare", "road", "--tyre", "{C}", "--speeds", "10", "--duration", "0.3", "--out", "{O}/compare-road", NULL}},
     {"road at 20 m/s: nonlinear roll against the linear patch model", job_compare, VALIDATION_ONLY, NULL,
@@ -165,7 +167,7 @@ static const step CHAIN_A[] = {
 };
 static const step CHAIN_B[] = {
     {"linear model at 20 m/s", job_linearise, BOTH, "model.mat",
-     {"linearise", "--tyre", "{C}", "--load", "4000", "--speed", "20", "--out", "{O}/linear", NULL}},
+     {"linearise", "--tyre", "{T}", "--load", "4000", "--speed", "20", "--out", "{O}/linear", NULL}},
     {"transfer functions", job_tf, BOTH, NULL,
      {"tf", "--model", "{O}/linear/model.mat", "--inputs", "ground_z,patch_10_2", "--outputs", "Fx,Fz", "--fmin", "1",
       "--fmax", "250", "--nf", "250", "--method", "modal", "--out", "{O}/tf", NULL}},
@@ -355,8 +357,10 @@ static int write_report(const chain_opts *o, const char *report, double wall)
     if (report) snprintf(path, sizeof path, "%s", report);
     cli_file report_file, *r = &report_file;
     if (cli_file_open(r, "demo", NULL, path)) return -1;
-    cli_file_printf(r, "# rotyre %s: the default tyre end to end\n\nTyre `%s` for the static load; everything after it on "
-               "`%s`. rotyre %s, %.0f s wall on %s (`rotyre demo%s%s`)%s. Method: `docs/theory.md`.\n",
+    cli_file_printf(r, "# rotyre %s: the default tyre end to end\n\nTyre `%s` for the linear route (static load, steady "
+               "rolling, modes, Campbell, the linear model and its transfer functions); the comparisons, the nonlinear "
+               "transient and its linear model both, on `%s` (the shipped mesh's transient runs about 600 x slower "
+               "than real time). rotyre %s, %.0f s wall on %s (`rotyre demo%s%s`)%s. Method: `docs/theory.md`.\n",
             o->validation ? "validation" : "demo", tyre, coarse, rotyre_version(), wall,
             o->serial ? "one process" : "two worker processes", o->validation ? " --validation" : "",
             o->resume ? " --resume" : "", o->resume ? ", not counting the steps kept from earlier runs" : "");

@@ -3,6 +3,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "malloc_policy.h"
 #include "jobs.h"
 #include "rotyre/rotyre.h"
 
@@ -47,6 +48,7 @@ static int stdout_checked(int rc)
 
 int main(int argc, char **argv)
 {
+    rt_malloc_policy_for_programs(); /* base/malloc_policy.h */
     if (argc < 2) {
         usage(stderr);
         return 2;
