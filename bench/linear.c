@@ -14,8 +14,9 @@
  *                   evaluation at 1000 frequencies; its largest error against exact G over the
  *                   100 frequencies, every input, per output of that output's peak
  *   linsim          5 s at 10 kHz of the reduced (modal) model, ground_z input
- *   campbell        (--campbell) steady state, linear model and modes at 0, 5, ..., 40 m/s on
- *                   --jobs threads (the ARPACK runs queue: one at a time per process)
+ *   campbell        (--campbell) rotyre_campbell_run: steady state (each speed from the preload),
+ *                   linear model and modes in 1-350 Hz at 0, 5, ..., 40 m/s on --jobs worker
+ *                   threads (the ARPACK runs queue: one at a time per process)
  * Peak memory: the process's resident peak after each figure. Prints a table; --json one JSON
  * object. Not a test.
  *   linear [--json] [--tyre FILE.tir] [--load N] [--speed V] [--jobs N] [--coarse] [--campbell]
@@ -25,7 +26,6 @@
  */
 #include <complex.h>
 #include <math.h>
-#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -105,71 +105,20 @@ static rotyre_tyre *load_tyre(const char *path, int coarse, rt_err *e)
     return t;
 }
 
-/* ---- Campbell on threads: each thread continues its own steady state along its speeds ---- */
-typedef struct camp_job {
-    const char *tyre;
-    int coarse;
-    double load;
-    int tid, jobs, nspeeds, status, modes;
-    const double *speeds;
-    rt_err e;
-} camp_job;
-
-static void *camp_run(void *arg)
-{
-    camp_job *j = arg;
-    rt_rolling R;
-    memset(&R, 0, sizeof R);
-    rotyre_tyre *t = load_tyre(j->tyre, j->coarse, &j->e); /* each thread its own tyre */
-    j->status = t ? rt_rolling_init(&R, t, NULL, &j->e) : ROTYRE_E_ARG;
-    double complex *lam = malloc(MODE_CAP * sizeof *lam);
-    for (int k = j->tid; !j->status && k < j->nspeeds; k += j->jobs) {
-        rt_rolling_opts ro = {j->speeds[k], j->load, 0, 0};
-        j->status = rt_rolling_solve(&R, &ro, &j->e);
-        rt_linear L;
-        rt_lin_opts lo = {.rim = RT_LIN_RIM_FREE};
-        if (!j->status) j->status = rt_linearise(&R.E, R.y, &lo, &L, &j->e);
-        if (j->status) break;
-        const int n = L.sys.nx;
-        double complex *V = malloc((size_t)MODE_CAP * n * sizeof *V);
-        rt_sparse As = {n, L.sys.A.p, L.sys.A.i, L.sys.A.x};
-        rt_eig_opts eo = {.fmin_hz = 0, .fmax_hz = 350, .max_modes = MODE_CAP};
-        rt_eig_stats es;
-        int nm = 0;
-        j->status = V ? rt_eig_band(&As, &eo, &nm, lam, V, &es, &j->e) : ROTYRE_E_NOMEM;
-        j->modes += nm;
-        free(V);
-        rt_linear_free(&L);
-    }
-    free(lam);
-    rt_rolling_free(&R);
-    rotyre_tyre_free(t);
-    return NULL;
-}
-
+/* ---- Campbell: rotyre_campbell_run on `jobs` worker threads, 1-350 Hz ---------------------- */
 static int campbell(const char *tyre, int coarse, double load, int jobs, int *modes, rt_err *e)
 {
     const double speeds[9] = {0, 5, 10, 15, 20, 25, 30, 35, 40};
-    camp_job J[16];
-    pthread_t th[16];
-    if (jobs > 9) jobs = 9;
-    for (int k = 0; k < jobs; ++k)
-        J[k] = (camp_job){.tyre = tyre, .coarse = coarse, .load = load, .tid = k, .jobs = jobs, .nspeeds = 9,
-                          .speeds = speeds};
-    int started = 1;
-    while (started < jobs && !pthread_create(&th[started], NULL, camp_run, &J[started])) ++started;
-    camp_run(&J[0]);
-    for (int k = started; k < jobs; ++k) camp_run(&J[k]);
-    for (int k = 1; k < started; ++k) pthread_join(th[k], NULL);
+    rotyre_tyre *t = load_tyre(tyre, coarse, e);
+    if (!t) return ROTYRE_E_ARG;
+    rotyre_modes_opts o = {0, 1.0, 350.0, 0, load, 0, 0, NULL, jobs};
+    rotyre_modes_result res[9];
+    const int st = rotyre_campbell_run(t, &o, speeds, 9, res);
     *modes = 0;
-    for (int k = 0; k < jobs; ++k) {
-        *modes += J[k].modes;
-        if (J[k].status) {
-            *e = J[k].e;
-            return J[k].status;
-        }
-    }
-    return ROTYRE_OK;
+    for (int k = 0; !st && k < 9; ++k) *modes += res[k].n;
+    if (st) rt_err_set(e, st, "%s", rotyre_last_error(t));
+    rotyre_tyre_free(t);
+    return st;
 }
 
 int main(int argc, char **argv)

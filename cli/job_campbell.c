@@ -14,12 +14,14 @@
 static void help(FILE *f)
 {
     fprintf(f, "usage: rotyre campbell [--load N] [--speeds V1,V2,...] [--tyre FILE.tir] [--fmin HZ] [--fmax HZ]\n"
-               "                       [--out DIR]\n\n"
+               "                       [--jobs N] [--out DIR]\n\n"
                "Modes of the tyre rolling freely on a flat road (rotyre modes --load N --speed V) at each speed\n"
                "(default 0,10,20,30,40 m/s at the nominal load, band 5-130 Hz). Writes to DIR (default\n"
                "out/campbell): summary.json (campbell: [{speed_mps, spin_rad_s, modes: [...]}]),\n"
                "campbell.csv (speed_mps, freq_Hz, damping_ratio, name), campbell_tracked.csv (the lowest\n"
-               "fore-aft and vertical mode per speed) and campbell.png (gnuplot).\n");
+               "fore-aft and vertical mode per speed) and campbell.png (gnuplot). Each speed starts from the\n"
+               "static preload; --jobs: threads over the speeds (default the available cores; the same table\n"
+               "for any number).\n");
 }
 
 static int parse_speeds(const char *s, double *v, int *n)
@@ -115,6 +117,7 @@ int job_campbell(int argc, char **argv)
 {
     const char *tyre_file = cli_default_tyre(), *out = "out/campbell", *v;
     double speeds[MAX_SPEEDS] = {0, 10, 20, 30, 40}, load = NAN, fmin = 5, fmax = 130; /* load NAN: FNOMIN */
+    double jobsd = cli_available_cores();
     int ns = 5;
     for (int i = 1; i < argc; ++i) {
         int r;
@@ -133,6 +136,12 @@ int job_campbell(int argc, char **argv)
             if (r < 0 || cli_double("campbell", "--fmin", v, &fmin)) return 2;
         } else if ((r = cli_opt(argc, argv, &i, "--fmax", &v))) {
             if (r < 0 || cli_double("campbell", "--fmax", v, &fmax)) return 2;
+        } else if ((r = cli_opt(argc, argv, &i, "--jobs", &v))) {
+            if (r < 0 || cli_double("campbell", "--jobs", v, &jobsd)) return 2;
+            if (!(jobsd >= 1 && jobsd <= 256) || jobsd != floor(jobsd)) {
+                fprintf(stderr, "rotyre campbell: --jobs N, 1 to 256\n");
+                return 2;
+            }
         } else if ((r = cli_opt(argc, argv, &i, "--speeds", &v))) {
             if (r < 0) return 2;
             if (parse_speeds(v, speeds, &ns)) {
@@ -150,7 +159,7 @@ int job_campbell(int argc, char **argv)
     if (!t) return 1;
     if (isnan(load)) load = cli_nominal_load(t);
     const double w0 = rt_wall_seconds();
-    rotyre_modes_opts o = {0, fmin, fmax, 0, load, 0, 0, NULL};
+    rotyre_modes_opts o = {0, fmin, fmax, 0, load, 0, 0, NULL, (int)jobsd};
     rotyre_modes_result res[MAX_SPEEDS];
     memset(res, 0, sizeof res);
     cli_result r;

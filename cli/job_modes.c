@@ -111,7 +111,7 @@ static int write_summary(const char *out, const char *tyre_file, int unloaded, c
 int job_modes(int argc, char **argv)
 {
     const char *tyre_file = cli_default_tyre(), *out = "out/modes", *v;
-    rotyre_modes_opts o = {0, 1.0, 350.0, 0, 0, 0, 0, NULL};
+    rotyre_modes_opts o = {0, 1.0, 350.0, 0, 0, 0, 0, NULL, 0};
     int unloaded = 0, nshapes = 0;
     double d;
     for (int i = 1; i < argc; ++i) {

@@ -4,6 +4,7 @@
  * tyre rolling on the road).
  */
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -226,6 +227,64 @@ int rotyre_modes_run(rotyre_tyre *t, const rotyre_modes_opts *opts, rotyre_modes
     return st;
 }
 
+/* ---- Campbell: speeds on worker threads, each from the static preload ---------------------- */
+
+typedef struct camp_work {
+    rotyre_tyre *t;
+    const rotyre_modes_opts *o;
+    const double *speeds;
+    int n, first, stride;     /* this worker's speeds: first, first + stride, ... */
+    rotyre_modes_result *res;
+    rotyre_mode *all;
+    int *status;              /* per speed */
+    rt_err *errs;             /* per speed */
+} camp_work;
+
+static void *camp_worker(void *arg)
+{
+    camp_work *w = arg;
+    const rotyre_modes_opts *o = w->o;
+    rt_rolling_mode *modes = malloc((size_t)o->max_modes * sizeof *modes);
+    rt_rolling R;
+    int st = modes ? ROTYRE_OK : ROTYRE_E_NOMEM, inited = 0;
+    rt_err *e0 = &w->errs[w->first];
+    if (st) rt_err_set(e0, st, "rotyre_campbell_run: out of memory");
+    if (!st) st = rt_rolling_init(&R, w->t, NULL, e0), inited = !st;
+    if (!st) st = rt_rolling_preload(&R, o->load, e0);
+    if (st) w->status[w->first] = st;
+    for (int s = w->first; !st && s < w->n; s += w->stride) {
+        rt_err *e = &w->errs[s];
+        double w0 = rt_wall_seconds();
+        rt_rolling_opts ro = {w->speeds[s], o->load, 0, 0};
+        st = rt_rolling_restart(&R, e);
+        if (!st) st = rt_rolling_solve(&R, &ro, e);
+        if (st) {
+            w->status[s] = rt_err_prefix(e, st, "rotyre_campbell_run at %g m/s", w->speeds[s]);
+            break;
+        }
+        rotyre_modes_result *r = &w->res[s];
+        steady_result(&R, &r->steady);
+        r->steady.wall_s = r->wall_steady_s = rt_wall_seconds() - w0;
+        r->steady_residual = R.residual;
+        w0 = rt_wall_seconds();
+        rt_eig_stats es;
+        int nm = 0;
+        st = rt_rolling_modes(&R.E, R.y, o->fmin_hz, o->fmax_hz, o->max_modes, modes, &nm, &es, NULL, e);
+        if (st) {
+            w->status[s] = rt_err_prefix(e, st, "rotyre_campbell_run: modes at %g m/s", w->speeds[s]);
+            break;
+        }
+        r->wall_modes_s = rt_wall_seconds() - w0;
+        r->states = R.E.n - (R.rig.md.off_zb - R.rig.md.off_ef);
+        rotyre_mode *out = &w->all[(size_t)s * o->max_modes];
+        r->n = public_modes(modes, nm, NULL, 0, 0, out);
+        r->modes = out;
+    }
+    if (inited) rt_rolling_free(&R);
+    free(modes);
+    return NULL;
+}
+
 int rotyre_campbell_run(rotyre_tyre *t, const rotyre_modes_opts *opts, const double *speeds, int n,
                         rotyre_modes_result *res)
 {
@@ -237,46 +296,35 @@ int rotyre_campbell_run(rotyre_tyre *t, const rotyre_modes_opts *opts, const dou
     if (o.max_modes <= 0) o.max_modes = 400;
     if (!(o.load > 0) || !(o.fmin_hz > 0) || !(o.fmax_hz > o.fmin_hz))
         return rt_err_set(e, ROTYRE_E_ARG, "rotyre_campbell_run: load %g N, band %g-%g Hz", o.load, o.fmin_hz, o.fmax_hz);
+    if (o.jobs < 0 || o.jobs > 256) return rt_err_set(e, ROTYRE_E_ARG, "rotyre_campbell_run: jobs %d (0 to 256)", o.jobs);
     for (int s = 0; s < n; ++s)
         if (!(speeds[s] >= 0) || !isfinite(speeds[s]))
             return rt_err_set(e, ROTYRE_E_ARG, "rotyre_campbell_run: speed %d is %g m/s", s + 1, speeds[s]);
     memset(res, 0, (size_t)n * sizeof *res);
-    rt_rolling_mode *modes = malloc((size_t)o.max_modes * sizeof *modes);
+    const int jobs = o.jobs > 1 ? (o.jobs < n ? o.jobs : n) : 1;
     rotyre_mode *all = malloc((size_t)n * o.max_modes * sizeof *all);
-    if (!modes || !all) {
-        free(modes), free(all);
+    int *status = calloc((size_t)n, sizeof *status);
+    rt_err *errs = calloc((size_t)n, sizeof *errs);
+    camp_work *w = calloc((size_t)jobs, sizeof *w);
+    pthread_t *th = calloc((size_t)jobs, sizeof *th);
+    if (!all || !status || !errs || !w || !th) {
+        free(all), free(status), free(errs), free(w), free(th);
         return rt_err_set(e, ROTYRE_E_NOMEM, "rotyre_campbell_run: out of memory");
     }
-    rt_rolling R;
-    int st = rt_rolling_init(&R, t, NULL, e);
-    const int inited = st == ROTYRE_OK;
-    for (int s = 0; !st && s < n; ++s) {
-        double w0 = rt_wall_seconds();
-        rt_rolling_opts ro = {speeds[s], o.load, 0, 0};
-        st = rt_rolling_solve(&R, &ro, e);
-        if (st) {
-            rt_err_prefix(e, st, "rotyre_campbell_run at %g m/s", speeds[s]);
-            break;
-        }
-        steady_result(&R, &res[s].steady);
-        res[s].steady.wall_s = res[s].wall_steady_s = rt_wall_seconds() - w0;
-        res[s].steady_residual = R.residual;
-        w0 = rt_wall_seconds();
-        rt_eig_stats es;
-        int nm = 0;
-        st = rt_rolling_modes(&R.E, R.y, o.fmin_hz, o.fmax_hz, o.max_modes, modes, &nm, &es, NULL, e);
-        if (st) {
-            rt_err_prefix(e, st, "rotyre_campbell_run: modes at %g m/s", speeds[s]);
-            break;
-        }
-        res[s].wall_modes_s = rt_wall_seconds() - w0;
-        res[s].states = R.E.n - (R.rig.md.off_zb - R.rig.md.off_ef);
-        rotyre_mode *out = &all[(size_t)s * o.max_modes];
-        res[s].n = public_modes(modes, nm, NULL, 0, 0, out);
-        res[s].modes = out;
-    }
-    if (inited) rt_rolling_free(&R);
-    free(modes);
+    /* speed s on worker s mod jobs; each speed from the preload, so the table is the same for
+     * any number of workers (theory §15.7) */
+    for (int k = 0; k < jobs; ++k)
+        w[k] = (camp_work){t, &o, speeds, n, k, jobs, res, all, status, errs};
+    int started = 1;
+    while (started < jobs && !pthread_create(&th[started], NULL, camp_worker, &w[started])) ++started;
+    camp_worker(&w[0]);
+    for (int k = started; k < jobs; ++k) camp_worker(&w[k]); /* threads refused: here, in turn */
+    for (int k = 1; k < started; ++k) pthread_join(th[k], NULL);
+    int st = ROTYRE_OK, failed = n;
+    for (int s = 0; s < n && !st; ++s)
+        if (status[s]) st = status[s], *e = errs[s], failed = s;
+    for (int q = failed; q < n; ++q) memset(&res[q], 0, sizeof res[q]); /* from the first failed speed on */
+    free(status), free(errs), free(w), free(th);
     free(t->modes_store);
     t->modes_store = all;
     return st;

@@ -33,7 +33,7 @@ void rt_rolling_free(rt_rolling *R)
     rt_euler_free(&R->E);
     rt_rig_free(&R->rig);
     rt_road_free(R->own_road);
-    free(R->y);
+    free(R->y), free(R->y_pre);
     memset(R, 0, sizeof *R);
 }
 
@@ -116,6 +116,23 @@ int rt_rolling_preload(rt_rolling *R, double load, rt_err *e)
     /* the static state is the steady state at rest */
     rt_euler_set_operating(&R->E, 0.0, 0.0);
     R->at_rest_unpolished = 1;
+    if (!(R->y_pre = malloc((size_t)md->n * sizeof *R->y_pre)))
+        return rt_err_set(e, ROTYRE_E_NOMEM, "steady rolling: out of memory");
+    memcpy(R->y_pre, R->y, (size_t)md->n * sizeof *R->y_pre);
+    R->h_pre = R->axle_height, R->re_pre = R->effective_radius;
+    return ROTYRE_OK;
+}
+
+int rt_rolling_restart(rt_rolling *R, rt_err *e)
+{
+    if (!R->ready || !R->y_pre) return rt_err_set(e, ROTYRE_E_STATE, "steady rolling: restart before a preload");
+    memcpy(R->y, R->y_pre, (size_t)R->E.n * sizeof *R->y);
+    R->speed = 0.0, R->omega0 = 0.0;
+    R->axle_height = R->h_pre, R->effective_radius = R->re_pre;
+    R->rig.line.c0[2] = R->h_pre;
+    rt_euler_set_operating(&R->E, 0.0, 0.0);
+    R->at_rest_unpolished = 1;
+    R->cache.valid = 0;
     return ROTYRE_OK;
 }
 

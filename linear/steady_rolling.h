@@ -27,6 +27,7 @@ typedef struct rt_rolling {
     int ready;           /* switched to the free-rim Eulerian layout at this load */
     int at_rest_unpolished; /* y is the static preload, not yet a fixed point of the Eulerian residual */
     double load;
+    double *y_pre, h_pre, re_pre; /* the static preload's state, axle height, rolling radius (rt_rolling_restart) */
     /* results */
     double speed, omega0, axle_height, residual;
     double Fx, Fy, Fz, My;        /* spindle, carrier axes [N, N m] */
@@ -47,6 +48,14 @@ void rt_rolling_free(rt_rolling *R);
  * that load already; ROTYRE_E_STATE for another load.
  */
 int rt_rolling_preload(rt_rolling *R, double load, rt_err *e);
+
+/**
+ * Back to the static preload as rt_rolling_preload left it, Newton's kept factorisation
+ * dropped (its analysis kept): the next rt_rolling_solve starts from the preload, so a speed's
+ * steady state does not depend on what R solved before (a Campbell table on any number of
+ * threads, theory §15.7). ROTYRE_E_STATE before a preload.
+ */
+int rt_rolling_restart(rt_rolling *R, rt_err *e);
 
 /**
  * Static preload (rt_rolling_preload) unless done, then on to the steady free rolling of o in

@@ -17,13 +17,17 @@ endif()
 rotyre_add_test(test_steady_rolling SOURCES test_steady_rolling.c LIBS rotyre_linear rotyre_core rotyre_roads rotyre_base
                 ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/205_55R16.tir)
 set_tests_properties(test_steady_rolling PROPERTIES TIMEOUT 900)
-# `rotyre campbell` on the coarse test tyre: continuation over a speed list, fore-aft and vertical named
+# `rotyre campbell` on the coarse test tyre: a speed list (each from the preload), fore-aft and vertical named
 if(TARGET rotyre)
   add_test(NAME test_cli_campbell COMMAND rotyre campbell --tyre ${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir
            --load 4000 --speeds 0,10 --out ${CMAKE_CURRENT_BINARY_DIR}/campbell-out)
   set_tests_properties(test_cli_campbell PROPERTIES ENVIRONMENT "${ROTYRE_TEST_ENV}" TIMEOUT 600
                        PASS_REGULAR_EXPRESSION " 0.0 m/s.*fore-aft [0-9.]+ Hz.*vertical [0-9.]+ Hz.*10.0 m/s.*fore-aft")
 endif()
+# rotyre_campbell_run on 1, 2 and 3 worker threads: the same table to the last bit (coarse test tyre)
+rotyre_add_test(test_campbell_jobs SOURCES test_campbell_jobs.c LIBS rotyre_linear rotyre_core rotyre_roads rotyre_base
+                ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir)
+set_tests_properties(test_campbell_jobs PROPERTIES TIMEOUT 900)
 # the linear model A, B, Bp, C, D, Dp: step check, flat-road invariants, exact vs modal G (coarse mesh)
 rotyre_add_test(test_linearise SOURCES test_linearise.c LIBS rotyre_linear rotyre_core rotyre_roads rotyre_base
                 ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/205_55R16.tir)

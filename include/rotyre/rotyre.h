@@ -252,6 +252,8 @@ typedef struct rotyre_modes_opts {
     double speed;         /**< ... and this road speed [m/s] (free rolling, free rim) */
     int shapes;           /**< 1: mode shapes too (rotyre_mode.shape), and ... */
     const char *shapes_mat; /**< ... non-NULL: all of them written to this MAT file (complex, per node) */
+    int jobs;             /**< rotyre_campbell_run: worker threads over the speeds (0, 1: one); the table
+                               is the same for any number */
 } rotyre_modes_opts;
 
 typedef struct rotyre_mode {
@@ -289,9 +291,11 @@ int rotyre_modes_run(rotyre_tyre *tyre, const rotyre_modes_opts *opts, rotyre_mo
 
 /**
  * Campbell: the modes of the tyre rolling freely on a flat road at opts->load for each of the
- * n speeds, continuing the steady state from one speed to the next (give them in order).
- * res has n entries; their mode lists stay valid until the next run on the tyre. Returns the
- * status of the first speed that failed (the entries before it are filled).
+ * n speeds, each speed's steady state from the static preload (on the shipped tyre as fast as
+ * continuing from the neighbouring speed, and independent of it), on opts->jobs worker threads
+ * (each with its own preload; the same table for any number). res has n entries; their mode
+ * lists stay valid until the next run on the tyre. Returns the status of the first speed that
+ * failed (the entries before it are filled).
  */
 int rotyre_campbell_run(rotyre_tyre *tyre, const rotyre_modes_opts *opts, const double *speeds, int n,
                         rotyre_modes_result *res);
