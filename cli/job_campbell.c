@@ -1,5 +1,8 @@
 /* rotyre campbell: modes of the rolling tyre over a list of speeds (table, CSV, PNG). */
+#include <errno.h>
 #include <math.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -10,6 +13,7 @@
 #include "rotyre/rotyre.h"
 
 #define MAX_SPEEDS 32
+#define CAMPBELL_MODES 400 /* rotyre_campbell_run's default max_modes */
 
 static void help(FILE *f)
 {
@@ -20,8 +24,8 @@ static void help(FILE *f)
                "out/campbell): summary.json (campbell: [{speed_mps, spin_rad_s, modes: [...]}]),\n"
                "campbell.csv (speed_mps, freq_Hz, damping_ratio, name), campbell_tracked.csv (the lowest\n"
                "fore-aft and vertical mode per speed) and campbell.png (gnuplot). Each speed starts from the\n"
-               "static preload; --jobs: threads over the speeds (default the available cores; the same table\n"
-               "for any number).\n");
+               "static preload; --jobs: worker processes over the speeds (default the available cores; the\n"
+               "same table for any number).\n");
 }
 
 static int parse_speeds(const char *s, double *v, int *n)
@@ -113,6 +117,128 @@ static int write_summary(const char *out, const char *tyre_file, double load, co
     return cli_summary_close(&js, out);
 }
 
+/* ---- worker processes: ARPACK keeps one loop per process, so threads queue on the modes ---- */
+
+static int write_all(int fd, const void *p, size_t n)
+{
+    const char *c = p;
+    while (n) {
+        const ssize_t w = write(fd, c, n);
+        if (w < 0 && errno == EINTR) continue;
+        if (w <= 0) return -1;
+        c += w, n -= (size_t)w;
+    }
+    return 0;
+}
+
+static int read_all(int fd, void *p, size_t n)
+{
+    char *c = p;
+    while (n) {
+        const ssize_t r = read(fd, c, n);
+        if (r < 0 && errno == EINTR) continue;
+        if (r <= 0) return -1;
+        c += r, n -= (size_t)r;
+    }
+    return 0;
+}
+
+/* worker k of `jobs`: the speeds k, k + jobs, ... through rotyre_campbell_run (each from the
+ * preload, so the same entries as one process computes), written to fd: per speed its status,
+ * then the result and its modes, or a message and the end */
+static void campbell_child(rotyre_tyre *t, const rotyre_modes_opts *o, const double *speeds, int ns, int k, int jobs,
+                           int fd)
+{
+    double sub[MAX_SPEEDS];
+    int m = 0;
+    for (int s = k; s < ns; s += jobs) sub[m++] = speeds[s];
+    rotyre_modes_opts oc = *o;
+    oc.jobs = 1;
+    rotyre_modes_result res[MAX_SPEEDS];
+    memset(res, 0, sizeof res);
+    const int st = rotyre_campbell_run(t, &oc, sub, m, res);
+    /* rotyre_campbell_run fills the entries before the first failed speed and zeroes the rest */
+    int filled = 0;
+    while (filled < m && (!st || res[filled].wall_steady_s > 0)) ++filled;
+    for (int q = 0; q < filled; ++q) {
+        const int ok = ROTYRE_OK;
+        if (write_all(fd, &ok, sizeof ok) || write_all(fd, &res[q], sizeof res[q]) ||
+            (res[q].n && write_all(fd, res[q].modes, (size_t)res[q].n * sizeof *res[q].modes)))
+            return;
+    }
+    if (st && filled < m) {
+        char msg[1024];
+        snprintf(msg, sizeof msg, "%s", rotyre_last_error(t));
+        if (!write_all(fd, &st, sizeof st)) write_all(fd, msg, sizeof msg);
+    }
+}
+
+/* rotyre_campbell_run's table on `jobs` worker processes (fork; the modes of speed s in
+ * store[s]); 0, or the first failed speed's status with its message in msg. -1: no workers
+ * (fork or pipe refused), nothing done */
+static int campbell_processes(rotyre_tyre *t, const rotyre_modes_opts *o, const double *speeds, int ns, int jobs,
+                              rotyre_modes_result *res, rotyre_mode *store, int cap, char *msg, size_t nmsg)
+{
+    int fds[MAX_SPEEDS];
+    pid_t pid[MAX_SPEEDS];
+    int started = 0;
+    fflush(stdout), fflush(stderr);
+    for (int k = 0; k < jobs; ++k) {
+        int p[2];
+        if (pipe(p)) break;
+        const pid_t c = fork();
+        if (c < 0) {
+            close(p[0]), close(p[1]);
+            break;
+        }
+        if (c == 0) {
+            close(p[0]);
+            for (int q = 0; q < started; ++q) close(fds[q]);
+            campbell_child(t, o, speeds, ns, k, jobs, p[1]);
+            close(p[1]);
+            _exit(0);
+        }
+        close(p[1]);
+        fds[started] = p[0], pid[started++] = c;
+    }
+    if (started < jobs) { /* all or none: the workers started get no reader and end */
+        for (int q = 0; q < started; ++q) close(fds[q]), waitpid(pid[q], NULL, 0);
+        return -1;
+    }
+    int st = ROTYRE_OK, first_failed = ns;
+    for (int k = 0; k < jobs; ++k) {
+        for (int s = k; s < ns; s += jobs) {
+            int code;
+            if (read_all(fds[k], &code, sizeof code)) {
+                code = ROTYRE_E_SOLVER;
+                if (s < first_failed) first_failed = s, snprintf(msg, nmsg, "campbell: worker %d ended before %g m/s", k, speeds[s]);
+                break;
+            }
+            if (code) {
+                char m[1024];
+                if (read_all(fds[k], m, sizeof m)) snprintf(m, sizeof m, "campbell: worker %d failed", k);
+                m[sizeof m - 1] = 0;
+                if (s < first_failed) first_failed = s, st = code, snprintf(msg, nmsg, "%s", m);
+                break;
+            }
+            rotyre_modes_result *r = &res[s];
+            if (read_all(fds[k], r, sizeof *r) || r->n < 0 || r->n > cap ||
+                (r->n && read_all(fds[k], &store[(size_t)s * cap], (size_t)r->n * sizeof *store))) {
+                memset(r, 0, sizeof *r);
+                if (s < first_failed) first_failed = s, st = ROTYRE_E_SOLVER, snprintf(msg, nmsg, "campbell: worker %d: short read", k);
+                break;
+            }
+            for (int q = 0; q < r->n; ++q) store[(size_t)s * cap + q].shape = NULL;
+            r->modes = &store[(size_t)s * cap];
+        }
+        close(fds[k]);
+    }
+    for (int k = 0; k < jobs; ++k) waitpid(pid[k], NULL, 0);
+    if (first_failed < ns && !st) st = ROTYRE_E_SOLVER;
+    for (int s = first_failed; s < ns; ++s) memset(&res[s], 0, sizeof res[s]); /* as rotyre_campbell_run */
+    return st;
+}
+
 int job_campbell(int argc, char **argv)
 {
     const char *tyre_file = cli_default_tyre(), *out = "out/campbell", *v;
@@ -164,7 +290,18 @@ int job_campbell(int argc, char **argv)
     memset(res, 0, sizeof res);
     cli_result r;
     cli_result_init(&r);
-    cli_result_status(&r, rotyre_campbell_run(t, &o, speeds, ns, res), rotyre_last_error(t));
+    /* worker processes for --jobs > 1 (threads would queue on ARPACK's one loop per process);
+     * threads when processes cannot be had */
+    const int jobs = (int)jobsd < ns ? (int)jobsd : ns;
+    rotyre_mode *store = jobs > 1 ? malloc((size_t)ns * CAMPBELL_MODES * sizeof *store) : NULL;
+    char msg[1024] = "";
+    int st = -1;
+    if (store) st = campbell_processes(t, &o, speeds, ns, jobs, res, store, CAMPBELL_MODES, msg, sizeof msg);
+    if (st < 0) {
+        st = rotyre_campbell_run(t, &o, speeds, ns, res);
+        snprintf(msg, sizeof msg, "%s", rotyre_last_error(t));
+    }
+    cli_result_status(&r, st, msg);
     cli_result_report(&r, "campbell"); /* speeds reached before a failure are still listed */
     write_tables(out, speeds, ns, res, &r);
     cli_gnuplot(&r, "campbell", out, "campbell.gp",
@@ -177,5 +314,6 @@ int job_campbell(int argc, char **argv)
     const int summary_failed = write_summary(out, tyre_file, load, speeds, ns, res, &r, rt_wall_seconds() - w0);
     if (!cli_result_failed(&r) && !summary_failed) printf("results in %s/\n", out);
     rotyre_tyre_free(t);
+    free(store);
     return cli_result_failed(&r) || summary_failed ? 1 : 0;
 }

@@ -23,6 +23,15 @@ if(TARGET rotyre)
            --load 4000 --speeds 0,10 --out ${CMAKE_CURRENT_BINARY_DIR}/campbell-out)
   set_tests_properties(test_cli_campbell PROPERTIES ENVIRONMENT "${ROTYRE_TEST_ENV}" TIMEOUT 600
                        PASS_REGULAR_EXPRESSION " 0.0 m/s.*fore-aft [0-9.]+ Hz.*vertical [0-9.]+ Hz.*10.0 m/s.*fore-aft")
+  # --jobs: 2 worker processes and one give the same campbell.csv, byte for byte
+  add_test(NAME test_cli_campbell_jobs1 COMMAND rotyre campbell --tyre ${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir
+           --load 4000 --speeds 0,10,20 --jobs 1 --out ${CMAKE_CURRENT_BINARY_DIR}/campbell-j1)
+  add_test(NAME test_cli_campbell_jobs2 COMMAND rotyre campbell --tyre ${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir
+           --load 4000 --speeds 0,10,20 --jobs 2 --out ${CMAKE_CURRENT_BINARY_DIR}/campbell-j2)
+  add_test(NAME test_cli_campbell_jobs_same COMMAND ${CMAKE_COMMAND} -E compare_files
+           ${CMAKE_CURRENT_BINARY_DIR}/campbell-j1/campbell.csv ${CMAKE_CURRENT_BINARY_DIR}/campbell-j2/campbell.csv)
+  set_tests_properties(test_cli_campbell_jobs1 test_cli_campbell_jobs2 PROPERTIES ENVIRONMENT "${ROTYRE_TEST_ENV}" TIMEOUT 600)
+  set_tests_properties(test_cli_campbell_jobs_same PROPERTIES DEPENDS "test_cli_campbell_jobs1;test_cli_campbell_jobs2")
 endif()
 # rotyre_campbell_run on 1, 2 and 3 worker threads: the same table to the last bit (coarse test tyre)
 rotyre_add_test(test_campbell_jobs SOURCES test_campbell_jobs.c LIBS rotyre_linear rotyre_core rotyre_roads rotyre_base
