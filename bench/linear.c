@@ -14,9 +14,9 @@
  *                   evaluation at 1000 frequencies; its largest error against exact G over the
  *                   100 frequencies, every input, per output of that output's peak
  *   linsim          5 s at 10 kHz of the reduced (modal) model, ground_z input
- *   campbell        (--campbell) rotyre_campbell_run: steady state (each speed from the preload),
- *                   linear model and modes in 1-350 Hz at 0, 5, ..., 40 m/s on --jobs worker
- *                   threads (the ARPACK runs queue: one at a time per process)
+ *   campbell        (--campbell) `rotyre campbell --jobs N` (worker processes): steady state
+ *                   (each speed from the preload), linear model and modes in 1-350 Hz at 0, 5,
+ *                   ..., 40 m/s; with --coarse rotyre_campbell_run on --jobs threads
  * Peak memory: the process's resident peak after each figure. Prints a table; --json one JSON
  * object. Not a test.
  *   linear [--json] [--tyre FILE.tir] [--load N] [--speed V] [--jobs N] [--coarse] [--campbell]
@@ -25,7 +25,10 @@
  * base/malloc_policy.h, for the before/after of that policy in one session)
  */
 #include <complex.h>
+#include <fcntl.h>
 #include <math.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -105,9 +108,45 @@ static rotyre_tyre *load_tyre(const char *path, int coarse, rt_err *e)
     return t;
 }
 
-/* ---- Campbell: rotyre_campbell_run on `jobs` worker threads, 1-350 Hz ---------------------- */
+/* ---- Campbell: the product's `rotyre campbell --jobs` (worker processes), 1-350 Hz; with
+ * --coarse (a mesh made in memory) rotyre_campbell_run on `jobs` threads --------------------- */
+#ifdef ROTYRE_CLI
+extern char **environ;
+
+static int campbell_cli(const char *tyre, double load, int jobs, int *modes, rt_err *e)
+{
+    char dir[] = "/tmp/rotyre-bench-campbell-XXXXXX";
+    if (!mkdtemp(dir)) return rt_err_set(e, ROTYRE_E_IO, "campbell: no temporary folder");
+    char ld[64], jb[16], log[64], csv[96];
+    snprintf(ld, sizeof ld, "%.17g", load), snprintf(jb, sizeof jb, "%d", jobs);
+    snprintf(log, sizeof log, "%s/log.txt", dir), snprintf(csv, sizeof csv, "%s/campbell.csv", dir);
+    char *argv[] = {(char *)ROTYRE_CLI, "campbell", "--tyre", (char *)tyre, "--load", ld, "--speeds",
+                    "0,5,10,15,20,25,30,35,40", "--fmin", "1", "--fmax", "350", "--jobs", jb, "--out", dir, NULL};
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, log, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&fa, 1, 2);
+    pid_t pid;
+    int status = -1;
+    const int sp = posix_spawn(&pid, ROTYRE_CLI, &fa, NULL, argv, environ);
+    posix_spawn_file_actions_destroy(&fa);
+    if (sp == 0) waitpid(pid, &status, 0);
+    if (sp || !WIFEXITED(status) || WEXITSTATUS(status))
+        return rt_err_set(e, ROTYRE_E_SOLVER, "campbell: %s failed (see %s)", ROTYRE_CLI, log);
+    FILE *f = fopen(csv, "r");
+    int lines = 0;
+    for (int c; f && (c = fgetc(f)) != EOF;) lines += c == '\n';
+    if (f) fclose(f);
+    *modes = lines > 0 ? lines - 1 : 0; /* less the header */
+    return ROTYRE_OK;
+}
+#endif
+
 static int campbell(const char *tyre, int coarse, double load, int jobs, int *modes, rt_err *e)
 {
+#ifdef ROTYRE_CLI
+    if (!coarse) return campbell_cli(tyre, load, jobs, modes, e);
+#endif
     const double speeds[9] = {0, 5, 10, 15, 20, 25, 30, 35, 40};
     rotyre_tyre *t = load_tyre(tyre, coarse, e);
     if (!t) return ROTYRE_E_ARG;
