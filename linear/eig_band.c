@@ -349,6 +349,20 @@ static int zop_solve(zop *zo, const double *x, double *y, rt_err *e)
     return rt_lu_solve(&zo->lu, zo->is_real ? zo->Br : zo->Bz, x, y, zo->tr, e);
 }
 
+/* after a reverse-communication loop (dnaupd or znaupd, at sigma): the counts, and 0, 1 when
+ * ARPACK stalled (restart limit or no shifts: retry with a larger ncv), or an error */
+static int naupd_status(const char *which, int info, const int *iparam, double complex sigma, int nev, int ncv, int n,
+                        rt_eig_stats *st, rt_err *e)
+{
+    st->arpack_iters += iparam[2];
+    st->op_applies += iparam[8];
+    if (info == 1 || info == 3) return 1;
+    if (info < 0)
+        return rt_err_set(e, ROTYRE_E_SOLVER, "eig band: ARPACK %s error %d at shift %g + %g i (nev %d, ncv %d, n %d)",
+                          which, info, creal(sigma), cimag(sigma), nev, ncv, n);
+    return ROTYRE_OK;
+}
+
 /* arpack_run for a real shift: dnaupd/dneupd in real arithmetic on (A - sigma I)^-1; a complex
  * pair of eigenvalues (two Ritz values) comes out as both members, with v and conj(v), so that
  * ar holds the same as a complex run would (prepare_run keeps one of each pair) */
@@ -382,17 +396,7 @@ static int arpack_run_real(zop *zo, double sigma, double tol, uint64_t seed, aru
             goto unlock;
         }
     }
-    st->arpack_iters += iparam[2];
-    st->op_applies += iparam[8];
-    if (info == 1 || info == 3) {
-        status = 1;
-        goto unlock;
-    }
-    if (info < 0) {
-        status = rt_err_set(e, ROTYRE_E_SOLVER, "eig band: ARPACK dnaupd error %d at the real shift %g (nev %d, ncv %d, n %d)",
-                            info, sigma, nev, ncv, n);
-        goto unlock;
-    }
+    if ((status = naupd_status("dnaupd", info, iparam, sigma, nev, ncv, n, st, e))) goto unlock;
     dneupd_c(1, "A", select, dr, di, z, n, sigma, 0, workev, "I", n, "LM", nev, tol, resid, ncv, v, n, iparam, ipntr,
              workd, workl, lworkl, &info);
     if (info) {
@@ -470,17 +474,7 @@ static int arpack_run(zop *zo, double complex sigma, double tol, uint64_t seed, 
             goto unlock;
         }
     }
-    st->arpack_iters += iparam[2];
-    st->op_applies += iparam[8];
-    if (info == 1 || info == 3) {
-        status = 1;
-        goto unlock;
-    }
-    if (info < 0) {
-        status = rt_err_set(e, ROTYRE_E_SOLVER, "eig band: ARPACK znaupd error %d at shift %g + %g i (nev %d, ncv %d, n %d)",
-                            info, creal(sigma), cimag(sigma), nev, ncv, n);
-        goto unlock;
-    }
+    if ((status = naupd_status("znaupd", info, iparam, sigma, nev, ncv, n, st, e))) goto unlock;
     zneupd_c(1, "A", select, ar->d, ar->z, n, sigma, workev, "I", n, "LM", nev, tol, resid, ncv, v, n, iparam, ipntr,
              workd, workl, lworkl, rwork, &info);
     if (info) {
@@ -596,11 +590,22 @@ static double lowest_uncovered(const double *lo, const double *hi, const int *co
     return u;
 }
 
+/* arpack_run, and once more with twice the ncv when it stalled (still 1 if that stalls too) */
+static int arpack_run_grow(zop *zo, double complex sigma, double tol, uint64_t seed, arun *ar, rt_eig_stats *st,
+                           rt_err *e)
+{
+    int status = arpack_run(zo, sigma, tol, seed, ar, st, e);
+    if (status == 1 && ar->ncv < zo->n) {
+        ar->ncv = 2 * ar->ncv < zo->n ? 2 * ar->ncv : zo->n;
+        status = arpack_run(zo, sigma, tol, seed + 1000, ar, st, e);
+    }
+    return status;
+}
+
 /* factorise A - sigma I (stepping off an eigenvalue that makes it singular: up the imaginary
  * axis, or left along the real one for a real shift) and run ARPACK */
 static int shift_run(zop *zo, const band *b, double complex *sig, int is_real, arun *ar, rt_eig_stats *st, rt_err *e)
 {
-    const int n = zo->n;
     for (int tries = 0;; ++tries) {
         const int f = zop_factor(zo, *sig, is_real, e);
         ++st->factorisations;
@@ -615,11 +620,7 @@ static int shift_run(zop *zo, const band *b, double complex *sig, int is_real, a
     const double complex sigma = *sig;
     const double w = cimag(sigma);
     const uint64_t seed = (uint64_t)st->shifts + 1;
-    int status = arpack_run(zo, sigma, b->tol, seed, ar, st, e);
-    if (status == 1 && ar->ncv < n) {
-        ar->ncv = 2 * ar->ncv < n ? 2 * ar->ncv : n;
-        status = arpack_run(zo, sigma, b->tol, seed + 1000, ar, st, e);
-    }
+    const int status = arpack_run_grow(zo, sigma, b->tol, seed, ar, st, e);
     if (status == 1)
         return rt_err_set(e, ROTYRE_E_SOLVER, "eig band: ARPACK did not converge at %g Hz (nev %d, ncv %d, %d restarts)",
                           w / (2 * M_PI), ar->nev, ar->ncv, EIG_MAXIT);
@@ -841,11 +842,7 @@ static int band_replay(const rt_sparse *AT, rt_eig_kept *kp, const band *b, stor
         k->zo.tr = 1;
         ar.nev = k->nev, ar.ncv = k->ncv;
         const uint64_t seed = (uint64_t)st->shifts + 1;
-        status = arpack_run(&k->zo, k->sigma, b->tol, seed, &ar, st, e);
-        if (status == 1 && ar.ncv < n) {
-            ar.ncv = 2 * ar.ncv < n ? 2 * ar.ncv : n;
-            status = arpack_run(&k->zo, k->sigma, b->tol, seed + 1000, &ar, st, e);
-        }
+        status = arpack_run_grow(&k->zo, k->sigma, b->tol, seed, &ar, st, e);
         k->zo.tr = 0;
         if (status == 1)
             status = rt_err_set(e, ROTYRE_E_SOLVER, "eig band: ARPACK on A^T did not converge at %g Hz (nev %d, ncv %d)",
