@@ -8,6 +8,11 @@
 #include "rotyre/rotyre.h"
 #include "steady.h"
 
+/* relative residual of the first stage, the inner friction frozen (shipped tyre, 20 -> 25 /
+ * 30 / 35 / 40 m/s: 1e-2 / 1e-3 / 1e-5 gave 2.03 / 2.07 / 2.09 s at 25 and 2.73 / 2.73 / 3.31 s
+ * at 40, against 3.97 and 6.45 s without the stage) */
+#define ROLLING_FROZEN_TOL 1e-3
+
 int rt_rolling_init(rt_rolling *R, rotyre_tyre *t, const rt_road *road, rt_err *e)
 {
     memset(R, 0, sizeof *R);
@@ -61,8 +66,22 @@ int rt_rolling_solve_load(rt_rolling *R, double load, double tol, double *h, rt_
      * rate, no slip, no transport): those states stay as they are (§15.3) */
     const int rest = R->E.omega0 == 0.0;
     rt_steady_border bd = {h, set_axle_height, spindle_fz, R, load, load, 1e-6, tol, 0.0};
-    rt_steady_opts so = {1e-10, 40, rest, rest, rest, &R->cache, &bd};
     rt_steady_report rep;
+    if (!rest) {
+        /* the inner-friction fields hardly depend on the speed (a rate-independent law, §5b),
+         * but a Newton step on everything overshoots them where the strain rate turns: first
+         * Newton with them frozen to a loose tolerance, then on everything (§15.6) */
+        rt_steady_border b1 = bd;
+        b1.tol_rel = ROLLING_FROZEN_TOL;
+        rt_steady_opts s1 = {ROLLING_FROZEN_TOL, 40, 1, 0, 0, &R->cache, &b1};
+        const int st1 = rt_steady_solve(&R->E, R->y, &s1, &rep, e);
+        R->newton += rep.newton;
+        R->factorisations += rep.factorisations;
+        /* a stall here leaves the best state reached (Newton only accepts descent) */
+        if (st1 && st1 != ROTYRE_E_SOLVER)
+            return rt_err_prefix(e, st1, "steady rolling: Newton with the inner friction frozen");
+    }
+    rt_steady_opts so = {1e-10, 40, rest, rest, rest, &R->cache, &bd};
     const int st = rt_steady_solve(&R->E, R->y, &so, &rep, e);
     R->newton += rep.newton;
     R->factorisations += rep.factorisations;
