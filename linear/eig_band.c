@@ -26,6 +26,11 @@
 #define EIG_MAXIT 500         /* ARPACK restarts per run (shift-invert needs tens) */
 #define EIG_PLACE 0.65        /* next shift: lowest uncovered point + 0.65 x predicted slab half-height (the
                                  * density grows up the band: 0.8 left gaps on the tyre) */
+#define EIG_FROM_ZERO 0.01    /* a band with fmin <= 0.01 fmax is searched from 0 (the real first run) and cut
+                                 * at fmin: Campbell's 1-350 Hz on the shipped tyre at 0 / 10 / 30 / 40 m/s
+                                 * 13.9 / 11.6 / 11.6 / 12.1 s against 15.9 / 14.6 / 13.5 / 14.1 s from 1 Hz
+                                 * (a real first run on the band from 1 Hz: 20.2 s at rest, whose disk
+                                 * fills with the eigenvalues below 1 Hz that it may not count) */
 #define EIG_RHO_SAFE (1 - 1e-8) /* trusted radius: just inside the farthest converged eigenvalue */
 #define EIG_MATCH_REL 1e-8    /* copies of one eigenvalue from two runs agree to this (relative) */
 #define EIG_SNAP_REL 1e-10    /* |Im| below this (relative) is a real eigenvalue */
@@ -35,6 +40,7 @@
 
 typedef struct band {
     double w0, w1, h, tol, scale; /* scale: floor of |lambda| in relative tests (1e-3 w1) */
+    double w_lo;                  /* the band asked from here; the search may start lower (w0) */
     int nev0, dense_max, max_modes;
 } band;
 
@@ -178,7 +184,8 @@ static int resolve_opts(const rt_eig_opts *o, int n, band *b, rt_err *e)
         return rt_err_set(e, ROTYRE_E_ARG, "eig band: tol %g (need 0 <= tol < 1e-3; 0 for the default)", o->tol);
     if (o->nev_per_shift < 0)
         return rt_err_set(e, ROTYRE_E_ARG, "eig band: nev_per_shift %d (need >= 0; 0 for the default)", o->nev_per_shift);
-    b->w0 = 2 * M_PI * o->fmin_hz, b->w1 = 2 * M_PI * o->fmax_hz;
+    b->w_lo = 2 * M_PI * o->fmin_hz, b->w1 = 2 * M_PI * o->fmax_hz;
+    b->w0 = o->fmin_hz <= EIG_FROM_ZERO * o->fmax_hz ? 0.0 : b->w_lo;
     b->h = o->max_decay > 0 ? o->max_decay : EIG_DECAY_DEFAULT * b->w1;
     b->tol = o->tol > 0 ? o->tol : EIG_TOL_DEFAULT;
     b->scale = 1e-3 * b->w1;
@@ -719,7 +726,8 @@ static int band_arpack(const rt_sparse *A, const rt_sparse *F, int tr, const ban
         if (j < 0) break;
         /* enough final eigenvalues below u: the max_modes lowest are known */
         int final = 0;
-        for (int g = 0; g < S->cnt; ++g) final += in_rect(b, S->lam[g], 0) && cimag(S->lam[g]) <= u;
+        for (int g = 0; g < S->cnt; ++g)
+            final += in_rect(b, S->lam[g], 0) && cimag(S->lam[g]) >= b->w_lo && cimag(S->lam[g]) <= u;
         if (final >= b->max_modes) {
             st->truncated = 1;
             break;
@@ -946,7 +954,7 @@ static int band_search(const rt_sparse *A, const rt_eig_opts *o, int *nfound, do
     if (!status) {
         int m = 0;
         for (int g = 0; g < S.cnt; ++g)
-            if (in_rect(&b, S.lam[g], 0)) od[m].lam = S.lam[g], od[m++].g = g;
+            if (in_rect(&b, S.lam[g], 0) && cimag(S.lam[g]) >= b.w_lo) od[m].lam = S.lam[g], od[m++].g = g;
         qsort(od, (size_t)m, sizeof *od, by_imag);
         st->in_band = m;
         if (m > b.max_modes) st->truncated = 1, m = b.max_modes;
