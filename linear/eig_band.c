@@ -19,7 +19,7 @@
 
 #define EIG_NEV_DEFAULT 32 /* shipped tyre, modes 0-350 Hz: nev 24/28/32/36/40 took 13.6/11.3/9.5/11.5/12.1 s */
 #define EIG_DENSE_DEFAULT 600
-#define EIG_TOL_DEFAULT 1e-12
+#define EIG_TOL_DEFAULT 1e-10 /* shipped, 20 m/s: 8.7 -> 8.0 s against 1e-12, eigenvalues the same to 1.7e-13 */
 #define EIG_DECAY_DEFAULT 0.05 /* of 2 pi fmax */
 #define EIG_MAX_SHIFTS 2000
 #define EIG_MAX_COLUMNS 64    /* columns of shifts across a strip too wide for one */
