@@ -157,6 +157,13 @@ int cli_have_gnuplot(void)
 
 int cli_is_tty(void) { return isatty(2); }
 
+int cli_jobs_ok(const char *job, double jobs)
+{
+    if (jobs >= 1 && jobs <= 256 && jobs == floor(jobs)) return 0;
+    fprintf(stderr, "rotyre %s: --jobs N, 1 to 256\n", job);
+    return 1;
+}
+
 int cli_available_cores(void)
 {
     cpu_set_t set;

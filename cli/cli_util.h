@@ -59,4 +59,7 @@ int cli_is_tty(void);
 /** The cores this process may run on (sched_getaffinity; at least 1): the default of --jobs. */
 int cli_available_cores(void);
 
+/** --jobs N a whole number 1 to 256? 0, or 1 after "rotyre JOB: --jobs N, 1 to 256" on stderr. */
+int cli_jobs_ok(const char *job, double jobs);
+
 #endif

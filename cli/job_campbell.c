@@ -1,14 +1,12 @@
 /* rotyre campbell: modes of the rolling tyre over a list of speeds (table, CSV, PNG). */
-#include <errno.h>
 #include <math.h>
-#include <sys/wait.h>
-#include <unistd.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cli_util.h"
 #include "jobs.h"
+#include "workers.h"
 #include "rig_output.h"
 #include "rotyre/rotyre.h"
 
@@ -117,126 +115,94 @@ static int write_summary(const char *out, const char *tyre_file, double load, co
     return cli_summary_close(&js, out);
 }
 
-/* ---- worker processes: ARPACK keeps one loop per process, so threads queue on the modes ---- */
+/* ---- worker processes (cli/workers.h): ARPACK keeps one loop per process, threads queue ---- */
 
-static int write_all(int fd, const void *p, size_t n)
-{
-    const char *c = p;
-    while (n) {
-        const ssize_t w = write(fd, c, n);
-        if (w < 0 && errno == EINTR) continue;
-        if (w <= 0) return -1;
-        c += w, n -= (size_t)w;
-    }
-    return 0;
-}
-
-static int read_all(int fd, void *p, size_t n)
-{
-    char *c = p;
-    while (n) {
-        const ssize_t r = read(fd, c, n);
-        if (r < 0 && errno == EINTR) continue;
-        if (r <= 0) return -1;
-        c += r, n -= (size_t)r;
-    }
-    return 0;
-}
+typedef struct campbell_work {
+    rotyre_tyre *t;
+    const rotyre_modes_opts *o;
+    const double *speeds;
+    int ns, cap, st, first_failed;
+    rotyre_modes_result *res;
+    rotyre_mode *store;
+    char *msg;
+    size_t nmsg;
+} campbell_work;
 
 /* worker k of `jobs`: the speeds k, k + jobs, ... through rotyre_campbell_run (each from the
- * preload, so the same entries as one process computes), written to fd: per speed its status,
- * then the result and its modes, or a message and the end */
-static void campbell_child(rotyre_tyre *t, const rotyre_modes_opts *o, const double *speeds, int ns, int k, int jobs,
-                           int fd)
+ * preload, so the same entries as one process computes); per speed the result and its modes,
+ * or at the first failed speed its status and message */
+static void campbell_child(void *user, int k, int jobs, cli_worker_out *w)
 {
-    double sub[MAX_SPEEDS];
+    const campbell_work *c = user;
+    double sub[MAX_SPEEDS] = {0};
     int m = 0;
-    for (int s = k; s < ns; s += jobs) sub[m++] = speeds[s];
-    rotyre_modes_opts oc = *o;
+    for (int s = k; s < c->ns; s += jobs) sub[m++] = c->speeds[s];
+    rotyre_modes_opts oc = *c->o;
     oc.jobs = 1;
     rotyre_modes_result res[MAX_SPEEDS];
     memset(res, 0, sizeof res);
-    const int st = rotyre_campbell_run(t, &oc, sub, m, res);
+    const int st = rotyre_campbell_run(c->t, &oc, sub, m, res);
     /* rotyre_campbell_run fills the entries before the first failed speed and zeroes the rest */
     int filled = 0;
     while (filled < m && (!st || res[filled].wall_steady_s > 0)) ++filled;
     for (int q = 0; q < filled; ++q) {
-        const int ok = ROTYRE_OK;
-        if (write_all(fd, &ok, sizeof ok) || write_all(fd, &res[q], sizeof res[q]) ||
-            (res[q].n && write_all(fd, res[q].modes, (size_t)res[q].n * sizeof *res[q].modes)))
-            return;
+        const size_t nm = (size_t)res[q].n * sizeof *res[q].modes, n = sizeof res[q] + nm;
+        char *b = malloc(n);
+        if (!b) return; /* the parent reports the speeds lost */
+        memcpy(b, &res[q], sizeof res[q]);
+        if (nm) memcpy(b + sizeof res[q], res[q].modes, nm);
+        const int gone = cli_worker_send(w, ROTYRE_OK, b, n);
+        free(b);
+        if (gone) return;
     }
     if (st && filled < m) {
-        char msg[1024];
-        snprintf(msg, sizeof msg, "%s", rotyre_last_error(t));
-        if (!write_all(fd, &st, sizeof st)) write_all(fd, msg, sizeof msg);
+        const char *msg = rotyre_last_error(c->t);
+        cli_worker_send(w, st, msg, strlen(msg));
     }
 }
 
-/* rotyre_campbell_run's table on `jobs` worker processes (fork; the modes of speed s in
- * store[s]); 0, or the first failed speed's status with its message in msg. -1: no workers
- * (fork or pipe refused), nothing done */
+/* speed s of a worker: into res[s] and store[s], unless an earlier speed failed (then, as in
+ * rotyre_campbell_run, nothing after it counts) */
+static void campbell_take(void *user, int s, int status, const void *data, size_t n)
+{
+    campbell_work *c = user;
+    if (s > c->first_failed) return;
+    if (status) {
+        c->first_failed = s, c->st = status;
+        snprintf(c->msg, c->nmsg, "%.*s", (int)(n < c->nmsg ? n : c->nmsg - 1), (const char *)data);
+        return;
+    }
+    rotyre_modes_result r;
+    const size_t nm = n >= sizeof r ? n - sizeof r : 0;
+    if (n >= sizeof r) memcpy(&r, data, sizeof r);
+    if (n < sizeof r || r.n < 0 || r.n > c->cap || nm != (size_t)r.n * sizeof *r.modes) {
+        c->first_failed = s, c->st = ROTYRE_E_SOLVER;
+        snprintf(c->msg, c->nmsg, "campbell: a worker sent a malformed result for %g m/s", c->speeds[s]);
+        return;
+    }
+    rotyre_mode *m = &c->store[(size_t)s * c->cap];
+    if (nm) memcpy(m, (const char *)data + sizeof r, nm);
+    for (int q = 0; q < r.n; ++q) m[q].shape = NULL;
+    r.modes = m;
+    c->res[s] = r;
+}
+
+/* rotyre_campbell_run's table on `jobs` worker processes (the modes of speed s in store[s]);
+ * 0, or the first failed speed's status with its message in msg. -1: no workers (fork or
+ * pipe refused), nothing done */
 static int campbell_processes(rotyre_tyre *t, const rotyre_modes_opts *o, const double *speeds, int ns, int jobs,
                               rotyre_modes_result *res, rotyre_mode *store, int cap, char *msg, size_t nmsg)
 {
-    int fds[MAX_SPEEDS];
-    pid_t pid[MAX_SPEEDS];
-    int started = 0;
-    fflush(stdout), fflush(stderr);
-    for (int k = 0; k < jobs; ++k) {
-        int p[2];
-        if (pipe(p)) break;
-        const pid_t c = fork();
-        if (c < 0) {
-            close(p[0]), close(p[1]);
-            break;
-        }
-        if (c == 0) {
-            close(p[0]);
-            for (int q = 0; q < started; ++q) close(fds[q]);
-            campbell_child(t, o, speeds, ns, k, jobs, p[1]);
-            close(p[1]);
-            _exit(0);
-        }
-        close(p[1]);
-        fds[started] = p[0], pid[started++] = c;
+    campbell_work c = {t, o, speeds, ns, cap, ROTYRE_OK, ns, res, store, msg, nmsg};
+    int first_lost;
+    const int lost = cli_workers_run(ns, jobs, campbell_child, campbell_take, &c, &first_lost);
+    if (lost < 0) return -1;
+    if (lost && first_lost < c.first_failed) {
+        c.first_failed = first_lost, c.st = ROTYRE_E_SOLVER;
+        snprintf(msg, nmsg, "campbell: a worker ended before %g m/s", speeds[first_lost]);
     }
-    if (started < jobs) { /* all or none: the workers started get no reader and end */
-        for (int q = 0; q < started; ++q) close(fds[q]), waitpid(pid[q], NULL, 0);
-        return -1;
-    }
-    int st = ROTYRE_OK, first_failed = ns;
-    for (int k = 0; k < jobs; ++k) {
-        for (int s = k; s < ns; s += jobs) {
-            int code;
-            if (read_all(fds[k], &code, sizeof code)) {
-                code = ROTYRE_E_SOLVER;
-                if (s < first_failed) first_failed = s, snprintf(msg, nmsg, "campbell: worker %d ended before %g m/s", k, speeds[s]);
-                break;
-            }
-            if (code) {
-                char m[1024];
-                if (read_all(fds[k], m, sizeof m)) snprintf(m, sizeof m, "campbell: worker %d failed", k);
-                m[sizeof m - 1] = 0;
-                if (s < first_failed) first_failed = s, st = code, snprintf(msg, nmsg, "%s", m);
-                break;
-            }
-            rotyre_modes_result *r = &res[s];
-            if (read_all(fds[k], r, sizeof *r) || r->n < 0 || r->n > cap ||
-                (r->n && read_all(fds[k], &store[(size_t)s * cap], (size_t)r->n * sizeof *store))) {
-                memset(r, 0, sizeof *r);
-                if (s < first_failed) first_failed = s, st = ROTYRE_E_SOLVER, snprintf(msg, nmsg, "campbell: worker %d: short read", k);
-                break;
-            }
-            for (int q = 0; q < r->n; ++q) store[(size_t)s * cap + q].shape = NULL;
-            r->modes = &store[(size_t)s * cap];
-        }
-        close(fds[k]);
-    }
-    for (int k = 0; k < jobs; ++k) waitpid(pid[k], NULL, 0);
-    if (first_failed < ns && !st) st = ROTYRE_E_SOLVER;
-    for (int s = first_failed; s < ns; ++s) memset(&res[s], 0, sizeof res[s]); /* as rotyre_campbell_run */
-    return st;
+    for (int s = c.first_failed; s < ns; ++s) memset(&res[s], 0, sizeof res[s]); /* as rotyre_campbell_run */
+    return c.st;
 }
 
 int job_campbell(int argc, char **argv)
@@ -263,11 +229,7 @@ int job_campbell(int argc, char **argv)
         } else if ((r = cli_opt(argc, argv, &i, "--fmax", &v))) {
             if (r < 0 || cli_double("campbell", "--fmax", v, &fmax)) return 2;
         } else if ((r = cli_opt(argc, argv, &i, "--jobs", &v))) {
-            if (r < 0 || cli_double("campbell", "--jobs", v, &jobsd)) return 2;
-            if (!(jobsd >= 1 && jobsd <= 256) || jobsd != floor(jobsd)) {
-                fprintf(stderr, "rotyre campbell: --jobs N, 1 to 256\n");
-                return 2;
-            }
+            if (r < 0 || cli_double("campbell", "--jobs", v, &jobsd) || cli_jobs_ok("campbell", jobsd)) return 2;
         } else if ((r = cli_opt(argc, argv, &i, "--speeds", &v))) {
             if (r < 0) return 2;
             if (parse_speeds(v, speeds, &ns)) {

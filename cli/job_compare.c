@@ -9,6 +9,7 @@
 #include <complex.h>
 #include <errno.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -16,6 +17,7 @@
 #include "cli_util.h"
 #include "interrupt.h"
 #include "jobs.h"
+#include "workers.h"
 #include "poster_signal.h"
 #include "resonance_peaks.h"
 #include "rig_output.h"
@@ -32,6 +34,7 @@ typedef struct poster_args {
     const char *tyre, *out, *speeds;
     double load, duration, rate, peak, f0, f1, seed, settle, block, overlap, fmax, prominence;
     double grid_phases; /* rolling linear models: a bank of this many grid phases (0: the file's) */
+    double jobs;        /* worker processes over the speeds */
     unsigned seed_n;    /* --seed, checked */
 } poster_args;
 
@@ -41,7 +44,7 @@ static void help_poster(FILE *f)
             "usage: rotyre compare poster [--tyre FILE.tir] [--load N] [--speeds V1,V2,..] [--duration S]\n"
             "                             [--rate HZ] [--peak M] [--f0 HZ] [--f1 HZ] [--seed N] [--settle S]\n"
             "                             [--block N] [--overlap N] [--fmax HZ] [--prominence DB]\n"
-            "                             [--grid-phases K] [--out DIR]\n\n"
+            "                             [--grid-phases K] [--jobs N] [--out DIR]\n\n"
             "The nonlinear tyre on a poster rig (fixed axle, free rim, the ground moving by pink noise of\n"
             "peak --peak, default 0.001 m, band --f0..--f1, default 2-500 Hz) against the linear model at\n"
             "the same operating point, for each speed (default 0,20 m/s): H1 = Pxy/Pxx and coherence of\n"
@@ -58,7 +61,8 @@ static void help_poster(FILE *f)
             "by symmetry). --grid-phases K: the rolling linear models as the mean over K grid phases\n"
             "(rotyre linearise --grid-phases, docs/theory.md §18.3; default the property file's).\n"
             "Simulated time per speed: --settle (0.3 s)\n"
-            "+ --duration (2 s); the nonlinear run dominates the cost.\n");
+            "+ --duration (2 s); the nonlinear run dominates the cost. --jobs N: the speeds on N worker\n"
+            "processes (default the available cores, at most one per speed); the same files for any N.\n");
 }
 
 /* nonlinear samples: the CSV sink, and the ground motion and forces kept for the spectra */
@@ -467,18 +471,100 @@ static void speeds_outcome(cli_result *r, const int *status, const char *const *
     }
 }
 
+/* ---- the speeds on worker processes (cli/workers.h) ---- */
+
+/* what a poster speed adds to the summary: its result and its peaks' and skipped outputs' JSON */
+typedef struct poster_speeds {
+    rotyre_tyre *t;
+    const poster_args *a;
+    const double *speeds;
+    int ns;
+    speed_result *res;
+    int *status, *first, *nskip;
+    cli_file *pf, *kf;
+} poster_speeds;
+
+/* speed s as compare_poster runs it: its folder, compare_speed, the failure line */
+static int poster_speed(poster_speeds *p, int s, cli_file *pf, int *first, cli_file *kf, int *nskip)
+{
+    char dir[4300];
+    snprintf(dir, sizeof dir, "%s/v%g", p->a->out, p->speeds[s]);
+    if (cli_is_tty()) fprintf(stderr, "compare poster: %g m/s\n", p->speeds[s]);
+    return compare_speed(p->t, p->a, p->speeds[s], dir, pf, first, kf, nskip, &p->res[s]);
+}
+
+/* a worker's speeds: each with its own peaks and skipped lists (first entries without the
+ * comma), sent as [status][speed_result][nskip][peaks length][peaks][skipped] */
+static void poster_child(void *user, int k, int jobs, cli_worker_out *w)
+{
+    poster_speeds *p = user;
+    for (int s = k; s < p->ns && !cli_interrupted(); s += jobs) {
+        char *pk = NULL, *sk = NULL;
+        size_t npk = 0, nsk = 0;
+        cli_file pf = {0}, kf = {0};
+        int first = 1, nskip = 0;
+        if (cli_file_memory(&pf, "compare poster", &pk, &npk) || cli_file_memory(&kf, "compare poster", &sk, &nsk))
+            return;
+        const int st = poster_speed(p, s, &pf, &first, &kf, &nskip);
+        const int lost = cli_file_close(&pf) | cli_file_close(&kf);
+        const uint64_t lp = npk;
+        const size_t n = sizeof p->res[s] + sizeof nskip + sizeof lp + npk + nsk;
+        char *b = lost ? NULL : malloc(n);
+        if (b) {
+            char *q = b;
+            memcpy(q, &p->res[s], sizeof p->res[s]), q += sizeof p->res[s];
+            memcpy(q, &nskip, sizeof nskip), q += sizeof nskip;
+            memcpy(q, &lp, sizeof lp), q += sizeof lp;
+            if (npk) memcpy(q, pk, npk), q += npk;
+            if (nsk) memcpy(q, sk, nsk);
+        }
+        free(pk), free(sk);
+        const int gone = !b || cli_worker_send(w, st, b, n);
+        free(b);
+        if (gone) return;
+    }
+}
+
+/* a speed from a worker: its result, and its lists appended as compare_poster would write them */
+static void poster_take(void *user, int s, int status, const void *data, size_t n)
+{
+    poster_speeds *p = user;
+    const char *q = data;
+    int nskip;
+    uint64_t lp;
+    const size_t head = sizeof p->res[s] + sizeof nskip + sizeof lp;
+    if (n >= head) memcpy(&lp, q + sizeof p->res[s] + sizeof nskip, sizeof lp);
+    if (n < head || lp > n - head) {
+        memset(&p->res[s], 0, sizeof p->res[s]);
+        p->res[s].speed = p->speeds[s];
+        snprintf(p->res[s].message, sizeof p->res[s].message, "a worker sent a malformed result");
+        p->status[s] = ROTYRE_E_SOLVER;
+        return;
+    }
+    memcpy(&p->res[s], q, sizeof p->res[s]);
+    memcpy(&nskip, q + sizeof p->res[s], sizeof nskip);
+    p->res[s].message[sizeof p->res[s].message - 1] = 0;
+    p->status[s] = status;
+    const char *pk = q + head, *sk = pk + lp;
+    const size_t nsk = n - head - lp;
+    if (lp) cli_file_printf(p->pf, "%s%.*s", *p->first ? "" : ",", (int)lp, pk), *p->first = 0;
+    if (nsk) cli_file_printf(p->kf, "%s%.*s", *p->nskip ? "," : "", (int)nsk, sk);
+    *p->nskip += nskip;
+}
+
 static int compare_poster(int argc, char **argv)
 {
     poster_args a = {.tyre = cli_default_tyre(), .out = "out/compare-poster", .speeds = "0,20", .load = NAN,
                      .duration = 2.0, .rate = 10000, .peak = 1e-3, .f0 = 2, .f1 = 500, .seed = 1, .settle = 0.3,
-                     .block = 4096, .overlap = 2048, .fmax = 250, .prominence = 1.0, .grid_phases = 0};
+                     .block = 4096, .overlap = 2048, .fmax = 250, .prominence = 1.0, .grid_phases = 0,
+                     .jobs = cli_available_cores()};
     const cli_optdef defs[] = {
         {"--tyre", CLI_STR, &a.tyre},      {"--out", CLI_STR, &a.out},           {"--speeds", CLI_STR, &a.speeds},
         {"--load", CLI_NUM, &a.load},      {"--duration", CLI_NUM, &a.duration}, {"--rate", CLI_NUM, &a.rate},
         {"--peak", CLI_NUM, &a.peak},      {"--f0", CLI_NUM, &a.f0},             {"--f1", CLI_NUM, &a.f1},
         {"--seed", CLI_NUM, &a.seed},      {"--settle", CLI_NUM, &a.settle},     {"--block", CLI_NUM, &a.block},
         {"--overlap", CLI_NUM, &a.overlap}, {"--fmax", CLI_NUM, &a.fmax},        {"--prominence", CLI_NUM, &a.prominence},
-        {"--grid-phases", CLI_NUM, &a.grid_phases},
+        {"--grid-phases", CLI_NUM, &a.grid_phases}, {"--jobs", CLI_NUM, &a.jobs},
     };
     const int pr = cli_parse("compare poster", argc, argv, defs, (int)(sizeof defs / sizeof defs[0]), help_poster);
     if (pr) return pr == 1 ? 0 : 2;
@@ -488,6 +574,7 @@ static int compare_poster(int argc, char **argv)
     if (cli_load_ok("compare poster", "--load", a.load) || cli_seed("compare poster", a.seed, &a.seed_n) ||
         cli_record_ok("compare poster", a.duration, a.rate, a.settle))
         return 2;
+    if (cli_jobs_ok("compare poster", a.jobs)) return 2;
     if (ns == 0 || !(a.block >= 64) || a.block != floor(a.block) || !(a.overlap >= 0) || !(a.overlap < a.block) ||
         a.overlap != floor(a.overlap) || !(a.peak > 0) || !(a.f1 > a.f0) || !(a.f0 > 0) || !(a.f1 <= 0.5 * a.rate) ||
         !(a.fmax > 0) || !(a.prominence > 0) || !cli_grid_phases_ok(a.grid_phases)) {
@@ -516,11 +603,16 @@ static int compare_poster(int argc, char **argv)
     const double wall0 = rt_wall_seconds();
     if (cli_file_memory(&pf, "compare poster", &peaks, &np) || cli_file_memory(&kf, "compare poster", &skipped, &nk))
         cli_result_fail(&r, ROTYRE_E_NOMEM, "out of memory");
-    for (int s = 0; s < ns && !cli_result_failed(&r) && !cli_interrupted(); ++s, ++nrun) {
-        char dir[4300];
-        snprintf(dir, sizeof dir, "%s/v%g", a.out, speeds[s]);
-        if (cli_is_tty()) fprintf(stderr, "compare poster: %g m/s\n", speeds[s]);
-        status[s] = compare_speed(t, &a, speeds[s], dir, &pf, &first, &kf, &nskip, &res[s]);
+    poster_speeds ps = {t, &a, speeds, ns, res, status, &first, &nskip, &pf, &kf};
+    const int jobs = (int)a.jobs < ns ? (int)a.jobs : ns;
+    int lost = -1;
+    if (jobs > 1 && !cli_result_failed(&r)) lost = cli_workers_run(ns, jobs, poster_child, poster_take, &ps, &nrun);
+    if (lost > 0 && !cli_interrupted()) /* a worker died (not a signal): the speeds from nrun on are lost */
+        cli_result_fail(&r, ROTYRE_E_SOLVER, "a worker process ended before %g m/s", speeds[nrun]);
+    if (lost < 0) /* one process (or no workers to be had) */
+        for (; nrun < ns && !cli_result_failed(&r) && !cli_interrupted(); ++nrun)
+            status[nrun] = poster_speed(&ps, nrun, &pf, &first, &kf, &nskip);
+    for (int s = 0; s < nrun; ++s) {
         message[s] = res[s].message;
         if (status[s] < 0) fprintf(stderr, "rotyre compare poster: %g m/s: %s\n", speeds[s], res[s].message);
     }
@@ -542,6 +634,7 @@ typedef struct road_args {
     const char *tyre, *out, *speeds, *road;
     double load, duration, rate, amplitude, wavelength, start, settle;
     double grid_phases; /* the linear model: a bank of this many grid phases (0: the file's) */
+    double jobs;        /* worker processes over the speeds */
 } road_args;
 
 static void help_road(FILE *f)
@@ -549,7 +642,7 @@ static void help_road(FILE *f)
     fprintf(f,
             "usage: rotyre compare road [--road FILE | --amplitude M --wavelength M] [--tyre FILE.tir] [--load N]\n"
             "                           [--speeds V1,V2,..] [--duration S] [--rate HZ] [--start M] [--settle S]\n"
-            "                           [--grid-phases K] [--out DIR]\n\n"
+            "                           [--grid-phases K] [--jobs N] [--out DIR]\n\n"
             "The nonlinear tyre rolling over a road against its linear model fed by the phase-delayed road\n"
             "patch (the property file's [LINEARISATION] grid), at each speed (default 10,20 m/s): the\n"
             "nonlinear roll (free rim, axle at the steady state's height) and the linear simulation\n"
@@ -559,7 +652,8 @@ static void help_road(FILE *f)
             "it of both, their ratio and phase difference, the rms difference over the second half),\n"
             "v<speed>/road.csv (t, Fx, Fz nonlinear and linear), road.png, spectrum.csv/.png (|FFT|).\n"
             "--grid-phases K: the linear model as the mean over K grid phases (docs/theory.md §18.3;\n"
-            "default the property file's GRID_PHASES).\n");
+            "default the property file's GRID_PHASES). --jobs N: the speeds on N worker processes (default\n"
+            "the available cores, at most one per speed); the same files for any N.\n");
 }
 
 /* least-squares a cos(w t) + b sin(w t) + c over samples [k0, k1): amplitude and phase of a cos + b sin */
@@ -770,17 +864,61 @@ static int road_summary(const road_args *a, int sine, const cli_result *r, const
     return cli_summary_close(&sf, a->out);
 }
 
+/* the road speeds on worker processes (cli/workers.h): each sends its road_result */
+typedef struct road_speeds {
+    rotyre_tyre *t;
+    rotyre_road *road;
+    const road_args *a;
+    int sine, ns;
+    const double *speeds;
+    road_result *res;
+    int *status;
+} road_speeds;
+
+/* speed s as compare_road runs it: its folder, compare_road_speed */
+static int road_speed(road_speeds *p, int s)
+{
+    char dir[4300];
+    snprintf(dir, sizeof dir, "%s/v%g", p->a->out, p->speeds[s]);
+    if (cli_is_tty()) fprintf(stderr, "compare road: %g m/s\n", p->speeds[s]);
+    return compare_road_speed(p->t, p->road, p->a, p->sine, p->speeds[s], dir, &p->res[s]);
+}
+
+static void road_child(void *user, int k, int jobs, cli_worker_out *w)
+{
+    road_speeds *p = user;
+    for (int s = k; s < p->ns && !cli_interrupted(); s += jobs) {
+        const int st = road_speed(p, s);
+        if (cli_worker_send(w, st, &p->res[s], sizeof p->res[s])) return;
+    }
+}
+
+static void road_take(void *user, int s, int status, const void *data, size_t n)
+{
+    road_speeds *p = user;
+    p->status[s] = status;
+    if (n == sizeof p->res[s]) {
+        memcpy(&p->res[s], data, n);
+        p->res[s].message[sizeof p->res[s].message - 1] = 0;
+        return;
+    }
+    memset(&p->res[s], 0, sizeof p->res[s]);
+    p->res[s].speed = p->speeds[s];
+    snprintf(p->res[s].message, sizeof p->res[s].message, "a worker sent a malformed result");
+    p->status[s] = ROTYRE_E_SOLVER;
+}
+
 static int compare_road(int argc, char **argv)
 {
     road_args a = {.tyre = cli_default_tyre(), .out = "out/compare-road", .speeds = "10,20", .road = NULL, .load = NAN,
                    .duration = 0.5, .rate = 10000, .amplitude = 1e-3, .wavelength = 0.5, .start = 0.3, .settle = 0.3,
-                   .grid_phases = 0};
+                   .grid_phases = 0, .jobs = cli_available_cores()};
     const cli_optdef defs[] = {
         {"--tyre", CLI_STR, &a.tyre},         {"--out", CLI_STR, &a.out},         {"--speeds", CLI_STR, &a.speeds},
         {"--road", CLI_STR, &a.road},         {"--load", CLI_NUM, &a.load},       {"--duration", CLI_NUM, &a.duration},
         {"--rate", CLI_NUM, &a.rate},         {"--amplitude", CLI_NUM, &a.amplitude},
         {"--wavelength", CLI_NUM, &a.wavelength}, {"--start", CLI_NUM, &a.start}, {"--settle", CLI_NUM, &a.settle},
-        {"--grid-phases", CLI_NUM, &a.grid_phases},
+        {"--grid-phases", CLI_NUM, &a.grid_phases}, {"--jobs", CLI_NUM, &a.jobs},
     };
     const int pr = cli_parse("compare road", argc, argv, defs, (int)(sizeof defs / sizeof defs[0]), help_road);
     if (pr) return pr == 1 ? 0 : 2;
@@ -792,7 +930,8 @@ static int compare_road(int argc, char **argv)
             fprintf(stderr, "rotyre compare road: speeds must be > 0 (the patch's delays)\n");
             return 2;
         }
-    if (cli_load_ok("compare road", "--load", a.load) || cli_record_ok("compare road", a.duration, a.rate, a.settle))
+    if (cli_load_ok("compare road", "--load", a.load) || cli_record_ok("compare road", a.duration, a.rate, a.settle) ||
+        cli_jobs_ok("compare road", a.jobs))
         return 2;
     if (ns == 0 || !(a.wavelength > 0) || !isfinite(a.amplitude) || !isfinite(a.start) ||
         !cli_grid_phases_ok(a.grid_phases)) {
@@ -819,11 +958,15 @@ static int compare_road(int argc, char **argv)
     int nrun = 0, status[MAX_SPEEDS];
     const char *message[MAX_SPEEDS];
     const double wall0 = rt_wall_seconds();
-    for (int s = 0; s < ns && !cli_result_failed(&r) && !cli_interrupted(); ++s, ++nrun) {
-        char dir[4300];
-        snprintf(dir, sizeof dir, "%s/v%g", a.out, speeds[s]);
-        if (cli_is_tty()) fprintf(stderr, "compare road: %g m/s\n", speeds[s]);
-        status[s] = compare_road_speed(t, road, &a, sine, speeds[s], dir, &res[s]);
+    road_speeds rs = {t, road, &a, sine, ns, speeds, res, status};
+    const int jobs = (int)a.jobs < ns ? (int)a.jobs : ns;
+    int lost = -1;
+    if (jobs > 1 && !cli_result_failed(&r)) lost = cli_workers_run(ns, jobs, road_child, road_take, &rs, &nrun);
+    if (lost > 0 && !cli_interrupted()) /* a worker died (not a signal): the speeds from nrun on are lost */
+        cli_result_fail(&r, ROTYRE_E_SOLVER, "a worker process ended before %g m/s", speeds[nrun]);
+    if (lost < 0) /* one process (or no workers to be had) */
+        for (; nrun < ns && !cli_result_failed(&r) && !cli_interrupted(); ++nrun) status[nrun] = road_speed(&rs, nrun);
+    for (int s = 0; s < nrun; ++s) {
         message[s] = res[s].message;
         if (status[s] < 0) fprintf(stderr, "rotyre compare road: %g m/s: %s\n", speeds[s], res[s].message);
     }
@@ -860,7 +1003,8 @@ static void help_cleat(FILE *f)
             "linearisation on the same road (rms_split_linearisation_*: nonlinear against linear, both on\n"
             "the envelope).\n"
             "--grid-phases K: the linear model as the mean over K grid phases (docs/theory.md §18.3;\n"
-            "default the property file's GRID_PHASES).\n");
+            "default the property file's GRID_PHASES). --jobs N: the speeds on N worker processes (default\n"
+            "the available cores, at most one per speed); the same files for any N.\n");
 }
 
 /* the mean of y over [0, k0): a nonlinear run's steady level before the event */

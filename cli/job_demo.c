@@ -28,15 +28,17 @@
 
 static void help(FILE *f)
 {
-    fprintf(f, "usage: rotyre demo [--tyre FILE.tir] [--coarse FILE.tir] [--out DIR] [--serial] [--report FILE.md]\n"
+    fprintf(f, "usage: rotyre demo [--tyre FILE.tir] [--coarse FILE.tir] [--out DIR] [--jobs N] [--report FILE.md]\n"
                "                   [--validation] [--resume]\n\n"
                "The whole chain on the default tyre (or --tyre) into DIR (default out/demo), with report.md:\n"
-               "static load (on --tyre), then on the coarse mesh of the same tyre (--coarse; give the tyre\n"
-               "itself for the full mesh, as make validation does): steady rolling at 20 m/s, the modes\n"
-               "there, a Campbell table (0, 20 m/s), the linear model's transfer functions, and the linear\n"
+               "on --tyre the static load, steady rolling at 20 m/s, the modes there, a Campbell table (0,\n"
+               "20 m/s), the linear model and its transfer functions; then on the coarse mesh of the same\n"
+               "tyre (--coarse; give the tyre itself for the full mesh, as make validation does) the linear\n"
                "model against the nonlinear tyre on a pink-noise poster (standing), over a 1 mm sine road\n"
-               "and over the 4 x 200 mm cleat at 10 m/s (raw and enveloped road). Two worker processes unless --serial;\n"
-               "their output goes to DIR/demo_a.log and DIR/demo_b.log. A few minutes on 2 cores.\n"
+               "and over the 4 x 200 mm cleat at 10 m/s (raw and enveloped road). --jobs N (default the\n"
+               "available cores): 1 runs the steps one after the other in this process (also --serial), 2 or\n"
+               "more run them as two chains of about equal length on two worker processes, whose output goes\n"
+               "to DIR/demo_a.log and DIR/demo_b.log. A few minutes on 2 cores.\n"
                "--report: write the report there instead of DIR/report.md (make validation: docs/validation.md,\n"
                "with --coarse the shipped tyre itself).\n"
                "--validation: also the acceptance cases of issue 7 (the poster and the sine road at 20 m/s, the\n"
@@ -419,12 +421,15 @@ int job_demo(int argc, char **argv)
     if (slash) snprintf(slash + 1, sizeof coarse_default - (size_t)(slash + 1 - coarse_default), "test_coarse.tir");
     const char *coarse = coarse_default;
     int serial = 0, validation = 0, resume = 0;
+    double jobs = cli_available_cores();
     const cli_optdef defs[] = {
         {"--tyre", CLI_STR, &tyre},          {"--coarse", CLI_STR, &coarse},   {"--out", CLI_STR, &out},
         {"--serial", CLI_FLAG, &serial},     {"--report", CLI_STR, &report},   {"--validation", CLI_FLAG, &validation},
-        {"--resume", CLI_FLAG, &resume}};
+        {"--resume", CLI_FLAG, &resume},     {"--jobs", CLI_NUM, &jobs}};
     const int pr = cli_parse("demo", argc, argv, defs, (int)(sizeof defs / sizeof defs[0]), help);
     if (pr) return pr == 1 ? 0 : 2;
+    if (cli_jobs_ok("demo", jobs)) return 2;
+    if (jobs == 1) serial = 1;
     if (cli_outdir_prepare("demo", out)) return 1;
     cli_interrupt_catch(); /* the workers inherit it: each step stops at its next sample */
     const double w0 = rt_wall_seconds();

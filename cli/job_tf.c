@@ -54,10 +54,7 @@ int job_tf(int argc, char **argv)
         fprintf(stderr, "rotyre tf: --nf N, 1 to 1000000\n");
         return 2;
     }
-    if (!(jobsd >= 1 && jobsd <= 256) || jobsd != floor(jobsd)) {
-        fprintf(stderr, "rotyre tf: --jobs N, 1 to 256\n");
-        return 2;
-    }
+    if (cli_jobs_ok("tf", jobsd)) return 2;
     const int nf = (int)nfd;
     char ins_buf[512], outs_buf[256];
     snprintf(ins_buf, sizeof ins_buf, "%s", ins);

@@ -10,6 +10,10 @@ if(TARGET rotyre)
   add_test(NAME test_cli_compare_road COMMAND test_cli_compare_poster road $<TARGET_FILE:rotyre>
            ${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir ${COMPARE_TMP}/road)
   set_tests_properties(test_cli_compare_road PROPERTIES TIMEOUT 900 ENVIRONMENT "${ROTYRE_TEST_ENV}")
+  # `rotyre compare poster --jobs 1` and `--jobs 2` over two speeds: the same files
+  add_test(NAME test_cli_compare_jobs COMMAND test_cli_compare_poster jobs $<TARGET_FILE:rotyre>
+           ${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir ${COMPARE_TMP}/jobs)
+  set_tests_properties(test_cli_compare_jobs PROPERTIES TIMEOUT 900 ENVIRONMENT "${ROTYRE_TEST_ENV}")
   # `rotyre demo --validation --resume`: finished steps kept, a failed one rerun, the acceptance table
   rotyre_add_test(test_cli_demo_resume SOURCES test_cli_demo_resume.c
                   ARGS $<TARGET_FILE:rotyre> ${ROTYRE_SOURCE_DIR}/tests/data/demo_resume

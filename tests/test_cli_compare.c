@@ -16,6 +16,11 @@
  * nonlinear roll's (the acceptance line; measured 1.030 and 3.7 degrees on this coarse mesh,
  * whose 24-node polygon adds +-200 N at the 127 Hz node passing that the fit over whole road
  * periods rejects).
+ *
+ * jobs: `compare poster` over two speeds (0 and 10 m/s, 0.3 s records) on one process and on
+ * two worker processes (--jobs 1, 2): every file the same to the byte, the summary.json too once
+ * its wall times and its output folder are left out (the peaks and skipped lists of the two
+ * workers are merged in speed order).
  */
 #include <math.h>
 #include <stdio.h>
@@ -101,11 +106,74 @@ static int poster(char **argv)
     return check_failures ? 1 : 0;
 }
 
+/* text with every "wall..." entry's value and each occurrence of dir cut out (in place) */
+static void strip_run_specific(char *t, const char *dir)
+{
+    const size_t nd = strlen(dir);
+    char *w = t;
+    int in_value = 0;
+    for (const char *r = t; *r;) {
+        if (nd && !strncmp(r, dir, nd)) {
+            r += nd;
+            continue;
+        }
+        if (in_value && (*r == ',' || *r == '}' || *r == '\n')) in_value = 0;
+        if (!in_value && !strncmp(r, "\"wall", 5)) {
+            const char *c = strchr(r, ':');
+            if (c) {
+                while (r <= c) *w++ = *r++;
+                in_value = 1;
+                continue;
+            }
+        }
+        if (!in_value) *w++ = *r;
+        ++r;
+    }
+    *w = 0;
+}
+
+static int same_file(const char *a, const char *b)
+{
+    size_t na = 0, nb = 0;
+    char *ta = slurp(a, &na), *tb = slurp(b, &nb);
+    const int same = ta && tb && na == nb && !memcmp(ta, tb, na);
+    CHECK_MSG(same, "%s and %s differ", a, b);
+    free(ta), free(tb);
+    return same;
+}
+
+static int jobs(char **argv)
+{
+    char d1[4200], d2[4200], cmd[9000];
+    snprintf(d1, sizeof d1, "%s/j1", argv[3]), snprintf(d2, sizeof d2, "%s/j2", argv[3]);
+    char *js[2];
+    for (int k = 0; k < 2; ++k) {
+        snprintf(cmd, sizeof cmd,
+                 "\"%s\" compare poster --tyre \"%s\" --speeds 0,10 --settle 0.2 --duration 0.3 --block 512 "
+                 "--overlap 256 --jobs %d --out \"%s\"",
+                 argv[1], argv[2], k + 1, k ? d2 : d1);
+        js[k] = run_and_read(cmd, k ? d2 : d1);
+    }
+    if (js[0] && js[1]) {
+        CHECK(strstr(js[0], "\"peaks\": [\n    {") != NULL); /* there is something to merge */
+        strip_run_specific(js[0], d1), strip_run_specific(js[1], d2);
+        CHECK_MSG(!strcmp(js[0], js[1]), "summary.json differs between --jobs 1 and 2");
+    }
+    const char *files[] = {"v0/timeseries.csv", "v0/h1.csv", "v10/timeseries.csv", "v10/h1.csv"};
+    for (size_t k = 0; k < sizeof files / sizeof files[0]; ++k) {
+        char a[4400], b[4400];
+        snprintf(a, sizeof a, "%s/%s", d1, files[k]), snprintf(b, sizeof b, "%s/%s", d2, files[k]);
+        same_file(a, b);
+    }
+    free(js[0]), free(js[1]);
+    return check_failures ? 1 : 0;
+}
+
 int main(int argc, char **argv)
 {
-    if (argc < 5 || (strcmp(argv[1], "poster") && strcmp(argv[1], "road"))) {
-        fprintf(stderr, "usage: test_cli_compare poster|road ROTYRE_EXE TYRE.tir OUT_DIR\n");
+    if (argc < 5 || (strcmp(argv[1], "poster") && strcmp(argv[1], "road") && strcmp(argv[1], "jobs"))) {
+        fprintf(stderr, "usage: test_cli_compare poster|road|jobs ROTYRE_EXE TYRE.tir OUT_DIR\n");
         return 2;
     }
-    return !strcmp(argv[1], "poster") ? poster(argv + 1) : road(argv + 1);
+    return !strcmp(argv[1], "poster") ? poster(argv + 1) : !strcmp(argv[1], "road") ? road(argv + 1) : jobs(argv + 1);
 }
