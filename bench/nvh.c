@@ -131,8 +131,9 @@ int main(int argc, char **argv)
         if (exact) snprintf(ex, sizeof ex, "%.3f", w_exact);
         printf("{\"tyre\": \"%s\", \"speed_mps\": %g, \"states\": %d, \"bins\": %d, \"segments\": %ld, "
                "\"record_s\": %g, \"wall_linearise_s\": %.3f, \"wall_G_modal_s\": %.3f, \"wall_G_exact_s\": %s, "
-               "\"wall_H1_route_s\": %.3f, \"ratio_H1_over_G\": %.2f}\n",
-               tyre, speed, info.nx, nbins, nseg, duration, w_lin, w_modal, ex, w_h1, ratio);
+               "\"wall_H1_route_s\": %.3f, \"ratio_H1_over_G\": %.2f, \"g_route_s\": %.3f, \"h1_route_s\": %.3f, "
+               "\"ratio\": %.2f}\n",
+               tyre, speed, info.nx, nbins, nseg, duration, w_lin, w_modal, ex, w_h1, ratio, w_g, w_h1, ratio);
     } else {
         printf("poster transfer Fz/ground_z, %s at %g m/s (%d states), %d bins to 250 Hz\n", tyre, speed, info.nx, nbins);
         printf("  %-44s %10.2f s\n", "G route: steady state + linearisation", w_lin);
