@@ -19,7 +19,7 @@
 
 #define EIG_NEV_DEFAULT 32 /* shipped tyre, modes 0-350 Hz: nev 24/28/32/36/40 took 13.6/11.3/9.5/11.5/12.1 s */
 #define EIG_DENSE_DEFAULT 600
-#define EIG_TOL_DEFAULT 1e-10 /* shipped, 20 m/s: 8.7 -> 8.0 s against 1e-12, eigenvalues the same to 1.7e-13 */
+#define EIG_TOL_DEFAULT 1e-12 /* 1e-10 (shipped 20 m/s 8.7 -> 8.0 s) failed the residual check at rest, 5-130 Hz */
 #define EIG_DECAY_DEFAULT 0.05 /* of 2 pi fmax */
 #define EIG_MAX_SHIFTS 2000
 #define EIG_MAX_COLUMNS 64    /* columns of shifts across a strip too wide for one */
@@ -527,7 +527,9 @@ static double prepare_run(const rt_sparse *A, const band *b, const disk *D, arun
         ar->d[k] = lam;
         normalise(n, v);
         res[k] = residual(A, lam, v, y);
-        worst = fmax(worst, res[k] / fmax(cabs(lam), b->scale));
+        /* only what the band reports: a null space outside it (the tyre at rest: the frozen
+         * states' zero eigenvalues) converges no better than 1e-6 and says nothing of the LU */
+        if (in_rect(b, lam, 0) && cimag(lam) >= b->w_lo) worst = fmax(worst, res[k] / fmax(cabs(lam), b->scale));
     }
     /* a conjugate pair inside one disk: the mapped copy goes */
     for (int k = 0; k < m; ++k) {

@@ -32,6 +32,13 @@ if(TARGET rotyre)
            ${CMAKE_CURRENT_BINARY_DIR}/campbell-j1/campbell.csv ${CMAKE_CURRENT_BINARY_DIR}/campbell-j2/campbell.csv)
   set_tests_properties(test_cli_campbell_jobs1 test_cli_campbell_jobs2 PROPERTIES ENVIRONMENT "${ROTYRE_TEST_ENV}" TIMEOUT 600)
   set_tests_properties(test_cli_campbell_jobs_same PROPERTIES DEPENDS "test_cli_campbell_jobs1;test_cli_campbell_jobs2")
+  # the shipped tyre at rest in the default band (5-130 Hz): the band search's residual check holds
+  # at the edges of its disks (ARPACK tol 1e-10 left 1.1e-6 there and failed, theory §16); the
+  # fore-aft and vertical modes are found and named
+  add_test(NAME test_cli_campbell_shipped_rest COMMAND rotyre campbell --load 4000 --speeds 0 --jobs 1
+           --out ${CMAKE_CURRENT_BINARY_DIR}/campbell-shipped-rest)
+  set_tests_properties(test_cli_campbell_shipped_rest PROPERTIES ENVIRONMENT "${ROTYRE_TEST_ENV}" TIMEOUT 600
+                       PASS_REGULAR_EXPRESSION " 0.0 m/s.*fore-aft [0-9.]+ Hz.*vertical [0-9.]+ Hz")
 endif()
 # rotyre_campbell_run on 1, 2 and 3 worker threads: the same table to the last bit (coarse test tyre)
 rotyre_add_test(test_campbell_jobs SOURCES test_campbell_jobs.c LIBS rotyre_linear rotyre_core rotyre_roads rotyre_base
