@@ -32,6 +32,7 @@ static const char *const OUT_NAME[NOUT] = {"Fz", "Fx"};
 
 typedef struct poster_args {
     const char *tyre, *out, *speeds;
+    const char *linear_tyre; /* the linear model's tyre (--linear-tyre; NULL: --tyre) */
     double load, duration, rate, peak, f0, f1, seed, settle, block, overlap, fmax, prominence;
     double grid_phases; /* rolling linear models: a bank of this many grid phases (0: the file's) */
     double jobs;        /* worker processes over the speeds */
@@ -44,15 +45,16 @@ static void help_poster(FILE *f)
             "usage: rotyre compare poster [--tyre FILE.tir] [--load N] [--speeds V1,V2,..] [--duration S]\n"
             "                             [--rate HZ] [--peak M] [--f0 HZ] [--f1 HZ] [--seed N] [--settle S]\n"
             "                             [--block N] [--overlap N] [--fmax HZ] [--prominence DB]\n"
-            "                             [--grid-phases K] [--jobs N] [--out DIR]\n\n"
+            "                             [--grid-phases K] [--linear-tyre FILE.tir] [--jobs N] [--out DIR]\n\n"
             "The nonlinear tyre on a poster rig (fixed axle, free rim, the ground moving by pink noise of\n"
             "peak --peak, default 0.001 m, band --f0..--f1, default 2-500 Hz) against the linear model at\n"
             "the same operating point, for each speed (default 0,20 m/s): H1 = Pxy/Pxx and coherence of\n"
             "ground_z -> Fz, Fx (Welch, Hamming window of --block samples, --overlap, defaults 4096, 2048\n"
-            "at --rate 10000 Hz), the linear G (modal, dynamic residual) at the same frequencies, and the\n"
-            "linear model's own H1 (the implicit linear simulation on the same signal). Every resonance of G\n"
-            "below --fmax (250 Hz) with at least --prominence dB (1) is matched with the nearest peak of\n"
-            "the nonlinear H1 (one to one, within 10 %%). Writes DIR (default out/compare-poster):\n"
+            "at --rate 10000 Hz), the linear G (modal: the modes to 1.4 x --fmax, at least 350 Hz, and the\n"
+            "dynamic residual) at the same frequencies, and the linear model's own H1 (the implicit linear\n"
+            "simulation on the same signal). Every resonance of G below --fmax (250 Hz) with at least\n"
+            "--prominence dB (1) is matched with the nearest peak of the nonlinear H1 (one to one, within\n"
+            "10 %%). Writes DIR (default out/compare-poster):\n"
             "  summary.json   peaks: [{output, speed_mps, f_linear_hz, f_nonlinear_hz, level_diff_db,\n"
             "                 coherence, f_linear_h1_hz, level_diff_h1_db}], per speed the run figures\n"
             "  v<speed>/      timeseries.csv (nonlinear), h1.csv (f, then per output |H1|, phase, coherence,\n"
@@ -60,6 +62,9 @@ static void help_poster(FILE *f)
             "An output whose |G| stays below 1e-3 of Fz's is listed under skipped (standing, Fx is zero\n"
             "by symmetry). --grid-phases K: the rolling linear models as the mean over K grid phases\n"
             "(rotyre linearise --grid-phases, docs/theory.md §18.3; default the property file's).\n"
+            "--linear-tyre FILE: the linear model from this tyre (e.g. the shipped mesh) while the nonlinear\n"
+            "run stays on --tyre (e.g. its coarse mesh), each at its own steady state's axle height: not the\n"
+            "same tyre, so the peaks differ by what the meshes differ by.\n"
             "Simulated time per speed: --settle (0.3 s)\n"
             "+ --duration (2 s); the nonlinear run dominates the cost. --jobs N: the speeds on N worker\n"
             "processes (default the available cores, at most one per speed); the same files for any N.\n");
@@ -130,6 +135,36 @@ static int nonlinear_run(rotyre_tyre *t, rotyre_road *road, double speed, double
     return take_failure(&r, msg, msg_size);
 }
 
+/* the axle height of the nonlinear run: the linear model's steady state's when both are the same
+   tyre, else (--linear-tyre) the nonlinear tyre's own steady free rolling at (load, speed), so
+   that each tyre starts from its own operating point. 0, or a failure with its message */
+static int nonlinear_axle_height(rotyre_tyre *t, const rotyre_tyre *lt, double load, double speed, double linear_height,
+                                 double *height, char *msg, size_t msg_size)
+{
+    *height = linear_height;
+    if (lt == t) return 0;
+    rotyre_steady_opts so = {.load = load, .speed = speed};
+    rotyre_steady_result sr;
+    const int st = rotyre_steady_run(t, &so, &sr);
+    if (st < 0) {
+        snprintf(msg, msg_size, "the nonlinear tyre's steady state: %s", rotyre_last_error(t));
+        return st;
+    }
+    *height = sr.axle_height;
+    return 0;
+}
+
+/* --linear-tyre: that tyre when it is another file than --tyre (*lt = t otherwise); 0, or 1 with
+   the failure in the job's summary */
+static int open_linear_tyre(const char *job, const char *tyre, const char *linear_tyre, const char *out,
+                            rotyre_tyre *t, rotyre_tyre **lt)
+{
+    *lt = t;
+    if (!linear_tyre || !strcmp(linear_tyre, tyre)) return 0;
+    *lt = cli_open_tyre_as(job, linear_tyre, out, "linear_tyre");
+    return *lt ? 0 : 1;
+}
+
 static double deg(double complex z) { return carg(z) * 180.0 / M_PI; }
 
 static double interp(const double *f, const double *y, size_t n, double x)
@@ -165,7 +200,7 @@ static void match_peaks(const rt_peak *lin, int nl, const rt_peak *est, int ne, 
 }
 
 typedef struct speed_result {
-    double speed, axle_height, omega0, wall_linear_s, wall_nonlinear_s, wall_h1_s, wall_linsim_s;
+    double speed, axle_height, axle_height_nl, omega0, wall_linear_s, wall_nonlinear_s, wall_h1_s, wall_linsim_s;
     int status, segments, grid_phases;
     char message[4600];
 } speed_result;
@@ -206,8 +241,8 @@ static int parse_speeds(const char *job, const char *list, double *speeds, int c
 }
 
 /* one speed: linear model, nonlinear run, spectra, peaks; appends peaks to js */
-static int compare_speed(rotyre_tyre *t, const poster_args *a, double v, const char *dir, cli_file *js, int *first,
-                         cli_file *skipped, int *nskip, speed_result *res)
+static int compare_speed(rotyre_tyre *t, rotyre_tyre *lt, const poster_args *a, double v, const char *dir, cli_file *js,
+                         int *first, cli_file *skipped, int *nskip, speed_result *res)
 {
     int st = 0;
     memset(res, 0, sizeof *res);
@@ -228,7 +263,7 @@ static int compare_speed(rotyre_tyre *t, const poster_args *a, double v, const c
     /* 1. the linear model at the steady state (flat road, free rim, no patch) */
     double t0 = rt_wall_seconds();
     rotyre_linearise_opts lo = {.load = a->load, .speed = v, .grid_phases = (int)a->grid_phases};
-    st = rotyre_linearise(lin, t, &lo);
+    st = rotyre_linearise(lin, lt, &lo);
     if (st < 0) {
         snprintf(res->message, sizeof res->message, "linearise: %s", rotyre_last_error(lin));
         goto done;
@@ -257,7 +292,9 @@ static int compare_speed(rotyre_tyre *t, const poster_args *a, double v, const c
         snprintf(res->message, sizeof res->message, "%s", rotyre_last_error(road));
         goto done;
     }
-    if ((st = nonlinear_run(t, road, v, a->load, info.axle_height, a->duration, a->rate, a->settle, dir, &rec,
+    if ((st = nonlinear_axle_height(t, lt, a->load, v, info.axle_height, &res->axle_height_nl, res->message,
+                                    sizeof res->message)) != 0 ||
+        (st = nonlinear_run(t, road, v, a->load, res->axle_height_nl, a->duration, a->rate, a->settle, dir, &rec,
                             &res->wall_nonlinear_s, res->message, sizeof res->message)) != 0)
         goto done;
     /* the record's samples are the signal's, k / rate from t = 0 */
@@ -322,7 +359,10 @@ static int compare_speed(rotyre_tyre *t, const poster_args *a, double v, const c
     }
     for (int k = 1; k < nbins; ++k) fg[k - 1] = f[k];
     for (int k = 0; k < nfine; ++k) fg[nbins - 1 + k] = (k + 1) * dfg;
-    rotyre_tf_opts to = {ROTYRE_TF_MODAL, 0, 0, 0};
+    /* the modes to 1.4 x fmax (at least 350 Hz), where the peaks are compared; the bins above
+       (to f1, 500 Hz) get the dynamic residual's continuation. Modes to 1.4 x f1 (700 Hz) took
+       minutes and 5.6 GB on the shipped mesh (the damped tread families fill that strip) */
+    rotyre_tf_opts to = {ROTYRE_TF_MODAL, fmax(350.0, 1.4 * a->fmax), 0, 0};
     if ((st = rotyre_linear_tf(lin, &to, ng, fg, Gre, Gim, NULL)) < 0) {
         snprintf(res->message, sizeof res->message, "tf: %s", rotyre_last_error(lin));
         goto done;
@@ -427,6 +467,7 @@ static int poster_summary(const poster_args *a, const cli_result *r, const char 
     cli_file sf;
     if (cli_summary_open(&sf, "compare poster", a->out, r)) return -1;
     cli_json_str(&sf, "tyre", a->tyre, 0);
+    cli_json_str(&sf, "linear_tyre", a->linear_tyre ? a->linear_tyre : a->tyre, 0);
     cli_json_num(&sf, "load_N", a->load, 0);
     cli_json_num(&sf, "peak_m", a->peak, 0);
     cli_json_num(&sf, "duration_s", a->duration, 0);
@@ -442,6 +483,7 @@ static int poster_summary(const poster_args *a, const cli_result *r, const char 
         cli_json_str(&sf, "status", cli_status_name(res[s].status), 0);
         if (res[s].status) cli_json_str(&sf, "message", res[s].message, 0);
         cli_json_num(&sf, "axle_height_m", res[s].axle_height, 0);
+        cli_json_num(&sf, "axle_height_nonlinear_m", res[s].axle_height_nl, 0);
         cli_json_num(&sf, "omega0_rad_per_s", res[s].omega0, 0);
         cli_json_num(&sf, "grid_phases", res[s].grid_phases, 0);
         cli_json_num(&sf, "segments", res[s].segments, 0);
@@ -475,7 +517,7 @@ static void speeds_outcome(cli_result *r, const int *status, const char *const *
 
 /* what a poster speed adds to the summary: its result and its peaks' and skipped outputs' JSON */
 typedef struct poster_speeds {
-    rotyre_tyre *t;
+    rotyre_tyre *t, *lt; /* the nonlinear tyre, the linear model's */
     const poster_args *a;
     const double *speeds;
     int ns;
@@ -490,7 +532,7 @@ static int poster_speed(poster_speeds *p, int s, cli_file *pf, int *first, cli_f
     char dir[4300];
     snprintf(dir, sizeof dir, "%s/v%g", p->a->out, p->speeds[s]);
     if (cli_is_tty()) fprintf(stderr, "compare poster: %g m/s\n", p->speeds[s]);
-    return compare_speed(p->t, p->a, p->speeds[s], dir, pf, first, kf, nskip, &p->res[s]);
+    return compare_speed(p->t, p->lt, p->a, p->speeds[s], dir, pf, first, kf, nskip, &p->res[s]);
 }
 
 /* a worker's speeds: each with its own peaks and skipped lists (first entries without the
@@ -565,6 +607,7 @@ static int compare_poster(int argc, char **argv)
         {"--seed", CLI_NUM, &a.seed},      {"--settle", CLI_NUM, &a.settle},     {"--block", CLI_NUM, &a.block},
         {"--overlap", CLI_NUM, &a.overlap}, {"--fmax", CLI_NUM, &a.fmax},        {"--prominence", CLI_NUM, &a.prominence},
         {"--grid-phases", CLI_NUM, &a.grid_phases}, {"--jobs", CLI_NUM, &a.jobs},
+        {"--linear-tyre", CLI_STR, &a.linear_tyre},
     };
     const int pr = cli_parse("compare poster", argc, argv, defs, (int)(sizeof defs / sizeof defs[0]), help_poster);
     if (pr) return pr == 1 ? 0 : 2;
@@ -588,8 +631,12 @@ static int compare_poster(int argc, char **argv)
         return 2;
     }
     cli_interrupt_catch();
-    rotyre_tyre *t = cli_open_tyre("compare poster", a.tyre, a.out);
+    rotyre_tyre *t = cli_open_tyre("compare poster", a.tyre, a.out), *lt = NULL;
     if (!t) return 1;
+    if (open_linear_tyre("compare poster", a.tyre, a.linear_tyre, a.out, t, &lt)) {
+        rotyre_tyre_free(t);
+        return 1;
+    }
     if (isnan(a.load)) a.load = cli_nominal_load(t);
     /* the peaks and the skipped outputs gather in memory; the summary is written last */
     cli_result r;
@@ -603,7 +650,7 @@ static int compare_poster(int argc, char **argv)
     const double wall0 = rt_wall_seconds();
     if (cli_file_memory(&pf, "compare poster", &peaks, &np) || cli_file_memory(&kf, "compare poster", &skipped, &nk))
         cli_result_fail(&r, ROTYRE_E_NOMEM, "out of memory");
-    poster_speeds ps = {t, &a, speeds, ns, res, status, &first, &nskip, &pf, &kf};
+    poster_speeds ps = {t, lt, &a, speeds, ns, res, status, &first, &nskip, &pf, &kf};
     const int jobs = (int)a.jobs < ns ? (int)a.jobs : ns;
     int lost = -1;
     if (jobs > 1 && !cli_result_failed(&r)) lost = cli_workers_run(ns, jobs, poster_child, poster_take, &ps, &nrun);
@@ -621,6 +668,7 @@ static int compare_poster(int argc, char **argv)
     speeds_outcome(&r, status, message, nrun, ns);
     const int summary_failed = poster_summary(&a, &r, peaks, skipped, res, nrun, rt_wall_seconds() - wall0);
     free(peaks), free(skipped);
+    if (lt != t) rotyre_tyre_free(lt);
     rotyre_tyre_free(t);
     if (!cli_result_failed(&r) && !summary_failed)
         printf("compare poster: %d speed(s) in %.0f s; results in %s/\n", ns, rt_wall_seconds() - wall0, a.out);
@@ -632,6 +680,7 @@ static int compare_poster(int argc, char **argv)
 
 typedef struct road_args {
     const char *tyre, *out, *speeds, *road;
+    const char *linear_tyre; /* the linear model's tyre (--linear-tyre; NULL: --tyre) */
     double load, duration, rate, amplitude, wavelength, start, settle;
     double grid_phases; /* the linear model: a bank of this many grid phases (0: the file's) */
     double jobs;        /* worker processes over the speeds */
@@ -642,7 +691,7 @@ static void help_road(FILE *f)
     fprintf(f,
             "usage: rotyre compare road [--road FILE | --amplitude M --wavelength M] [--tyre FILE.tir] [--load N]\n"
             "                           [--speeds V1,V2,..] [--duration S] [--rate HZ] [--start M] [--settle S]\n"
-            "                           [--grid-phases K] [--jobs N] [--out DIR]\n\n"
+            "                           [--grid-phases K] [--linear-tyre FILE.tir] [--jobs N] [--out DIR]\n\n"
             "The nonlinear tyre rolling over a road against its linear model fed by the phase-delayed road\n"
             "patch (the property file's [LINEARISATION] grid), at each speed (default 10,20 m/s): the\n"
             "nonlinear roll (free rim, axle at the steady state's height) and the linear simulation\n"
@@ -653,7 +702,9 @@ static void help_road(FILE *f)
             "v<speed>/road.csv (t, Fx, Fz nonlinear and linear), road.png, spectrum.csv/.png (|FFT|).\n"
             "--grid-phases K: the linear model as the mean over K grid phases (docs/theory.md §18.3;\n"
             "default the property file's GRID_PHASES). --jobs N: the speeds on N worker processes (default\n"
-            "the available cores, at most one per speed); the same files for any N.\n");
+            "the available cores, at most one per speed); the same files for any N.\n"
+            "--linear-tyre FILE: the linear model (and its patch) from this tyre, the nonlinear roll on\n"
+            "--tyre, each at its own steady state's axle height (as compare poster).\n");
 }
 
 /* least-squares a cos(w t) + b sin(w t) + c over samples [k0, k1): amplitude and phase of a cos + b sin */
@@ -704,12 +755,13 @@ static int linear_on_road(rotyre_linear *lin, const rotyre_linear_info *info, co
 
 typedef struct road_result {
     double speed, f_road, amp_nl[2], amp_l[2], ph_nl[2], ph_l[2], rms_diff[2], rms_nl[2], wall_nl, wall_l;
+    double axle_height, axle_height_nl; /* the linear model's, the nonlinear run's */
     int status;
     char message[4600];
 } road_result;
 
-static int compare_road_speed(rotyre_tyre *t, rotyre_road *road, const road_args *a, int sine, double v,
-                              const char *dir, road_result *res)
+static int compare_road_speed(rotyre_tyre *t, rotyre_tyre *lt, rotyre_road *road, const road_args *a, int sine,
+                              double v, const char *dir, road_result *res)
 {
     int st = 0;
     memset(res, 0, sizeof *res);
@@ -725,14 +777,17 @@ static int compare_road_speed(rotyre_tyre *t, rotyre_road *road, const road_args
     double t0 = rt_wall_seconds();
     rotyre_linearise_opts lo = {.load = a->load, .speed = v, .patch_nx = -1, .patch_ny = -1,
                                 .grid_phases = (int)a->grid_phases};
-    if ((st = rotyre_linearise(lin, t, &lo)) < 0) {
+    if ((st = rotyre_linearise(lin, lt, &lo)) < 0) {
         snprintf(res->message, sizeof res->message, "linearise: %s", rotyre_last_error(lin));
         goto done;
     }
     rotyre_linear_info info;
     rotyre_linear_get_info(lin, &info);
+    res->axle_height = info.axle_height;
     /* the nonlinear roll from x = 0 at the steady state's axle height */
-    if ((st = nonlinear_run(t, road, v, a->load, info.axle_height, a->duration, a->rate, a->settle, dir, &rec,
+    if ((st = nonlinear_axle_height(t, lt, a->load, v, info.axle_height, &res->axle_height_nl, res->message,
+                                    sizeof res->message)) != 0 ||
+        (st = nonlinear_run(t, road, v, a->load, res->axle_height_nl, a->duration, a->rate, a->settle, dir, &rec,
                             &res->wall_nl, res->message, sizeof res->message)) != 0)
         goto done;
     /* the linear model on the patch heights under the same path */
@@ -840,6 +895,8 @@ static void road_run_json(cli_file *sf, const road_result *r, int sine)
     cli_json_num(sf, "rms_Fz_nonlinear_N", r->rms_nl[0], 0);
     cli_json_num(sf, "rms_diff_Fx_N", r->rms_diff[1], 0);
     cli_json_num(sf, "rms_Fx_nonlinear_N", r->rms_nl[1], 0);
+    cli_json_num(sf, "axle_height_m", r->axle_height, 0);
+    cli_json_num(sf, "axle_height_nonlinear_m", r->axle_height_nl, 0);
     cli_json_num(sf, "wall_nonlinear_s", r->wall_nl, 0);
     cli_json_num(sf, "wall_linear_s", r->wall_l, 1);
 }
@@ -850,6 +907,7 @@ static int road_summary(const road_args *a, int sine, const cli_result *r, const
     cli_file sf;
     if (cli_summary_open(&sf, "compare road", a->out, r)) return -1;
     cli_json_str(&sf, "tyre", a->tyre, 0);
+    cli_json_str(&sf, "linear_tyre", a->linear_tyre ? a->linear_tyre : a->tyre, 0);
     cli_json_str(&sf, "road", a->road, 0);
     cli_json_num(&sf, "load_N", a->load, 0);
     if (sine) cli_json_num(&sf, "amplitude_m", a->amplitude, 0), cli_json_num(&sf, "wavelength_m", a->wavelength, 0);
@@ -866,7 +924,7 @@ static int road_summary(const road_args *a, int sine, const cli_result *r, const
 
 /* the road speeds on worker processes (cli/workers.h): each sends its road_result */
 typedef struct road_speeds {
-    rotyre_tyre *t;
+    rotyre_tyre *t, *lt; /* the nonlinear tyre, the linear model's */
     rotyre_road *road;
     const road_args *a;
     int sine, ns;
@@ -881,7 +939,7 @@ static int road_speed(road_speeds *p, int s)
     char dir[4300];
     snprintf(dir, sizeof dir, "%s/v%g", p->a->out, p->speeds[s]);
     if (cli_is_tty()) fprintf(stderr, "compare road: %g m/s\n", p->speeds[s]);
-    return compare_road_speed(p->t, p->road, p->a, p->sine, p->speeds[s], dir, &p->res[s]);
+    return compare_road_speed(p->t, p->lt, p->road, p->a, p->sine, p->speeds[s], dir, &p->res[s]);
 }
 
 static void road_child(void *user, int k, int jobs, cli_worker_out *w)
@@ -919,6 +977,7 @@ static int compare_road(int argc, char **argv)
         {"--rate", CLI_NUM, &a.rate},         {"--amplitude", CLI_NUM, &a.amplitude},
         {"--wavelength", CLI_NUM, &a.wavelength}, {"--start", CLI_NUM, &a.start}, {"--settle", CLI_NUM, &a.settle},
         {"--grid-phases", CLI_NUM, &a.grid_phases}, {"--jobs", CLI_NUM, &a.jobs},
+        {"--linear-tyre", CLI_STR, &a.linear_tyre},
     };
     const int pr = cli_parse("compare road", argc, argv, defs, (int)(sizeof defs / sizeof defs[0]), help_road);
     if (pr) return pr == 1 ? 0 : 2;
@@ -939,8 +998,12 @@ static int compare_road(int argc, char **argv)
         return 2;
     }
     cli_interrupt_catch();
-    rotyre_tyre *t = cli_open_tyre("compare road", a.tyre, a.out);
+    rotyre_tyre *t = cli_open_tyre("compare road", a.tyre, a.out), *lt = NULL;
     if (!t) return 1;
+    if (open_linear_tyre("compare road", a.tyre, a.linear_tyre, a.out, t, &lt)) {
+        rotyre_tyre_free(t);
+        return 1;
+    }
     if (isnan(a.load)) a.load = cli_nominal_load(t);
     cli_result r;
     cli_result_init(&r);
@@ -958,7 +1021,7 @@ static int compare_road(int argc, char **argv)
     int nrun = 0, status[MAX_SPEEDS];
     const char *message[MAX_SPEEDS];
     const double wall0 = rt_wall_seconds();
-    road_speeds rs = {t, road, &a, sine, ns, speeds, res, status};
+    road_speeds rs = {t, lt, road, &a, sine, ns, speeds, res, status};
     const int jobs = (int)a.jobs < ns ? (int)a.jobs : ns;
     int lost = -1;
     if (jobs > 1 && !cli_result_failed(&r)) lost = cli_workers_run(ns, jobs, road_child, road_take, &rs, &nrun);
@@ -974,6 +1037,7 @@ static int compare_road(int argc, char **argv)
     speeds_outcome(&r, status, message, nrun, ns);
     const int summary_failed = road_summary(&a, sine, &r, res, nrun, rt_wall_seconds() - wall0);
     rotyre_road_free(road);
+    if (lt != t) rotyre_tyre_free(lt);
     rotyre_tyre_free(t);
     if (!cli_result_failed(&r) && !summary_failed)
         printf("compare road: %d speed(s) in %.0f s; results in %s/\n", ns, rt_wall_seconds() - wall0, a.out);
@@ -987,7 +1051,8 @@ static void help_cleat(FILE *f)
     fprintf(f,
             "usage: rotyre compare cleat [--tyre FILE.tir] [--golden FILE.tir] [--load N] [--speed M/S]\n"
             "                            [--height M] [--length M] [--bevel M] [--start M] [--rate HZ]\n"
-            "                            [--settle S] [--split] [--grid-phases K] [--out DIR]\n\n"
+            "                            [--settle S] [--split] [--grid-phases K] [--linear-tyre FILE.tir]\n"
+            "                            [--out DIR]\n\n"
             "The paper's Figs 11 and 13: the nonlinear tyre over a plank (default the 4 mm x 200 mm trapeze\n"
             "with 4 mm bevels, leading edge at --start 0.5 m) at --speed (10 m/s), the axle at the steady\n"
             "state's height, against the linear model fed by the phase-delayed patch with the raw road,\n"
@@ -1003,8 +1068,9 @@ static void help_cleat(FILE *f)
             "linearisation on the same road (rms_split_linearisation_*: nonlinear against linear, both on\n"
             "the envelope).\n"
             "--grid-phases K: the linear model as the mean over K grid phases (docs/theory.md §18.3;\n"
-            "default the property file's GRID_PHASES). --jobs N: the speeds on N worker processes (default\n"
-            "the available cores, at most one per speed); the same files for any N.\n");
+            "default the property file's GRID_PHASES).\n"
+            "--linear-tyre FILE: the linear model (and its patch) from this tyre, the nonlinear roll on\n"
+            "--tyre, each at its own steady state's axle height (as compare poster).\n");
 }
 
 /* the mean of y over [0, k0): a nonlinear run's steady level before the event */
@@ -1028,7 +1094,7 @@ static int compare_cleat(int argc, char **argv)
     snprintf(golden_default, sizeof golden_default, "%s", cli_default_tyre());
     char *slash = strrchr(golden_default, '/');
     if (slash) snprintf(slash + 1, sizeof golden_default - (size_t)(slash + 1 - golden_default), "golden_245_40R18.tir");
-    const char *tyre = cli_default_tyre(), *golden = golden_default, *out = "out/compare-cleat";
+    const char *tyre = cli_default_tyre(), *golden = golden_default, *out = "out/compare-cleat", *linear_tyre = NULL;
     double load = NAN, speed = 10, h = 0.004, len = 0.2, bevel = 0.004, start = 0.5, rate = 10000, settle = 0.1;
     double phases = 0; /* the linear model's grid phases (0: the property file's) */
     int split = 0;
@@ -1037,7 +1103,7 @@ static int compare_cleat(int argc, char **argv)
         {"--load", CLI_NUM, &load},   {"--speed", CLI_NUM, &speed},   {"--height", CLI_NUM, &h},
         {"--length", CLI_NUM, &len},  {"--bevel", CLI_NUM, &bevel},   {"--start", CLI_NUM, &start},
         {"--rate", CLI_NUM, &rate},   {"--settle", CLI_NUM, &settle}, {"--split", CLI_FLAG, &split},
-        {"--grid-phases", CLI_NUM, &phases},
+        {"--grid-phases", CLI_NUM, &phases}, {"--linear-tyre", CLI_STR, &linear_tyre},
     };
     const int pr = cli_parse("compare cleat", argc, argv, defs, (int)(sizeof defs / sizeof defs[0]), help_cleat);
     if (pr) return pr == 1 ? 0 : 2;
@@ -1054,9 +1120,10 @@ static int compare_cleat(int argc, char **argv)
         return 2;
     }
     cli_interrupt_catch();
-    rotyre_tyre *t = cli_open_tyre("compare cleat", tyre, out), *g = NULL;
-    if (!t || !(g = cli_open_tyre_as("compare cleat", golden, out, "golden"))) {
-        rotyre_tyre_free(t);
+    rotyre_tyre *t = cli_open_tyre("compare cleat", tyre, out), *g = NULL, *lt = NULL;
+    if (!t || !(g = cli_open_tyre_as("compare cleat", golden, out, "golden")) ||
+        open_linear_tyre("compare cleat", tyre, linear_tyre, out, t, &lt)) {
+        rotyre_tyre_free(g), rotyre_tyre_free(t);
         return 1; /* the summary says which */
     }
     rotyre_road *raw = rotyre_road_new(), *env = rotyre_road_new(), *geo = rotyre_road_new();
@@ -1104,21 +1171,21 @@ static int compare_cleat(int argc, char **argv)
     }
     /* the linear model at steady rolling, and the nonlinear roll at its axle height */
     rotyre_linearise_opts lo = {.load = load, .speed = speed, .patch_nx = -1, .patch_ny = -1, .grid_phases = (int)phases};
-    if ((st = rotyre_linearise(lin, t, &lo)) < 0) {
+    if ((st = rotyre_linearise(lin, lt, &lo)) < 0) {
         snprintf(msg, sizeof msg, "linearise: %s", rotyre_last_error(lin));
         goto done;
     }
     rotyre_linear_info info;
     rotyre_linear_get_info(lin, &info);
-    double w_nl = 0;
-    if ((st = nonlinear_run(t, raw, speed, load, info.axle_height, duration, rate, settle, out, &rec, &w_nl, msg,
-                            sizeof msg)) != 0)
+    double w_nl = 0, h_nl = info.axle_height;
+    if ((st = nonlinear_axle_height(t, lt, load, speed, info.axle_height, &h_nl, msg, sizeof msg)) != 0 ||
+        (st = nonlinear_run(t, raw, speed, load, h_nl, duration, rate, settle, out, &rec, &w_nl, msg, sizeof msg)) != 0)
         goto done;
     double w_nl_env = 0;
     if (split) {
         char sdir[4300];
         snprintf(sdir, sizeof sdir, "%s/nonlinear-enveloped", out);
-        if ((st = nonlinear_run(t, env, speed, load, info.axle_height, duration, rate, settle, sdir, &rec_env, &w_nl_env,
+        if ((st = nonlinear_run(t, env, speed, load, h_nl, duration, rate, settle, sdir, &rec_env, &w_nl_env,
                                 msg, sizeof msg)) != 0)
             goto done;
     }
@@ -1201,8 +1268,11 @@ static int compare_cleat(int argc, char **argv)
     st = cli_summary_open(&js, "compare cleat", out, &io) ? ROTYRE_E_IO : io.status;
     if (js.opened) {
         cli_json_str(&js, "tyre", tyre, 0);
+        cli_json_str(&js, "linear_tyre", linear_tyre ? linear_tyre : tyre, 0);
         cli_json_str(&js, "golden", golden, 0);
         cli_json_num(&js, "speed_mps", speed, 0), cli_json_num(&js, "load_N", load, 0);
+        cli_json_num(&js, "axle_height_m", info.axle_height, 0);
+        cli_json_num(&js, "axle_height_nonlinear_m", h_nl, 0);
         cli_json_num(&js, "cleat_height_m", h, 0), cli_json_num(&js, "cleat_length_m", len, 0);
         cli_json_num(&js, "event_start_s", k0 * dt, 0), cli_json_num(&js, "event_end_s", (k1 - 1) * dt, 0);
         cli_json_num(&js, "rms_error_raw_Fx_N", err[0][0], 0), cli_json_num(&js, "rms_error_raw_Fz_N", err[0][1], 0);
@@ -1246,6 +1316,7 @@ done:
     free(rec_env.z), free(rec_env.fz), free(rec_env.fx);
     rotyre_linear_free(lin);
     rotyre_road_free(raw), rotyre_road_free(env), rotyre_road_free(geo);
+    if (lt != t) rotyre_tyre_free(lt);
     rotyre_tyre_free(g), rotyre_tyre_free(t);
     return st == CLI_INTERRUPTED ? cli_result_exit(&io) : st ? 1 : 0;
 }

@@ -3,11 +3,11 @@
  * static, steady rolling at 20 m/s, modes, Campbell, the linear model's G, and the linear
  * model against the nonlinear tyre on the poster, a sine road and the cleat. Two worker
  * processes (2 cores). The linear route (static, steady, modes, Campbell, the linear model and
- * its transfer functions) runs on the tyre's own mesh (seconds each since issue 22); the
- * comparisons, nonlinear transient and its linear model both, on the default tyre's coarse mesh
- * (data/tyres/test_coarse.tir, the same tyre on 24 x 13 nodes), since the shipped transient runs
- * about 600 x slower than real time (issue 24). `make validation` runs the whole chain on the
- * shipped mesh.
+ * its transfer functions) runs on the tyre's own mesh (seconds each since issue 22), and so does
+ * the linear side of every comparison (compare --linear-tyre); only the comparisons' nonlinear
+ * transient references run on the default tyre's coarse mesh (data/tyres/test_coarse.tir, the
+ * same tyre on 24 x 13 nodes), since the shipped transient runs about 600 x slower than real
+ * time (issue 24). `make validation` runs the whole chain on the shipped mesh.
  */
 #include <ctype.h>
 #include <math.h>
@@ -32,10 +32,11 @@ static void help(FILE *f)
                "                   [--validation] [--resume]\n\n"
                "The whole chain on the default tyre (or --tyre) into DIR (default out/demo), with report.md:\n"
                "on --tyre the static load, steady rolling at 20 m/s, the modes there, a Campbell table (0,\n"
-               "20 m/s), the linear model and its transfer functions; then on the coarse mesh of the same\n"
-               "tyre (--coarse; give the tyre itself for the full mesh, as make validation does) the linear\n"
-               "model against the nonlinear tyre on a pink-noise poster (standing), over a 1 mm sine road\n"
-               "and over the 4 x 200 mm cleat at 10 m/s (raw and enveloped road). --jobs N (default the\n"
+               "20 m/s), the linear model and its transfer functions; then the linear model of --tyre\n"
+               "against the nonlinear tyre on the coarse mesh of the same tyre (--coarse; give the tyre itself\n"
+               "for the full mesh on both sides, as make validation does) on a pink-noise poster (standing),\n"
+               "over a 1 mm sine road and over the 4 x 200 mm cleat at 10 m/s (raw and enveloped road).\n"
+               "With two meshes the comparisons also show what the meshes differ by. --jobs N (default the\n"
                "available cores): 1 runs the steps one after the other in this process (also --serial), 2 or\n"
                "more run them as two chains of about equal length on two worker processes, whose output goes\n"
                "to DIR/demo_a.log and DIR/demo_b.log. A few minutes on 2 cores.\n"
@@ -149,8 +150,10 @@ static int run_step(const step *s, const char *tyre, const char *coarse, const c
     return rc;
 }
 
-/* two workers of about equal wall time; --validation adds the acceptance cases of issue 7 (poster
-   and road at 20 m/s, the split cleat) and puts the 20 m/s poster, the longest run, on worker A */
+/* two workers of about equal wall time (the demo on 2 cores, 2026-12-24: A about 215 s, B about
+   290 s, the shipped tyre's linear simulation of the 2 s poster the longest step); --validation
+   adds the acceptance cases of issue 7 (poster and road at 20 m/s, the split cleat) and puts the
+   20 m/s poster, the longest run, on worker A */
 static const step CHAIN_A[] = {
     {"static load", job_static, BOTH, NULL, {"static", "--tyre", "{T}", "--load", "4000", "--out", "{O}/static", NULL}},
     {"steady rolling at 20 m/s", job_steady, BOTH, NULL,
@@ -160,11 +163,13 @@ static const step CHAIN_A[] = {
     {"Campbell table", job_campbell, BOTH, NULL,
      {"campbell", "--tyre", "{T}", "--load", "4000", "--speeds", "0,20", "--out", "{O}/campbell", NULL}},
     {"road at 10 m/s: nonlinear roll against the linear patch model", job_compare, BOTH, NULL,
-     {"compare", "road", "--tyre", "{C}", "--speeds", "10", "--duration", "0.3", "--out", "{O}/compare-road", NULL}},
+     {"compare", "road", "--tyre", "{C}", "--linear-tyre", "{T}", "--speeds", "10", "--duration", "0.3", "--out", "{O}/compare-road", NULL}},
+    {"cleat: nonlinear against linear, raw and enveloped", job_compare, DEMO_ONLY, NULL,
+     {"compare", "cleat", "--tyre", "{C}", "--linear-tyre", "{T}", "--out", "{O}/compare-cleat", NULL}},
     {"road at 20 m/s: nonlinear roll against the linear patch model", job_compare, VALIDATION_ONLY, NULL,
-     {"compare", "road", "--tyre", "{C}", "--speeds", "20", "--duration", "0.3", "--out", "{O}/compare-road-20", NULL}},
+     {"compare", "road", "--tyre", "{C}", "--linear-tyre", "{T}", "--speeds", "20", "--duration", "0.3", "--out", "{O}/compare-road-20", NULL}},
     {"poster at 20 m/s: nonlinear H1 against linear G", job_compare, VALIDATION_ONLY, NULL,
-     {"compare", "poster", "--tyre", "{C}", "--speeds", "20", "--duration", "2", "--grid-phases", "4", "--out",
+     {"compare", "poster", "--tyre", "{C}", "--linear-tyre", "{T}", "--speeds", "20", "--duration", "2", "--grid-phases", "4", "--out",
       "{O}/compare-poster-20", NULL}},
 };
 static const step CHAIN_B[] = {
@@ -174,11 +179,9 @@ static const step CHAIN_B[] = {
      {"tf", "--model", "{O}/linear/model.mat", "--inputs", "ground_z,patch_10_2", "--outputs", "Fx,Fz", "--fmin", "1",
       "--fmax", "250", "--nf", "250", "--method", "modal", "--out", "{O}/tf", NULL}},
     {"poster standing: nonlinear H1 against linear G", job_compare, BOTH, NULL,
-     {"compare", "poster", "--tyre", "{C}", "--speeds", "0", "--duration", "2", "--out", "{O}/compare-poster", NULL}},
-    {"cleat: nonlinear against linear, raw and enveloped", job_compare, DEMO_ONLY, NULL,
-     {"compare", "cleat", "--tyre", "{C}", "--out", "{O}/compare-cleat", NULL}},
+     {"compare", "poster", "--tyre", "{C}", "--linear-tyre", "{T}", "--speeds", "0", "--duration", "2", "--out", "{O}/compare-poster", NULL}},
     {"cleat: nonlinear against linear, raw and enveloped, with the split of the enveloped error", job_compare,
-     VALIDATION_ONLY, NULL, {"compare", "cleat", "--tyre", "{C}", "--split", "--out", "{O}/compare-cleat", NULL}},
+     VALIDATION_ONLY, NULL, {"compare", "cleat", "--tyre", "{C}", "--linear-tyre", "{T}", "--split", "--out", "{O}/compare-cleat", NULL}},
 };
 
 typedef struct chain_opts {
@@ -353,17 +356,21 @@ static void acceptance_table(cli_file *r, const char *out)
 static int write_report(const chain_opts *o, const char *report, double wall)
 {
     const char *out = o->out, *tyre = o->tyre, *coarse = o->coarse;
-    const char *mesh = strcmp(tyre, coarse) ? "coarse mesh" : "the tyre's own mesh";
+    const char *mesh = strcmp(tyre, coarse) ? "linear on the tyre's mesh, nonlinear on the coarse mesh" : "the tyre's own mesh";
     char path[4400];
     snprintf(path, sizeof path, "%s/report.md", out);
     if (report) snprintf(path, sizeof path, "%s", report);
     cli_file report_file, *r = &report_file;
     if (cli_file_open(r, "demo", NULL, path)) return -1;
     cli_file_printf(r, "# rotyre %s: the default tyre end to end\n\nTyre `%s` for the linear route (static load, steady "
-               "rolling, modes, Campbell, the linear model and its transfer functions); the comparisons, the nonlinear "
-               "transient and its linear model both, on `%s` (the shipped mesh's transient runs about 600 x slower "
-               "than real time). rotyre %s, %.0f s wall on %s (`rotyre demo%s%s`)%s. Method: `docs/theory.md`.\n",
-            o->validation ? "validation" : "demo", tyre, coarse, rotyre_version(), wall,
+               "rolling, modes, Campbell, the linear model and its transfer functions) and for the linear side of every "
+               "comparison; the comparisons' nonlinear transient references on `%s`%s. rotyre %s, %.0f s wall on %s "
+               "(`rotyre demo%s%s`)%s. Method: `docs/theory.md`.\n",
+            o->validation ? "validation" : "demo", tyre, coarse,
+            strcmp(tyre, coarse) ? " (the shipped mesh's transient runs about 600 x slower than real time; two meshes of "
+                                   "the same tyre, so the comparisons also show what the meshes differ by)"
+                                 : "",
+            rotyre_version(), wall,
             o->serial ? "one process" : "two worker processes", o->validation ? " --validation" : "",
             o->resume ? " --resume" : "", o->resume ? ", not counting the steps kept from earlier runs" : "");
     if (o->validation) acceptance_table(r, out);

@@ -14,6 +14,10 @@ if(TARGET rotyre)
   add_test(NAME test_cli_compare_jobs COMMAND test_cli_compare_poster jobs $<TARGET_FILE:rotyre>
            ${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir ${COMPARE_TMP}/jobs)
   set_tests_properties(test_cli_compare_jobs PROPERTIES TIMEOUT 900 ENVIRONMENT "${ROTYRE_TEST_ENV}")
+  # `rotyre compare road --linear-tyre` with a copy of the tyre: the run without the option, to the byte
+  add_test(NAME test_cli_compare_linear_tyre COMMAND test_cli_compare_poster linear_tyre $<TARGET_FILE:rotyre>
+           ${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir ${COMPARE_TMP}/linear-tyre)
+  set_tests_properties(test_cli_compare_linear_tyre PROPERTIES TIMEOUT 900 ENVIRONMENT "${ROTYRE_TEST_ENV}")
   # `rotyre demo --validation --resume`: finished steps kept, a failed one rerun, the acceptance table
   rotyre_add_test(test_cli_demo_resume SOURCES test_cli_demo_resume.c
                   ARGS $<TARGET_FILE:rotyre> ${ROTYRE_SOURCE_DIR}/tests/data/demo_resume

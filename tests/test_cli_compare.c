@@ -21,6 +21,15 @@
  * two worker processes (--jobs 1, 2): every file the same to the byte, the summary.json too once
  * its wall times and its output folder are left out (the peaks and skipped lists of the two
  * workers are merged in speed order).
+ *
+ * linear_tyre: `compare road --linear-tyre COPY` with COPY a copy of --tyre under another name:
+ * the linear model comes from the second tyre and the nonlinear roll's axle height from the
+ * first tyre's own steady state (the path `rotyre demo` takes with the shipped linear model and
+ * the coarse transient). With the same tyre in both files every figure and road.csv must be the
+ * run's without the option, to the byte; the summary names the linear tyre and both heights.
+ * Then a softer tyre (2.2 instead of 2.5 bar) for the nonlinear roll against the linear model of
+ * the copy: the roll's axle height is the softer tyre's own (`rotyre steady` on it, to 1e-9 m),
+ * the linear model's the copy's, and the two differ.
  */
 #include <math.h>
 #include <stdio.h>
@@ -169,11 +178,90 @@ static int jobs(char **argv)
     return check_failures ? 1 : 0;
 }
 
+/* the summary's text from "runs" on (the paths are before it), its wall times' values left out
+   (in place) */
+static const char *runs_of(char *js)
+{
+    char *r = js ? strstr(js, "\"runs\"") : NULL;
+    if (!r) return "";
+    char *w = r; /* w <= q: the text only shrinks */
+    const char *q = r;
+    while (*q) {
+        if (!strncmp(q, "\"wall_", 6)) {
+            while (*q && *q != ':') *w++ = *q++;                     /* the key */
+            while (*q && *q != ',' && *q != '\n' && *q != '}') ++q; /* its value, dropped */
+        } else
+            *w++ = *q++;
+    }
+    *w = 0;
+    return r;
+}
+
+static int linear_tyre(char **argv)
+{
+    char copy[4200], d1[4200], d2[4200], cmd[13000];
+    snprintf(copy, sizeof copy, "%s/copy_of_the_tyre.tir", argv[3]);
+    snprintf(d1, sizeof d1, "%s/one", argv[3]), snprintf(d2, sizeof d2, "%s/two", argv[3]);
+    snprintf(cmd, sizeof cmd, "mkdir -p \"%s\" && cp \"%s\" \"%s\"", argv[3], argv[2], copy);
+    CHECK_MSG(system(cmd) == 0, "%s failed", cmd);
+    char *js[2];
+    for (int k = 0; k < 2; ++k) {
+        snprintf(cmd, sizeof cmd,
+                 "\"%s\" compare road --tyre \"%s\" --speeds 10 --settle 0.1 --duration 0.1 --jobs 1 %s%s%s --out \"%s\"",
+                 argv[1], argv[2], k ? "--linear-tyre \"" : "", k ? copy : "", k ? "\"" : "", k ? d2 : d1);
+        js[k] = run_and_read(cmd, k ? d2 : d1);
+    }
+    if (js[0] && js[1]) {
+        char want[4400];
+        snprintf(want, sizeof want, "\"linear_tyre\": \"%s\"", copy);
+        CHECK_MSG(strstr(js[1], want) != NULL, "the summary does not name the linear tyre %s", copy);
+        const char *e1 = js[1] + strlen(js[1]);
+        const double h = num(js[1], e1, "axle_height_m"), hn = num(js[1], e1, "axle_height_nonlinear_m");
+        printf("axle height: linear model %.9f m, nonlinear run %.9f m\n", h, hn);
+        CHECK_MSG(h > 0.2 && h < 0.4 && h == hn, "axle heights %.17g and %.17g (the same tyre)", h, hn);
+        CHECK_MSG(!strcmp(runs_of(js[0]), runs_of(js[1])), "the runs differ with --linear-tyre of the same tyre");
+    }
+    char a[4400], b[4400];
+    snprintf(a, sizeof a, "%s/v10/road.csv", d1), snprintf(b, sizeof b, "%s/v10/road.csv", d2);
+    same_file(a, b);
+    /* a softer nonlinear tyre: its own steady state's height, the linear model's from the copy */
+    char soft[4200], d3[4200], d4[4200];
+    snprintf(soft, sizeof soft, "%s/softer.tir", argv[3]);
+    snprintf(d3, sizeof d3, "%s/softer", argv[3]), snprintf(d4, sizeof d4, "%s/softer-steady", argv[3]);
+    snprintf(cmd, sizeof cmd, "sed 's/^INFLPRES  *= 2.5e5/INFLPRES = 2.2e5/' \"%s\" > \"%s\" && grep -q '^INFLPRES = 2.2e5' \"%s\"",
+             argv[2], soft, soft);
+    CHECK_MSG(system(cmd) == 0, "%s failed", cmd);
+    snprintf(cmd, sizeof cmd,
+             "\"%s\" compare road --tyre \"%s\" --speeds 10 --settle 0.1 --duration 0.1 --jobs 1 --linear-tyre \"%s\" "
+             "--out \"%s\"",
+             argv[1], soft, copy, d3);
+    char *js3 = run_and_read(cmd, d3);
+    snprintf(cmd, sizeof cmd, "\"%s\" steady --tyre \"%s\" --load 4000 --speed 10 --out \"%s\" > /dev/null", argv[1],
+             soft, d4);
+    char *js4 = run_and_read(cmd, d4);
+    if (js[1] && js3 && js4) {
+        const double h_copy = num(js[1], js[1] + strlen(js[1]), "axle_height_m");
+        const double h_lin = num(js3, js3 + strlen(js3), "axle_height_m");
+        const double h_nl = num(js3, js3 + strlen(js3), "axle_height_nonlinear_m");
+        const double h_soft = num(js4, js4 + strlen(js4), "axle_height_m");
+        printf("softer tyre: nonlinear roll at %.9f m (its steady state %.9f m), linear model at %.9f m (the copy's "
+               "%.9f m)\n", h_nl, h_soft, h_lin, h_copy);
+        CHECK_MSG(fabs(h_nl - h_soft) < 1e-9, "the roll's axle height %.12g m, the softer tyre's steady state %.12g m",
+                  h_nl, h_soft);
+        CHECK_MSG(h_lin == h_copy, "the linear model's axle height %.12g m, the copy's %.12g m", h_lin, h_copy);
+        CHECK_MSG(h_copy - h_soft > 1e-4, "the softer tyre sits %.3g m lower (expected > 0.1 mm)", h_copy - h_soft);
+    }
+    free(js[0]), free(js[1]), free(js3), free(js4);
+    return check_failures ? 1 : 0;
+}
+
 int main(int argc, char **argv)
 {
-    if (argc < 5 || (strcmp(argv[1], "poster") && strcmp(argv[1], "road") && strcmp(argv[1], "jobs"))) {
-        fprintf(stderr, "usage: test_cli_compare poster|road|jobs ROTYRE_EXE TYRE.tir OUT_DIR\n");
+    if (argc < 5 || (strcmp(argv[1], "poster") && strcmp(argv[1], "road") && strcmp(argv[1], "jobs") &&
+                     strcmp(argv[1], "linear_tyre"))) {
+        fprintf(stderr, "usage: test_cli_compare poster|road|jobs|linear_tyre ROTYRE_EXE TYRE.tir OUT_DIR\n");
         return 2;
     }
+    if (!strcmp(argv[1], "linear_tyre")) return linear_tyre(argv + 1);
     return !strcmp(argv[1], "poster") ? poster(argv + 1) : !strcmp(argv[1], "road") ? road(argv + 1) : jobs(argv + 1);
 }
