@@ -13,7 +13,8 @@
  *                   one LU per mode; dynamic residual K = 8 to 350 Hz) and
  *                   evaluation at 1000 frequencies; its largest error against exact G over the
  *                   100 frequencies, every input, per output of that output's peak
- *   linsim          5 s at 10 kHz of the reduced (modal) model, ground_z input
+ *   linsim          the reduced time-domain model of rotyre linsim --method modal and the STI
+ *                   linear mode (rt_linear_modal_linsim: its build, then 5 s at 10 kHz, ground_z)
  *   campbell        (--campbell) `rotyre campbell --jobs N` (worker processes): steady state
  *                   (each speed from the preload), linear model and modes in 1-350 Hz at 0, 5,
  *                   ..., 40 m/s; with --coarse rotyre_campbell_run on --jobs threads
@@ -38,6 +39,7 @@
 #include "malloc_policy.h"
 #include "eig_band.h"
 #include "linearise.h"
+#include "linear_handle.h"
 #include "linsim.h"
 #include "rotyre/rotyre.h"
 #include "steady_rolling.h"
@@ -68,7 +70,7 @@ typedef struct figure {
     int done;
 } figure;
 
-enum { F_STATIC, F_STEADY, F_LIN, F_MODES, F_EXACT, F_RBUILD, F_REVAL, F_LINSIM, F_NEXT, F_CAMPBELL, F_N };
+enum { F_STATIC, F_STEADY, F_LIN, F_MODES, F_EXACT, F_RBUILD, F_REVAL, F_LSBUILD, F_LINSIM, F_NEXT, F_CAMPBELL, F_N };
 
 static figure fig[F_N] = {
     {"static_s", "static preload (inflation, 4000 N)", "<= 8 s", 0, 0, 0},
@@ -78,6 +80,7 @@ static figure fig[F_N] = {
     {"exact_G_100_s", "exact G, 100 frequencies", "<= 100 s on 2 cores", 0, 0, 0},
     {"reduced_G_build_s", "reduced G build", "<= 10 s", 0, 0, 0},
     {"reduced_G_1000_s", "reduced G, 1000 frequencies", "<= 0.1 s", 0, 0, 0},
+    {"linsim_build_s", "reduced model build (linsim, STI)", "-", 0, 0, 0},
     {"linsim_5s_s", "reduced model 5 s at 10 kHz", "<= 0.5 s", 0, 0, 0},
     {"steady_next_speed_s", "next speed of a sweep (+5 m/s)", "<= 3 s", 0, 0, 0},
     {"campbell_9_s", "Campbell 0-40 m/s, 9 speeds", "<= 60 s on 2 cores", 0, 0, 0},
@@ -305,14 +308,18 @@ int main(int argc, char **argv)
         for (int q = 1; q <= 50; ++q) z += 1e-5 * sin(2 * M_PI * 6.0 * q * k * h + q * q) / sqrt(q);
         u[(size_t)k * s->nu + gz] = z;
     }
-    if (!st_r) {
+    if (!st) {
+        /* the product's reduced time-domain model (rotyre linsim --method modal, the STI linear
+         * mode): its own modes, left vectors and residual with poles, then 5 s of steps */
         rt_linsim *sim = NULL;
-        rt_linsim_modes md = {nm, lam, V, W, NULL, NULL};
+        const rotyre_linsim_opts lso = {ROTYRE_TF_MODAL, h, 0, 0};
         t0 = now();
-        int st_s = rt_linsim_create_modal(&sim, s, &md, h, NULL, &e);
+        int st_s = rt_linear_modal_linsim(s, &lso, &sim, NULL, &e);
+        record(F_LSBUILD, t0);
+        t0 = now();
         if (!st_s) st_s = rt_linsim_run(sim, ns, u, y, &e);
         record(F_LINSIM, t0);
-        if (st_s) fprintf(stderr, "linear: modal linsim: %s\n", e.msg), fig[F_LINSIM].done = 0;
+        if (st_s) fprintf(stderr, "linear: modal linsim: %s\n", e.msg), fig[F_LINSIM].done = fig[F_LSBUILD].done = 0;
         rt_linsim_free(sim);
     }
     /* the sweep's next speed */

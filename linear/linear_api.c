@@ -526,6 +526,10 @@ int rotyre_linear_tf(rotyre_linear *m, const rotyre_tf_opts *opts, int nf, const
     return st ? rt_err_prefix(e, st, "rotyre_linear_tf") : ROTYRE_OK;
 }
 
+/* the modal linear simulation's residual poles: 5 / 7 pairs fitted 1.3 / 0.37 % of an output's
+ * peak (shipped tyre, 10 m/s, all inputs, 24 frequencies 5-350 Hz between the fit's) */
+#define LINSIM_RESIDUAL_POLES 7
+
 int rt_linear_modal_linsim(const rt_lti *sys, const rotyre_linsim_opts *opts, rt_linsim **sim,
                            rotyre_tf_stats *ts, rt_err *e)
 {
@@ -533,20 +537,22 @@ int rt_linear_modal_linsim(const rt_lti *sys, const rotyre_linsim_opts *opts, rt
     double complex *lam = NULL, *V = NULL, *W = NULL;
     int nm = 0;
     double t1 = rt_wall_seconds();
-    /* a wide strip (damping ratios to 0.5 at the top of the band): the heavily damped
-     * modes near the band (tread and bristles) are not quasi-static there, and a first-order
-     * residual cannot stand in for them (theory §17.3; 0.15 gave 28 % too much Fx rms) */
+    /* the modes of the usual strip (damping ratios to 0.15 at the top of the band); the heavily
+     * damped tread and bristle modes beyond it are not quasi-static in the band, so the rest is
+     * the residual with fixed poles (theory §17.3: shipped tyre, 10 m/s, against the implicit
+     * simulation, Fz / Fx rms error 0.03 / 0.04 % on a road, 0.4 / 1.1 % on ground_z, where
+     * the 0.5 strip with a first-order residual gave 31 / 14 % and 17 / 12 % after a 630 s build) */
     const int cap = opts->max_modes > 0 ? opts->max_modes : 800;
-    const double decay = 0.5 * 2 * M_PI * band;
+    const double decay = 0.15 * 2 * M_PI * band;
     rt_eig_kept *kept = NULL;
     int st = modes_of(sys, band, decay, cap, &nm, &lam, &V, &kept, e);
     if (ts) ts->wall_modes_s = rt_wall_seconds() - t1, ts->modes = nm;
     rt_tf_modal md;
     memset(&md, 0, sizeof md);
     t1 = rt_wall_seconds();
-    /* left eigenvectors once, then the residual of the modes left out to first order,
-     * R0 + s R1 matched at 0.7 of the band (a D and a D' correction: time-domain ready) */
-    rt_tf_modal_opts mo = {.residual_points = 1, .residual_fmax_hz = 0.7 * band};
+    /* left eigenvectors once, then the residual of the modes left out: R0 + s R1 (a D and a D'
+     * correction) and 7 pole pairs, fitted to the exact residual at 28 frequencies in the band */
+    rt_tf_modal_opts mo = {.residual_poles = LINSIM_RESIDUAL_POLES, .residual_fmax_hz = band};
     if (!st && !(W = left_from_kept(sys, kept, band, decay, cap, nm, lam, V))) {
         if (!(W = malloc((size_t)nm * sys->nx * sizeof *W)))
             st = rt_err_set(e, ROTYRE_E_NOMEM, "modal linear simulation: out of memory");
@@ -554,7 +560,7 @@ int rt_linear_modal_linsim(const rt_lti *sys, const rotyre_linsim_opts *opts, rt
     }
     rt_eig_kept_free(kept);
     if (!st) st = rt_tf_modal_build(&md, sys, nm, lam, V, W, &mo, e);
-    rt_linsim_modes mb = {nm, lam, V, W, md.nres ? md.pres : md.r, md.nres ? md.qres : NULL};
+    rt_linsim_modes mb = {nm, lam, V, W, md.pr.r0, md.pr.r1, md.pr.npole, md.pr.pole, md.pr.c};
     if (!st) st = rt_linsim_create_modal(sim, sys, &mb, opts->dt, NULL, e);
     if (ts) ts->wall_build_s = rt_wall_seconds() - t1;
     rt_tf_modal_free(&md);

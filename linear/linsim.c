@@ -397,14 +397,24 @@ int rt_linsim_create_modal(rt_linsim **out, const rt_lti *s, const rt_linsim_mod
     if (!out) return rt_err_set(e, ROTYRE_E_ARG, "linear simulation: no handle pointer");
     *out = NULL;
     if (!md) return rt_err_set(e, ROTYRE_E_ARG, "linear simulation (modal): no modes");
-    const int nm = md->nmodes;
-    if (nm < 0) return rt_err_set(e, ROTYRE_E_ARG, "linear simulation (modal): %d modes", nm);
-    if (nm > 0 && (!md->lambda || !md->V || !md->W))
+    const int nmodes = md->nmodes, np = md->npoles;
+    if (nmodes < 0 || np < 0)
+        return rt_err_set(e, ROTYRE_E_ARG, "linear simulation (modal): %d modes, %d residual poles", nmodes, np);
+    if (nmodes > 0 && (!md->lambda || !md->V || !md->W))
         return rt_err_set(e, ROTYRE_E_ARG, "linear simulation (modal): eigenvalues or eigenvectors missing");
+    if (np > 0 && (!md->poles || !md->pole_res))
+        return rt_err_set(e, ROTYRE_E_ARG, "linear simulation (modal): residual poles or their residues missing");
+    for (int j = 0; j < np; ++j)
+        if (!(creal(md->poles[j]) < 0) || !(cimag(md->poles[j]) > 0) || !isfinite(creal(md->poles[j])) ||
+            !isfinite(cimag(md->poles[j])))
+            return rt_err_set(e, ROTYRE_E_ARG,
+                              "linear simulation (modal): residual pole %d = %g%+gi (need Re < 0, Im > 0, finite)", j,
+                              creal(md->poles[j]), cimag(md->poles[j]));
     rt_linsim *sim;
     int st = create_common(&sim, s, h, o, e);
     if (st) return st;
     const int nx = s->nx, nu = s->nu, ny = s->ny;
+    const int nm = nmodes + np * ny; /* the residual's poles: one coordinate per pole and output */
     sim->modal = 1, sim->nm = nm;
     int fail = 0;
     sim->E = zalloc((size_t)nm, sizeof *sim->E, &fail);
@@ -425,7 +435,7 @@ int rt_linsim_create_modal(rt_linsim **out, const rt_lti *s, const rt_linsim_mod
         rt_linsim_free(sim);
         return rt_err_set(e, ROTYRE_E_NOMEM, "linear simulation (modal): out of memory (%d modes)", nm);
     }
-    for (int k = 0; k < nm; ++k) {
+    for (int k = 0; k < nmodes; ++k) {
         const double complex lam = md->lambda[k];
         const double complex *v = md->V + (int64_t)k * nx, *w = md->W + (int64_t)k * nx;
         if (!isfinite(creal(lam)) || !isfinite(cimag(lam)) || cimag(lam) < 0) {
@@ -466,6 +476,20 @@ int rt_linsim_create_modal(rt_linsim **out, const rt_lti *s, const rt_linsim_mod
         }
     }
     free(re), free(im), free(cr), free(ci);
+    for (int j = 0; j < np && !st; ++j) /* the residual's poles: Cv = e_i, P = its row of the residue */
+        for (int i = 0; i < ny && !st; ++i) {
+            const int k = nmodes + j * ny + i;
+            const double complex p = md->poles[j];
+            sim->wt[k] = 2.0, sim->lambda_of[k] = p, sim->E[k] = cexp(p * h);
+            phi12(p * h, h, &sim->p1[k], &sim->p2[k]);
+            sim->Cv[(int64_t)k * ny + i] = 1.0;
+            for (int c = 0; c < nu; ++c) {
+                const double complex r = md->pole_res[(size_t)j * ny * nu + (size_t)c * ny + i];
+                if (!isfinite(creal(r)) || !isfinite(cimag(r)))
+                    st = rt_err_set(e, ROTYRE_E_ARG, "linear simulation (modal): residue of pole %d not finite", j);
+                sim->P[(int64_t)c * nm + k] = r;
+            }
+        }
     if (!st && md->R) st = add_finite(sim->Dt, md->R, (size_t)ny * (size_t)nu, "R", e);
     if (!st && md->R) st = add_finite(sim->D, md->R, (size_t)ny * (size_t)nu, "R", e); /* the left-out modes: quasi-static */
     if (!st && md->R1) st = add_finite(sim->Dp, md->R1, (size_t)ny * (size_t)nu, "R1", e);

@@ -71,6 +71,12 @@ typedef struct rt_linsim_modes {
     const double *R1;             /* ny x nu first-order residual, added to Dp (the left-out modes'
                                    * damping and gyroscopic part: rt_tf_modal with residual_points 1
                                    * gives R = pres, R1 = qres); NULL: 0 */
+    int npoles;                   /* a residual with fixed poles (linear/pole_residual.h): each pole p_j
+                                   * (Im > 0, with its conjugate) adds to output i the state
+                                   * eta' = p_j eta + sum_c pole_res[j][i, c] u_c, y_i += 2 Re eta:
+                                   * one more modal coordinate per pole and output */
+    const double complex *poles;  /* npoles */
+    const double complex *pole_res; /* ny x nu per pole, column-major */
 } rt_linsim_modes;
 
 typedef struct rt_linsim rt_linsim;

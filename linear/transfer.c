@@ -9,6 +9,13 @@
 #include "rotyre/rotyre.h"
 #include "wall_clock.h"
 
+/* the residual poles (docs/theory.md §17.2.3): real parts where the transported tread and bristle
+ * families lie (-600 to -1100 1/s); shipped tyre, all 117 inputs, frequency domain: -500 / -800 /
+ * -1200 gave 0.90 / 0.37 / 0.43 % of an output's peak with 7 pairs; imaginary parts spread to 1.3 x
+ * the band's top */
+#define TF_POLE_DECAY 800.0
+#define TF_POLE_SPAN 1.3
+
 static void dense_of(const rt_csc *m, double *a) /* a zeroed, nrows x ncols column-major */
 {
     for (int c = 0; c < m->ncols; ++c)
@@ -256,6 +263,7 @@ void rt_tf_modal_free(rt_tf_modal *m)
 {
     free(m->lambda), free(m->real), free(m->cv), free(m->wb), free(m->wbp);
     free(m->d), free(m->dp), free(m->r), free(m->xres), free(m->bres), free(m->pres), free(m->qres);
+    rt_pole_residual_free(&m->pr);
     memset(m, 0, sizeof *m);
 }
 
@@ -350,8 +358,16 @@ static int modal_at(const rt_tf_modal *m, double complex s, int use_r, double co
 {
     const int nu = m->nu, ny = m->ny;
     const size_t blk = (size_t)ny * nu;
-    for (size_t q = 0; q < blk; ++q) G[q] = m->d[q] + s * m->dp[q] + (use_r && !m->nres ? m->r[q] : 0);
+    const int static_r = use_r && !m->nres && !m->pr.npole;
+    for (size_t q = 0; q < blk; ++q) G[q] = m->d[q] + s * m->dp[q] + (static_r ? m->r[q] : 0);
     if (use_r && m->nres) add_dynamic_residual(m, s, G);
+    if (use_r && m->pr.npole) {
+        for (int j = 0; j < m->pr.npole; ++j)
+            if (s == m->pr.pole[j] || s == conj(m->pr.pole[j]))
+                return rt_err_set(e, ROTYRE_E_ARG, "modal transfer function: s = %g%+g i is a residual pole", creal(s),
+                                  cimag(s));
+        rt_pole_residual_add(&m->pr, s, G);
+    }
     for (int k = 0; k < m->nmodes; ++k) {
         const double complex lam = m->lambda[k];
         if (s == lam || (!m->real[k] && s == conj(lam)))
@@ -598,7 +614,14 @@ int rt_tf_modal_build(rt_tf_modal *m, const rt_lti *s, int nmodes, const double 
     const double real_tol = o->real_tol > 0 ? o->real_tol : 1e-8;
     const double clus_tol = o->cluster_tol > 0 ? o->cluster_tol : 1e-6;
     if (!isfinite(o->ref_hz)) return rt_err_set(e, ROTYRE_E_ARG, "modal transfer function: ref_hz not finite");
-    const int K = o->residual_points;
+    const int K = o->residual_points, NP = o->residual_poles;
+    const double pole_decay = o->residual_decay > 0 ? o->residual_decay : TF_POLE_DECAY;
+    if (NP < 0 || NP > RT_POLE_RESIDUAL_MAX || (NP > 0 && !(o->residual_fmax_hz > 0)) || !isfinite(o->residual_decay) ||
+        o->residual_decay < 0)
+        return rt_err_set(e, ROTYRE_E_ARG,
+                          "modal transfer function: residual_poles %d (0..%d) with residual_fmax_hz %g (> 0) and "
+                          "residual_decay %g (>= 0)",
+                          NP, RT_POLE_RESIDUAL_MAX, o->residual_fmax_hz, o->residual_decay);
     if (K < 0 || K > RT_TF_MAX_RES || !isfinite(o->residual_fmax_hz) || o->residual_fmax_hz < 0 ||
         (K >= 2 && !(o->residual_fmax_hz > 0)))
         return rt_err_set(e, ROTYRE_E_ARG,
@@ -658,8 +681,37 @@ int rt_tf_modal_build(rt_tf_modal *m, const rt_lti *s, int nmodes, const double 
     st = left_pass(&x, s, nmodes, lambda, V, W, NULL, scale, clus_tol, m, &m->max_left_residual, &m->max_eig_cond,
                    &m->clustered, e);
     if (st) goto done;
+    /* the residual: with fixed poles, fitted to the exact one at 4 NP frequencies */
+    if (NP && blk) {
+        const int nf = 4 * NP;
+        double fk[4 * RT_POLE_RESIDUAL_MAX];
+        double complex pole[RT_POLE_RESIDUAL_MAX];
+        for (int k = 0; k < nf; ++k) fk[k] = o->residual_fmax_hz * (k + 0.5) / nf;
+        rt_pole_residual_poles(NP, pole_decay, TF_POLE_SPAN * o->residual_fmax_hz, pole);
+        double complex *Gn = malloc((size_t)nf * blk * sizeof *Gn);
+        if (!Gn) {
+            st = rt_err_set(e, ROTYRE_E_NOMEM, "modal transfer function: out of memory");
+            goto done;
+        }
+        rt_tf_stats ns;
+        memset(&ns, 0, sizeof ns);
+        st = rt_tf_exact_run_jobs(s, nf, fk, RT_TF_SIDE_AUTO, o->jobs > 1 ? o->jobs : 1, Gn, &ns, e);
+        m->factorisations += ns.factorisations;
+        for (int k = 0; k < nf && !st; ++k) { /* the residual: exact less the modes */
+            st = modal_at(m, CMPLX(0, 2 * M_PI * fk[k]), 0, G2, e);
+            for (size_t q = 0; q < blk && !st; ++q) Gn[(size_t)k * blk + q] -= G2[q];
+        }
+        if (!st) st = rt_pole_residual_fit(&m->pr, NP, pole, ny, nu, nf, fk, Gn, e);
+        free(Gn);
+        if (st) {
+            rt_err_prefix(e, st, "modal transfer function: the residual with poles");
+            goto done;
+        }
+        memcpy(m->r, m->pr.r0, blk * sizeof *m->r); /* R0, also the static part */
+        m->s_ref = CMPLX(0, 2 * M_PI * o->residual_fmax_hz), m->corrected = 1;
+    }
     /* the residual: dynamic */
-    if (K && blk) {
+    else if (K && blk) {
         m->xres = malloc((size_t)K * sizeof *m->xres), m->bres = malloc((size_t)K * sizeof *m->bres);
         m->pres = malloc((size_t)K * blk * sizeof *m->pres), m->qres = malloc((size_t)K * blk * sizeof *m->qres);
         if (!m->xres || !m->bres || !m->pres || !m->qres) {

@@ -39,6 +39,7 @@
 
 #include "kinematic_lu.h"
 #include "lti.h"
+#include "pole_residual.h"
 #include "rt_error.h"
 #include "sparse_lu.h"
 
@@ -132,6 +133,13 @@ typedef struct rt_tf_modal_opts {
      * All w_j > 0: no evaluation at s = 0, so a singular A needs no special care. */
     int residual_points;
     double residual_fmax_hz;
+    /* Residual with fixed poles (replaces both of the above when > 0; linear/pole_residual.h):
+     * R0 + s R1 + residual_poles conjugate pole pairs at -residual_decay + i 2 pi (j + 1/2) 1.3
+     * f_r / residual_poles, f_r = residual_fmax_hz (> 0 required), fitted by least squares to the
+     * exact residual at 4 residual_poles frequencies (k + 1/2) f_r / (4 residual_poles). Time-domain
+     * ready (rt_linsim_modes.poles): the modal linear simulation's residual. */
+    int residual_poles;
+    double residual_decay; /* [1/s]; 0: 800 */
     int jobs; /* threads for the dynamic residual's exact evaluations (rt_tf_exact_run_jobs: the
                * same model for any number, to the last bit); 0 or 1: one */
 } rt_tf_modal_opts;
@@ -152,6 +160,7 @@ typedef struct rt_tf_modal {
     double w_res;            /* its range [rad/s] */
     double *xres, *bres;     /* nodes w_j^2 and barycentric weights, K each */
     double *pres, *qres;     /* P(w_j^2) and Q(w_j^2), ny x nu per node */
+    rt_pole_residual pr;     /* the residual with fixed poles (npole 0: none) */
     /* build report */
     int factorisations;      /* complex LUs (left eigenvectors and the residual) */
     int clustered;           /* modes biorthonormalised in clusters of two or more */

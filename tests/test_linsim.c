@@ -232,7 +232,7 @@ static void modal_basis(const rt_lti *s, double lam_max, basis *bs)
 
 static int modal_sim(rt_linsim **sim, const rt_lti *s, const basis *bs, double h, const rt_linsim_opts *o)
 {
-    rt_linsim_modes md = {bs->nm, bs->lam, bs->V, bs->W, bs->R, NULL};
+    rt_linsim_modes md = {bs->nm, bs->lam, bs->V, bs->W, bs->R, NULL, 0, NULL, NULL};
     rt_err e;
     int st = rt_linsim_create_modal(sim, s, &md, h, o, &e);
     if (st) fprintf(stderr, "modal create: %s\n", e.msg);
@@ -742,7 +742,7 @@ static void test_bad_arguments(void)
         sysb_build(&b, &t);
         const double uu[4] = {0, 1e-3, 2e-3, 3e-3};
         double yy[4];
-        rt_linsim_modes none = {0, NULL, NULL, NULL, NULL, NULL};
+        rt_linsim_modes none = {0, NULL, NULL, NULL, NULL, NULL, 0, NULL, NULL};
         for (int mod = 0; mod < 2; ++mod) {
             const int st = mod ? rt_linsim_create_modal(&sim, &t, &none, 1e-3, NULL, &e)
                                : rt_linsim_create(&sim, &t, 1e-3, NULL, &e);
@@ -756,7 +756,7 @@ static void test_bad_arguments(void)
     }
     /* modal: Im < 0, w^H v != 1 */
     double complex lam = -1 - 10 * I, V[2] = {1, 0}, W[2] = {1, 0};
-    rt_linsim_modes md = {1, &lam, V, W, NULL, NULL};
+    rt_linsim_modes md = {1, &lam, V, W, NULL, NULL, 0, NULL, NULL};
     CHECK(rt_linsim_create_modal(&sim, &s, &md, 1e-3, NULL, &e) == ROTYRE_E_ARG && strstr(e.msg, "Im > 0"));
     lam = -1 + 10 * I, W[0] = 2;
     CHECK(rt_linsim_create_modal(&sim, &s, &md, 1e-3, NULL, &e) == ROTYRE_E_ARG && strstr(e.msg, "w^H v"));
@@ -861,7 +861,7 @@ static void test_timing(void)
         }
         for (int i = 0; i < nx; ++i) W[(size_t)k * nx + i] /= conj(wv);
     }
-    rt_linsim_modes md = {nm, lam, V, W, NULL, NULL};
+    rt_linsim_modes md = {nm, lam, V, W, NULL, NULL, 0, NULL, NULL};
     t0 = rt_wall_seconds();
     st = rt_linsim_create_modal(&sim, &s, &md, h, NULL, &e);
     const double tm0 = rt_wall_seconds() - t0;

@@ -331,8 +331,11 @@ int main(int argc, char **argv)
     if (dynamic) CHECK_MSG(rms_dyn <= 0.10, "dynamic part: rms difference %g of the nonlinear swing", rms_dyn);
 
     /* 5: the modal integrator (INTEGRATOR = 'MODAL'): 1 ms host steps integrated exactly, against the
-     * library's modal simulation on the 0.1 ms grid (inputs linear between 1 ms samples: 0.2 %; its
-     * D' u' central there, backward here) and against the implicit one (the modal truncation) */
+     * library's modal simulation on the 0.1 ms grid (inputs linear between 1 ms samples: 0.2 % at
+     * 20 Hz, more through the residual's poles, whose 1.25 ms decay the 1 ms steps resolve only
+     * coarsely; its D' u' central there, backward here) and against the implicit one: the modes
+     * and the residual with poles (theory §17.2.3) stand for the whole model (0.38 % measured,
+     * 6.0 % with the first-order residual of the 0.5 strip before 2026-12-24) */
     CHECK(reference(m, ROTYRE_TF_MODAL, &ref_modal) == 0);
     host_opts oe = {102, 1, 1, 1, 0.0, tir_modal, road_sine, N_OUT};
     CHECK(host_run(&H, 6, &oe, &e) == 0);
@@ -342,6 +345,7 @@ int main(int argc, char **argv)
     fprintf(stderr, "5. modal, 1 ms steps vs the library's modal simulation: max diff %.3g of the swing; vs the implicit: "
             "%.3g (Fz %.3g)\n", ee, em, emz);
     CHECK_MSG(ee < 0.01, "%g", ee);
+    CHECK_MSG(em < 0.02, "the modal integrator against the implicit: %g of the swing", em);
 
     /* 6: the host's ROAD routine instead of the file (ISWTCH hundreds digit 2) */
     {
