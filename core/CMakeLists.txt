@@ -5,3 +5,5 @@ target_include_directories(rotyre_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rotyre_core PUBLIC rotyre_roads rotyre_base
   SUNDIALS::ida SUNDIALS::sunlinsolklu SUNDIALS::sunlinsolspgmr SUNDIALS::sunmatrixsparse SUNDIALS::nvecserial
   ${CHOLMOD_LIB} ${UMFPACK_LIB} ${M_LIB})
+# LAPACKE: the neutral-surface bending stiffness of a laminate (laminate.c, dposv)
+target_link_libraries(rotyre_core PUBLIC PkgConfig::LAPACKE)

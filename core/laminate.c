@@ -1,6 +1,7 @@
 /* Classical lamination theory for the cord-rubber plies of one zone. */
 #include "laminate.h"
 
+#include <lapacke.h>
 #include <math.h>
 #include <string.h>
 
@@ -96,4 +97,21 @@ void rt_laminate_build(const rt_tyre_params *p, rt_zone z, rt_laminate *lam)
         lam->mass_per_area += L[i].rho * L[i].t;
         zb = zt;
     }
+    rt_laminate_neutral_bending(lam->A, lam->B, lam->D, lam->Dn);
+}
+
+int rt_laminate_neutral_bending(const double A[9], const double B[9], const double D[9], double Dn[9])
+{
+    double a[9], x[9];
+    memcpy(a, A, sizeof a), memcpy(x, B, sizeof x);
+    memcpy(Dn, D, 9 * sizeof *Dn);
+    /* A X = B (A symmetric positive definite), then Dn = D - B X (B symmetric) */
+    if (LAPACKE_dposv(LAPACK_ROW_MAJOR, 'U', 3, 3, a, 3, x, 3) != 0) return -1;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+            double s = 0;
+            for (int k = 0; k < 3; ++k) s += B[3 * i + k] * x[3 * k + j];
+            Dn[3 * i + j] = D[3 * i + j] - s;
+        }
+    return 0;
 }

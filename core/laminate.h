@@ -20,13 +20,23 @@ typedef struct rt_laminate {
     double mass_per_area; /* [kg/m^2] (shell only; tread rubber is added on the crown) */
     double A[9];          /* membrane stiffness, row-major 3x3 [N/m] (cords in tension) */
     double B[9];          /* membrane-bending coupling [N] (reported; the shell neglects it) */
-    double D[9];          /* bending stiffness [N m] */
+    double D[9];          /* bending stiffness about the geometric mid-plane [N m] (what the shell uses) */
+    double Dn[9];         /* bending stiffness with the membrane forces free, D - B A^-1 B [N m]: about
+                           * the neutral surface (reported; issue 23 puts it into the shell) */
     int ncords;
     rt_cord_layer cord[RT_MAX_PLIES];
 } rt_laminate;
 
 /** Lamina stiffness of one ply in its own axes: Q11, Q22, Q12, Q66 [Pa]. */
 void rt_ply_lamina(const rt_ply *ply, double Er, double nur, double Q[4]);
+
+/**
+ * D* = D - B A^-1 B (row-major 3x3): the bending stiffness when the bending moments leave the
+ * membrane forces zero, i.e. about the neutral surface (for isotropic layers of one Poisson ratio
+ * the parallel-axis sum about the modulus-weighted centroid). 0, or -1 when A is not positive
+ * definite (then Dn = D).
+ */
+int rt_laminate_neutral_bending(const double A[9], const double B[9], const double D[9], double Dn[9]);
 
 /** Accumulate the stack of zone z (inner rubber, plies in file order, outer rubber). */
 void rt_laminate_build(const rt_tyre_params *p, rt_zone z, rt_laminate *lam);

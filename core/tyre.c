@@ -231,7 +231,11 @@ static void describe_json(const rotyre_tyre *t, rt_buf *b)
         rt_buf_printf(b, ",\n        ");
         json_sym3(b, "A_N_per_m", L->A);
         rt_buf_printf(b, ",\n        ");
+        json_sym3(b, "B_N", L->B);
+        rt_buf_printf(b, ",\n        ");
         json_sym3(b, "D_N_m", L->D);
+        rt_buf_printf(b, ",\n        ");
+        json_sym3(b, "D_neutral_N_m", L->Dn);
         rt_buf_printf(b, "}");
     }
     rt_buf_printf(b, "\n    }\n  }\n}\n");
@@ -284,6 +288,16 @@ static void describe_text(const rotyre_tyre *t, rt_buf *b)
         rt_buf_printf(b, "%-9s %8.1f %8.2f %9.3f %10.4g %10.4g %10.4g %10.4g %10.4g %10.4g\n", RT_ZONE_NAMES[z],
                       t->cs.zone_length[z] * 1e3, L->thickness * 1e3, d->zone_mass[z], L->A[0], L->A[4], L->A[1],
                       L->A[8], L->D[0], L->D[4]);
+    }
+    /* the coupling the shell drops (docs/theory.md §2, issue 23) and the bending stiffness about
+       the neutral surface it implies */
+    rt_buf_printf(b, "\nmembrane-bending coupling and neutral-surface bending (reported; the shell uses D)\n"
+                     "%-9s %10s %10s %10s %10s %10s %10s %10s\n",
+                  "zone", "B11[N]", "B22[N]", "B12[N]", "D*11[Nm]", "D*22[Nm]", "D11/D*11", "D22/D*22");
+    for (int z = 0; z < RT_NZONES; ++z) {
+        const rt_laminate *L = &d->lam[z];
+        rt_buf_printf(b, "%-9s %10.4g %10.4g %10.4g %10.4g %10.4g %10.3g %10.3g\n", RT_ZONE_NAMES[z], L->B[0], L->B[4],
+                      L->B[1], L->Dn[0], L->Dn[4], L->D[0] / L->Dn[0], L->D[4] / L->Dn[4]);
     }
     rt_buf_printf(b, "\n");
     ROW("tyre mass", d->total_mass, "kg");

@@ -31,3 +31,5 @@ rotyre_add_test(test_poster SOURCES test_poster.c LIBS rotyre_core rotyre_roads 
 add_test(NAME test_cli_poster_pulse
          COMMAND sh -c "\"$<TARGET_FILE:rotyre>\" poster --tyre \"${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir\" --signal pulse --rim-impulse 0.2 --duration 0.06 --settle 0 --out \"${CORE_TMP}/poster_pulse\" && grep -q '\"Fz_spectrum_peak_Hz\": [0-9]' \"${CORE_TMP}/poster_pulse/summary.json\" && grep -q '\"spin_spectrum_peak_Hz\": [0-9]' \"${CORE_TMP}/poster_pulse/summary.json\"")
 set_tests_properties(test_cli_poster_pulse PROPERTIES ENVIRONMENT OPENBLAS_NUM_THREADS=1)
+# the neutral-surface bending stiffness D* = D - B A^-1 B (issue 23): closed form, reference-plane invariance, the shipped zones
+rotyre_add_test(test_laminate SOURCES test_laminate.c LIBS rotyre_core rotyre_roads rotyre_base ARGS ${ROTYRE_SOURCE_DIR})
