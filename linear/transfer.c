@@ -600,6 +600,28 @@ static double auto_wref(int nmodes, const double complex *lambda, double scale)
     return wr;
 }
 
+/* the residual's samples at s = i 2 pi f[k]: exact G (on `jobs` threads, each with its own
+ * factorisations: the same G for any number, to the last bit) less the modes, nf blocks of
+ * ny x nu in *E (malloc'd; NULL on failure) */
+static int residual_samples(rt_tf_modal *m, const rt_lti *s, int nf, const double *f, int jobs, double complex *work,
+                            double complex **E, rt_err *e)
+{
+    const size_t blk = (size_t)m->ny * m->nu;
+    *E = malloc((size_t)nf * blk * sizeof **E);
+    if (!*E) return rt_err_set(e, ROTYRE_E_NOMEM, "modal transfer function: out of memory");
+    rt_tf_stats ns;
+    memset(&ns, 0, sizeof ns);
+    int st = rt_tf_exact_run_jobs(s, nf, f, RT_TF_SIDE_AUTO, jobs > 1 ? jobs : 1, *E, &ns, e);
+    m->factorisations += ns.factorisations;
+    for (int k = 0; k < nf && !st; ++k) {
+        st = modal_at(m, CMPLX(0, 2 * M_PI * f[k]), 0, work, e);
+        if (st) rt_err_prefix(e, st, "at %g Hz", f[k]);
+        for (size_t q = 0; q < blk && !st; ++q) (*E)[(size_t)k * blk + q] -= work[q];
+    }
+    if (st) free(*E), *E = NULL;
+    return st;
+}
+
 int rt_tf_modal_build(rt_tf_modal *m, const rt_lti *s, int nmodes, const double complex *lambda,
                       const double complex *V, const double complex *W, const rt_tf_modal_opts *o, rt_err *e)
 {
@@ -688,19 +710,8 @@ int rt_tf_modal_build(rt_tf_modal *m, const rt_lti *s, int nmodes, const double 
         double complex pole[RT_POLE_RESIDUAL_MAX];
         for (int k = 0; k < nf; ++k) fk[k] = o->residual_fmax_hz * (k + 0.5) / nf;
         rt_pole_residual_poles(NP, pole_decay, TF_POLE_SPAN * o->residual_fmax_hz, pole);
-        double complex *Gn = malloc((size_t)nf * blk * sizeof *Gn);
-        if (!Gn) {
-            st = rt_err_set(e, ROTYRE_E_NOMEM, "modal transfer function: out of memory");
-            goto done;
-        }
-        rt_tf_stats ns;
-        memset(&ns, 0, sizeof ns);
-        st = rt_tf_exact_run_jobs(s, nf, fk, RT_TF_SIDE_AUTO, o->jobs > 1 ? o->jobs : 1, Gn, &ns, e);
-        m->factorisations += ns.factorisations;
-        for (int k = 0; k < nf && !st; ++k) { /* the residual: exact less the modes */
-            st = modal_at(m, CMPLX(0, 2 * M_PI * fk[k]), 0, G2, e);
-            for (size_t q = 0; q < blk && !st; ++q) Gn[(size_t)k * blk + q] -= G2[q];
-        }
+        double complex *Gn = NULL;
+        st = residual_samples(m, s, nf, fk, o->jobs, G2, &Gn, e);
         if (!st) st = rt_pole_residual_fit(&m->pr, NP, pole, ny, nu, nf, fk, Gn, e);
         free(Gn);
         if (st) {
@@ -727,34 +738,17 @@ int rt_tf_modal_build(rt_tf_modal *m, const rt_lti *s, int nmodes, const double 
             m->bres[j] = (j % 2 ? -1 : 1) * sin(th);
             fj[j] = sqrt(m->xres[j]) / (2 * M_PI);
         }
-        /* the nodes' exact G first, on o->jobs threads, each with its own factorisations (at
-         * s = i 2 pi f_j: the same G for any number of threads, to the last bit) */
-        double complex *Gn = malloc((size_t)K * blk * sizeof *Gn);
-        if (!Gn) {
-            st = rt_err_set(e, ROTYRE_E_NOMEM, "modal transfer function: out of memory");
-            goto done;
-        }
-        rt_tf_stats ns;
-        memset(&ns, 0, sizeof ns);
-        st = rt_tf_exact_run_jobs(s, K, fj, RT_TF_SIDE_AUTO, o->jobs > 1 ? o->jobs : 1, Gn, &ns, e);
-        m->factorisations += ns.factorisations;
-        if (st) {
-            free(Gn);
+        /* the nodes' residual: exact G less the modes */
+        double complex *Gn = NULL;
+        if ((st = residual_samples(m, s, K, fj, o->jobs, G2, &Gn, e))) {
             rt_err_prefix(e, st, "modal transfer function: the dynamic residual's nodes");
             goto done;
         }
-        for (int j = 0; j < K && !st; ++j) {
+        for (int j = 0; j < K; ++j) {
             const double wj = sqrt(m->xres[j]);
-            memcpy(G1, Gn + (size_t)j * blk, blk * sizeof *G1);
-            if (!st) st = modal_at(m, CMPLX(0, wj), 0, G2, e);
-            if (st) {
-                free(Gn);
-                rt_err_prefix(e, st, "modal transfer function: the dynamic residual at %g Hz", wj / (2 * M_PI));
-                goto done;
-            }
             for (size_t q = 0; q < blk; ++q) {
-                m->pres[(size_t)j * blk + q] = creal(G1[q] - G2[q]);
-                m->qres[(size_t)j * blk + q] = cimag(G1[q] - G2[q]) / wj;
+                m->pres[(size_t)j * blk + q] = creal(Gn[(size_t)j * blk + q]);
+                m->qres[(size_t)j * blk + q] = cimag(Gn[(size_t)j * blk + q]) / wj;
             }
         }
         free(Gn);
