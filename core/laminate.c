@@ -76,6 +76,9 @@ void rt_laminate_build(const rt_tyre_params *p, rt_zone z, rt_laminate *lam)
         c->s2 = ss * ss;
         c->cs = cc * ss;
         c->soft = 1.0 - ply->cord_compression_ratio;
+        c->z = 0;
+        for (int k = 0; k < n - 1; ++k) c->z += L[k].t;
+        c->z += 0.5 * ply->thickness; /* from the inner surface; shifted to the mid-plane below */
     }
     if (p->zone[z].outer_thickness > 0) {
         L[n].t = p->zone[z].outer_thickness;
@@ -86,6 +89,7 @@ void rt_laminate_build(const rt_tyre_params *p, rt_zone z, rt_laminate *lam)
     double h = 0;
     for (int i = 0; i < n; ++i) h += L[i].t;
     lam->thickness = h;
+    for (int l = 0; l < lam->ncords; ++l) lam->cord[l].z -= 0.5 * h;
     double zb = -0.5 * h;
     for (int i = 0; i < n; ++i) {
         const double zt = zb + L[i].t;

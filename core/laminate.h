@@ -13,16 +13,17 @@ typedef struct rt_cord_layer {
     double k;       /* cord axial stiffness per unit width, t * Vf * Ec [N/m] */
     double c2, s2, cs; /* cos^2, sin^2, cos*sin of the cord angle */
     double soft;    /* 1 - compression ratio: share of k lost in compression */
+    double z;       /* height of the ply's centre above the geometric mid-plane (outward) [m] */
 } rt_cord_layer;
 
 typedef struct rt_laminate {
     double thickness;     /* [m] */
     double mass_per_area; /* [kg/m^2] (shell only; tread rubber is added on the crown) */
     double A[9];          /* membrane stiffness, row-major 3x3 [N/m] (cords in tension) */
-    double B[9];          /* membrane-bending coupling [N] (reported; the shell neglects it) */
-    double D[9];          /* bending stiffness about the geometric mid-plane [N m] (what the shell uses) */
+    double B[9];          /* membrane-bending coupling about the geometric mid-plane [N] */
+    double D[9];          /* bending stiffness about the geometric mid-plane [N m] */
     double Dn[9];         /* bending stiffness with the membrane forces free, D - B A^-1 B [N m]: about
-                           * the neutral surface (reported; issue 23 puts it into the shell) */
+                           * the neutral surface (reported) */
     int ncords;
     rt_cord_layer cord[RT_MAX_PLIES];
 } rt_laminate;

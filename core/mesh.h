@@ -37,7 +37,12 @@ typedef struct rt_bend_node {
     double c22, c12;                   /* 2/(hp+hm); 1/(2 h1 (hp+hm)) */
     double kappa0[3];                  /* reference curvatures k11, k22, k12 [1/m] */
     double area;                       /* tributary reference area [m^2] */
+    double G[2][3];                    /* reference metric of the difference tangents X_e - X_w and, for the
+                                        * south (0) and north (1) half of the node, X_c - X_s or X_n - X_c */
+    double T[2][4];                    /* their local orthonormal frames (as rt_qp.T): the halves' membrane strain */
     const double *D;                   /* bending stiffness row (3x3, row-major) */
+    const rt_laminate *lam[2];         /* the zones of the south and north half (the same at a bead row) */
+    double wlam;                       /* the south half's share of the node's area (north: 1 - wlam) */
 } rt_bend_node;
 
 /** A brush (tread) element on a crown cell. */
@@ -63,6 +68,7 @@ typedef struct rt_mesh {
     int nbend;         /* nc * nl (bending at every grid node, beads included) */
     rt_bend_node *bend;
     double (*Drow)[9]; /* bending stiffness per row j (length-weighted blend of the adjacent zones) */
+    double *wrow;      /* the blend's weight of the zone of interval j-1, per row */
     int ntread;
     rt_tread_elem *tread;
     int npq;           /* pressure quads: every cell, then the rim band closing bead to bead */

@@ -85,13 +85,14 @@ double shell_membrane_forces(const rt_mesh *m, const rt_tyre_params *p, const do
             to_local(q->T, E, eps);
             mat3v(L->A, eps, N);
             double w_e = 0.5 * (eps[0] * N[0] + eps[1] * N[1] + eps[2] * N[2]);
-            for (int l = 0; l < L->ncords; ++l) {
-                const rt_cord_layer *cl = &L->cord[l];
-                const double ef = cl->c2 * eps[0] + cl->s2 * eps[1] + cl->cs * eps[2];
-                const double s = cl->soft * cl->k * smooth_neg(ef, RT_CORD_SMOOTHING);
-                N[0] -= s * cl->c2, N[1] -= s * cl->s2, N[2] -= s * cl->cs;
-                w_e -= cl->soft * cl->k * smooth_neg_energy(ef, RT_CORD_SMOOTHING);
-            }
+            if (!p->membrane_bending_coupling) /* else at the bending nodes, with the curvature (§4.1) */
+                for (int l = 0; l < L->ncords; ++l) {
+                    const rt_cord_layer *cl = &L->cord[l];
+                    const double ef = cl->c2 * eps[0] + cl->s2 * eps[1] + cl->cs * eps[2];
+                    const double s = cl->soft * cl->k * smooth_neg(ef, RT_CORD_SMOOTHING);
+                    N[0] -= s * cl->c2, N[1] -= s * cl->s2, N[2] -= s * cl->cs;
+                    w_e -= cl->soft * cl->k * smooth_neg_energy(ef, RT_CORD_SMOOTHING);
+                }
             energy += q->w * w_e;
             if (tau > 0 && v) {
                 double h1[3], h2[3];
@@ -149,6 +150,44 @@ void shell_inner_friction(const rt_mesh *m, const rt_tyre_params *p, const doubl
     }
 }
 
+/* Green strain of a node half's difference tangents (t1 = x_e - x_w; t2 = x_c - x_s south, x_n - x_c
+ * north) against the reference, in the half's local frame (Voigt e11, e22, g12; docs/theory.md §4) */
+static inline void half_strain(const rt_bend_node *b, int hf, const double t1[3], const double t2[3], double eps[3])
+{
+    const double *G = b->G[hf];
+    const double E[3] = {0.5 * (dot3(t1, t1) - G[0]), 0.5 * (dot3(t2, t2) - G[1]), 0.5 * (dot3(t1, t2) - G[2])};
+    to_local(b->T[hf], E, eps);
+}
+
+/* its rate for tangent rates u1, u2 */
+static inline void half_strain_rate(const rt_bend_node *b, int hf, const double t1[3], const double t2[3],
+                                    const double u1[3], const double u2[3], double epsd[3])
+{
+    const double Ed[3] = {dot3(t1, u1), dot3(t2, u2), 0.5 * (dot3(u1, t2) + dot3(t1, u2))};
+    to_local(b->T[hf], Ed, epsd);
+}
+
+/* Cords soft in compression (§2.2) in one half of a node, where the membrane strain eps and the
+ * curvature change kv are both known: each cord layer's strain at its own height,
+ * e_f = v.(eps - z kv), loses (1 - r) of its stiffness below zero, so a compressed ply softens its
+ * share of A, B and D together and the half's A-B-D stays positive definite. Adds w dW/deps to N
+ * and w dW/dkv to M; returns w times the energy per area. */
+static double cords_soft_in_compression(const rt_laminate *L, double w, const double eps[3], const double kv[3],
+                                        double N[3], double M[3])
+{
+    double w_e = 0.0;
+    for (int l = 0; l < L->ncords; ++l) {
+        const rt_cord_layer *cl = &L->cord[l];
+        const double v[3] = {cl->c2, cl->s2, cl->cs};
+        const double ef =
+            v[0] * (eps[0] - cl->z * kv[0]) + v[1] * (eps[1] - cl->z * kv[1]) + v[2] * (eps[2] - cl->z * kv[2]);
+        const double s = w * cl->soft * cl->k * smooth_neg(ef, RT_CORD_SMOOTHING);
+        for (int q = 0; q < 3; ++q) N[q] -= s * v[q], M[q] += s * cl->z * v[q];
+        w_e -= w * cl->soft * cl->k * smooth_neg_energy(ef, RT_CORD_SMOOTHING);
+    }
+    return w_e;
+}
+
 double shell_bending_forces(const rt_mesh *m, const rt_tyre_params *p, const double *x, const double *v, double *f)
 {
     const double tau = p->bending_damping_time;
@@ -157,9 +196,10 @@ double shell_bending_forces(const rt_mesh *m, const rt_tyre_params *p, const dou
         const rt_bend_node *b = &m->bend[k];
         const double *xc = &x[3 * b->c], *xe = &x[3 * b->e], *xw = &x[3 * b->w], *xn = &x[3 * b->n];
         const double *xs = &x[3 * b->s];
-        double t1[3], t2[3], mv[3], d11[3], d22[3], d12[3], nv[3];
+        double t1[3], t2[3], th[2][3], mv[3], d11[3], d22[3], d12[3], nv[3];
         for (int q = 0; q < 3; ++q) {
             t1[q] = xe[q] - xw[q], t2[q] = xn[q] - xs[q];
+            th[0][q] = xc[q] - xs[q], th[1][q] = xn[q] - xc[q];
             d11[q] = xe[q] - 2 * xc[q] + xw[q];
             d22[q] = (xn[q] - xc[q]) / b->hp - (xc[q] - xs[q]) / b->hm;
             d12[q] = x[3 * b->ne + q] - x[3 * b->se + q] - x[3 * b->nw + q] + x[3 * b->sw + q];
@@ -172,12 +212,31 @@ double shell_bending_forces(const rt_mesh *m, const rt_tyre_params *p, const dou
         double M[3];
         mat3v(b->D, kv, M);
         energy += 0.5 * b->area * (kv[0] * M[0] + kv[1] * M[1] + kv[2] * M[2]);
+        double w_e = 0.0;
+        /* A-B-D coupling (§2, §4), in each half of the node with the zone of its cell row and the
+         * membrane strain of its one-sided meridional difference: the strain at height z is
+         * eps + z chi with chi = -kv, so the coupling energy is -eps.B.kv */
+        const int coupled = p->membrane_bending_coupling;
+        double eps[2][3], Nc[2][3] = {{0, 0, 0}, {0, 0, 0}};
+        for (int hf = 0; hf < 2 && coupled; ++hf) {
+            const double w = hf == 0 ? b->wlam : 1.0 - b->wlam;
+            const rt_laminate *L = b->lam[hf];
+            double Bk[3], Be[3];
+            half_strain(b, hf, t1, th[hf], eps[hf]);
+            mat3v(L->B, kv, Bk);
+            mat3v(L->B, eps[hf], Be);
+            for (int q = 0; q < 3; ++q) M[q] -= w * Be[q], Nc[hf][q] = -w * Bk[q];
+            w_e -= w * (eps[hf][0] * Bk[0] + eps[hf][1] * Bk[1] + eps[hf][2] * Bk[2]);
+            if (w > 0.0) w_e += cords_soft_in_compression(L, w, eps[hf], kv, Nc[hf], M);
+        }
+        energy += b->area * w_e;
         if (tau > 0 && v) {
             const double *vc = &v[3 * b->c], *ve = &v[3 * b->e], *vw = &v[3 * b->w], *vn = &v[3 * b->n];
             const double *vs = &v[3 * b->s];
-            double u1[3], u2[3], md[3], a[3], bb[3], e11[3], e22[3], e12[3];
+            double u1[3], u2[3], uh[2][3], md[3], a[3], bb[3], e11[3], e22[3], e12[3];
             for (int q = 0; q < 3; ++q) {
                 u1[q] = ve[q] - vw[q], u2[q] = vn[q] - vs[q];
+                uh[0][q] = vc[q] - vs[q], uh[1][q] = vn[q] - vc[q];
                 e11[q] = ve[q] - 2 * vc[q] + vw[q];
                 e22[q] = (vn[q] - vc[q]) / b->hp - (vc[q] - vs[q]) / b->hm;
                 e12[q] = v[3 * b->ne + q] - v[3 * b->se + q] - v[3 * b->nw + q] + v[3 * b->sw + q];
@@ -193,6 +252,14 @@ double shell_bending_forces(const rt_mesh *m, const rt_tyre_params *p, const dou
             double Mv[3];
             mat3v(b->D, kd, Mv);
             for (int q = 0; q < 3; ++q) M[q] += tau * Mv[q];
+            for (int hf = 0; hf < 2 && coupled; ++hf) {
+                const double w = hf == 0 ? b->wlam : 1.0 - b->wlam;
+                double epsd[3], Bkd[3], Bed[3];
+                half_strain_rate(b, hf, t1, th[hf], u1, uh[hf], epsd);
+                mat3v(b->lam[hf]->B, kd, Bkd);
+                mat3v(b->lam[hf]->B, epsd, Bed);
+                for (int q = 0; q < 3; ++q) M[q] -= tau * w * Bed[q], Nc[hf][q] -= tau * w * Bkd[q];
+            }
         }
         const double mu1 = b->area * M[0] * b->c11, mu2 = b->area * M[1] * b->c22, mu3 = b->area * 2.0 * M[2] * b->c12;
         double *fc = &f[3 * b->c], *fe = &f[3 * b->e], *fw = &f[3 * b->w], *fn = &f[3 * b->n], *fs = &f[3 * b->s];
@@ -213,6 +280,18 @@ double shell_bending_forces(const rt_mesh *m, const rt_tyre_params *p, const dou
         for (int q = 0; q < 3; ++q) {
             fe[q] -= gt1[q], fw[q] += gt1[q];
             fn[q] -= gt2[q], fs[q] += gt2[q];
+        }
+        /* the halves' membrane stress through their tangents: dW/dt1 = area (S11 t1 + S12 t2h), ... */
+        for (int hf = 0; hf < 2 && coupled; ++hf) {
+            double S[3], g1[3], g2[3];
+            to_convected(b->T[hf], Nc[hf], S);
+            for (int q = 0; q < 3; ++q) {
+                g1[q] = b->area * (S[0] * t1[q] + S[2] * th[hf][q]);
+                g2[q] = b->area * (S[1] * th[hf][q] + S[2] * t1[q]);
+                fe[q] -= g1[q], fw[q] += g1[q];
+            }
+            double *fa = hf == 0 ? fc : fn, *fb = hf == 0 ? fs : fc; /* t2h = x_a - x_b */
+            for (int q = 0; q < 3; ++q) fa[q] -= g2[q], fb[q] += g2[q];
         }
     }
     return energy;

@@ -33,3 +33,5 @@ add_test(NAME test_cli_poster_pulse
 set_tests_properties(test_cli_poster_pulse PROPERTIES ENVIRONMENT OPENBLAS_NUM_THREADS=1)
 # the neutral-surface bending stiffness D* = D - B A^-1 B (issue 23): closed form, reference-plane invariance, the shipped zones
 rotyre_add_test(test_laminate SOURCES test_laminate.c LIBS rotyre_core rotyre_roads rotyre_base ARGS ${ROTYRE_SOURCE_DIR})
+# the A-B-D law: a cantilevered two-layer strip under an end moment against the closed form
+rotyre_add_test(test_strip_bending SOURCES test_strip_bending.c LIBS rotyre_core rotyre_roads rotyre_base)
