@@ -105,10 +105,11 @@ static int column_rows(ctx *cx, int col, rowset *s)
     colinfo c = column_info(md, col);
     if (c.kind == K_X || c.kind == K_V) {
         if (c.kind == K_V && rs_add(s, col - md->off_v + md->off_x)) return -1;
-        for (int dj = -2; dj <= 2; ++dj) {
+        const int r = rt_mesh_reach(m);
+        for (int dj = -r; dj <= r; ++dj) {
             const int j = c.node_j + dj;
             if (j < -1 || j > nl) continue;
-            for (int di = -2; di <= 2; ++di)
+            for (int di = -r; di <= r; ++di)
                 if (add_node_rows(cx, s, c.node_i + di, j, 1)) return -1;
         }
         for (int dj = -1; dj <= 0; ++dj)
@@ -132,7 +133,7 @@ static int column_rows(ctx *cx, int col, rowset *s)
                 if (rs_add(s, md->off_zb + 2 * c.elem + q)) return -1;
     } else { /* rim angle or spin: every row near the beads, and the rim rows */
         for (int j = 0; j < nl; ++j) {
-            if (j > 2 && j < nl - 3) continue;
+            if (j > rt_mesh_reach(m) && j < nl - 1 - rt_mesh_reach(m)) continue;
             for (int i = 0; i < nc; ++i)
                 if (add_node_rows(cx, s, i, j, 0)) return -1;
         }

@@ -22,11 +22,23 @@ static void shape(double xi, double eta, double N[4])
     N[0] = (1 - xi) * (1 - eta), N[1] = xi * (1 - eta), N[2] = xi * eta, N[3] = (1 - xi) * eta;
 }
 
-/* T[k][a] = G^a . e_k (row-major 2x2) for the tangents G1, G2: contravariant base G^a = Ginv_ab G_b,
- * e1 = G1/|G1|, e2 = the unit part of G2 orthogonal to e1 */
-static void local_frame(const double G1[3], const double G2[3], double T[4])
+/* Reference quadrature data at (xi, eta) of cell c with weight w (of the unit square). */
+static void make_qp(const rt_mesh *m, const rt_cell *c, double xi, double eta, double w, rt_qp *q)
 {
+    shape(xi, eta, q->N);
+    shape_derivs(xi, eta, q->dN);
+    double G1[3] = {0, 0, 0}, G2[3] = {0, 0, 0};
+    for (int n = 0; n < 4; ++n) {
+        const double *X = &m->X[3 * c->node[n]];
+        for (int k = 0; k < 3; ++k) G1[k] += q->dN[n][0] * X[k], G2[k] += q->dN[n][1] * X[k];
+    }
     const double G11 = dot3(G1, G1), G22 = dot3(G2, G2), G12 = dot3(G1, G2);
+    q->G[0] = G11, q->G[1] = G22, q->G[2] = G12;
+    double A[3];
+    cross3(G1, G2, A);
+    const double dA = sqrt(dot3(A, A));
+    q->w = w * dA;
+    /* contravariant base G^a = Ginv_ab G_b; e1 = G1/|G1|, e2 = unit part of G2 orthogonal to e1 */
     const double det = G11 * G22 - G12 * G12;
     const double i11 = G22 / det, i22 = G11 / det, i12 = -G12 / det;
     double Gu1[3], Gu2[3], e1[3], e2[3];
@@ -37,24 +49,8 @@ static void local_frame(const double G1[3], const double G2[3], double T[4])
     for (int k = 0; k < 3; ++k) e2[k] = G2[k] - p * e1[k];
     const double n2 = sqrt(dot3(e2, e2));
     for (int k = 0; k < 3; ++k) e2[k] /= n2;
-    T[0] = dot3(Gu1, e1), T[1] = dot3(Gu2, e1);
-    T[2] = dot3(Gu1, e2), T[3] = dot3(Gu2, e2);
-}
-
-/* Reference quadrature data at (xi, eta) of cell c with weight w (of the unit square). */
-static void make_qp(const rt_mesh *m, const rt_cell *c, double xi, double eta, double w, rt_qp *q)
-{
-    shape_derivs(xi, eta, q->dN);
-    double G1[3] = {0, 0, 0}, G2[3] = {0, 0, 0};
-    for (int n = 0; n < 4; ++n) {
-        const double *X = &m->X[3 * c->node[n]];
-        for (int k = 0; k < 3; ++k) G1[k] += q->dN[n][0] * X[k], G2[k] += q->dN[n][1] * X[k];
-    }
-    q->G[0] = dot3(G1, G1), q->G[1] = dot3(G2, G2), q->G[2] = dot3(G1, G2);
-    double A[3];
-    cross3(G1, G2, A);
-    q->w = w * sqrt(dot3(A, A));
-    local_frame(G1, G2, q->T);
+    q->T[0] = dot3(Gu1, e1), q->T[1] = dot3(Gu2, e1);
+    q->T[2] = dot3(Gu1, e2), q->T[3] = dot3(Gu2, e2);
 }
 
 void rt_mesh_curvatures(const rt_mesh *m, const double *x, int k, double kappa[3])
@@ -93,14 +89,13 @@ int rt_mesh_build(const rt_tyre_params *p, const rt_cross_section *cs, rt_mesh *
     m->cells = calloc((size_t)m->ncells, sizeof *m->cells);
     m->bend = calloc((size_t)m->nbend, sizeof *m->bend);
     m->Drow = calloc((size_t)nl, sizeof *m->Drow);
-    m->wrow = calloc((size_t)nl, sizeof *m->wrow);
-    if (!m->X || !m->mass || !m->free_of_node || !m->node_of_free || !m->cells || !m->bend || !m->Drow ||
-        !m->wrow) {
+    if (!m->X || !m->mass || !m->free_of_node || !m->node_of_free || !m->cells || !m->bend || !m->Drow) {
         rt_mesh_free(m);
         return rt_err_set(e, ROTYRE_E_NOMEM, "mesh: out of memory");
     }
     for (int z = 0; z < RT_NZONES; ++z) rt_laminate_build(p, (rt_zone)z, &m->lam[z]);
     m->phase = p->grid_phase;
+    m->abd_law = p->membrane_bending_coupling != 0;
     m->tread_thickness = p->tread_thickness;
     m->bead_radius = p->bead_radius;
 
@@ -156,14 +151,15 @@ int rt_mesh_build(const rt_tyre_params *p, const rt_cross_section *cs, rt_mesh *
         m->free_mass += m->mass[id];
     }
 
-    /* bending stiffness per row: arc-length blend of the zones of the two adjacent intervals (a
-     * bead row takes its one interval's zone); the weight is the south half's share of the node */
+    /* bending stiffness per row: arc-length blend of the zones of the two adjacent intervals */
     for (int j = 0; j < nl; ++j) {
         const double lm = j > 0 ? cs->s[j] - cs->s[j - 1] : 0, lp = j < nl - 1 ? cs->s[j + 1] - cs->s[j] : 0;
-        const rt_laminate *Lm = &m->lam[cs->zone[j > 0 ? j - 1 : 0]], *Lp = &m->lam[cs->zone[j < nl - 1 ? j : nl - 2]];
-        const double wm = j == 0 ? 0.0 : j == nl - 1 ? 1.0 : lm / (lm + lp);
-        m->wrow[j] = wm;
-        for (int k = 0; k < 9; ++k) m->Drow[j][k] = wm * Lm->D[k] + (1 - wm) * Lp->D[k];
+        const double *Dm = j > 0 ? m->lam[cs->zone[j - 1]].D : m->lam[cs->zone[0]].D;
+        const double *Dp = j < nl - 1 ? m->lam[cs->zone[j]].D : m->lam[cs->zone[nl - 2]].D;
+        const double wm = (lm + lp) > 0 ? lm / (lm + lp) : 0.5;
+        for (int k = 0; k < 9; ++k) m->Drow[j][k] = wm * Dm[k] + (1 - wm) * Dp[k];
+        if (j == 0) memcpy(m->Drow[j], m->lam[cs->zone[0]].D, sizeof m->Drow[j]);
+        if (j == nl - 1) memcpy(m->Drow[j], m->lam[cs->zone[nl - 2]].D, sizeof m->Drow[j]);
     }
     for (int j = 0; j < nl; ++j)
         for (int i = 0; i < nc; ++i) {
@@ -184,17 +180,7 @@ int rt_mesh_build(const rt_tyre_params *p, const rt_cross_section *cs, rt_mesh *
             b->c22 = 2.0 / (b->hp + b->hm);
             b->c12 = 1.0 / (2.0 * h * (b->hp + b->hm));
             b->area = h * 0.5 * (b->hp + b->hm);
-            double T1[3], T2[2][3];
-            sub3(&m->X[3 * b->e], &m->X[3 * b->w], T1);
-            sub3(&m->X[3 * b->c], &m->X[3 * b->s], T2[0]);
-            sub3(&m->X[3 * b->n], &m->X[3 * b->c], T2[1]);
-            for (int hf = 0; hf < 2; ++hf) {
-                b->G[hf][0] = dot3(T1, T1), b->G[hf][1] = dot3(T2[hf], T2[hf]), b->G[hf][2] = dot3(T1, T2[hf]);
-                local_frame(T1, T2[hf], b->T[hf]);
-            }
             b->D = m->Drow[j];
-            b->lam[0] = &m->lam[cs->zone[j > 0 ? j - 1 : 0]], b->lam[1] = &m->lam[cs->zone[j < nl - 1 ? j : nl - 2]];
-            b->wlam = m->wrow[j];
         }
     for (int k = 0; k < m->nbend; ++k) rt_mesh_curvatures(m, m->X, k, m->bend[k].kappa0);
 
@@ -248,6 +234,6 @@ void rt_mesh_tread_first(const rt_mesh *m, int *first)
 void rt_mesh_free(rt_mesh *m)
 {
     free(m->X), free(m->mass), free(m->free_of_node), free(m->node_of_free);
-    free(m->cells), free(m->bend), free(m->Drow), free(m->wrow), free(m->tread), free(m->pq);
+    free(m->cells), free(m->bend), free(m->Drow), free(m->tread), free(m->pq);
     memset(m, 0, sizeof *m);
 }

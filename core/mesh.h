@@ -16,6 +16,7 @@
 
 /** Quadrature point of a bilinear membrane cell (corners a=(i,j) b=(i+1,j) c=(i+1,j+1) d=(i,j+1)). */
 typedef struct rt_qp {
+    double N[4];       /* N_corner (bilinear) */
     double dN[4][2];   /* d N_corner / d(xi, eta) */
     double T[4];       /* row-major 2x2: T[k][alpha] = G^alpha . e_k (reference, local orthonormal e1 || G1) */
     double G[3];       /* reference metric G11, G22, G12 */
@@ -37,12 +38,7 @@ typedef struct rt_bend_node {
     double c22, c12;                   /* 2/(hp+hm); 1/(2 h1 (hp+hm)) */
     double kappa0[3];                  /* reference curvatures k11, k22, k12 [1/m] */
     double area;                       /* tributary reference area [m^2] */
-    double G[2][3];                    /* reference metric of the difference tangents X_e - X_w and, for the
-                                        * south (0) and north (1) half of the node, X_c - X_s or X_n - X_c */
-    double T[2][4];                    /* their local orthonormal frames (as rt_qp.T): the halves' membrane strain */
     const double *D;                   /* bending stiffness row (3x3, row-major) */
-    const rt_laminate *lam[2];         /* the zones of the south and north half (the same at a bead row) */
-    double wlam;                       /* the south half's share of the node's area (north: 1 - wlam) */
 } rt_bend_node;
 
 /** A brush (tread) element on a crown cell. */
@@ -56,6 +52,7 @@ typedef struct rt_tread_elem {
 
 typedef struct rt_mesh {
     int nc, nl;
+    int abd_law;       /* the A-B-D law (tyre_params.h, membrane_bending_coupling) */
     double phase;      /* grid phase phi in slots: node i at theta = 2 pi (i + phi) / nc */
     int nall;          /* nc * (nl + 2): grid nodes + the two ghost rows */
     int nfree;         /* nc * (nl - 2) */
@@ -68,7 +65,6 @@ typedef struct rt_mesh {
     int nbend;         /* nc * nl (bending at every grid node, beads included) */
     rt_bend_node *bend;
     double (*Drow)[9]; /* bending stiffness per row j (length-weighted blend of the adjacent zones) */
-    double *wrow;      /* the blend's weight of the zone of interval j-1, per row */
     int ntread;
     rt_tread_elem *tread;
     int npq;           /* pressure quads: every cell, then the rim band closing bead to bead */
@@ -87,6 +83,13 @@ static inline int rt_node_id(const rt_mesh *m, int i, int j)
     if (j >= m->nl) return m->nc * m->nl + m->nc + i; /* ghost beyond bead nl-1 */
     return j * m->nc + i;
 }
+
+/**
+ * The largest node distance (in i or in j) at which the shell forces couple two nodes: 2 (the
+ * bending stencil's forces), 3 with the A-B-D law (a Gauss point's curvature from its corners'
+ * stencils).
+ */
+static inline int rt_mesh_reach(const rt_mesh *m) { return m->abd_law ? 3 : 2; }
 
 /** Build the grid from parameters and cross section. */
 int rt_mesh_build(const rt_tyre_params *p, const rt_cross_section *cs, rt_mesh *m, rt_err *e);

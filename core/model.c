@@ -38,7 +38,9 @@ int rt_model_init(rt_model *md, const rt_tyre_params *p, const rt_cross_section 
     md->fc = calloc((size_t)na * 3, sizeof *md->fc);
     md->hints = calloc((size_t)md->mesh.ntread, sizeof *md->hints);
     md->tread = calloc((size_t)md->mesh.ntread, sizeof *md->tread);
-    if (!md->x || !md->v || !md->fi || !md->fp || !md->fc || !md->hints || !md->tread) {
+    const size_t nw = shell_laminate_work(&md->mesh);
+    md->shell_work = nw ? malloc(nw * sizeof *md->shell_work) : NULL;
+    if (!md->x || !md->v || !md->fi || !md->fp || !md->fc || !md->hints || !md->tread || (nw && !md->shell_work)) {
         rt_model_free(md);
         return rt_err_set(e, ROTYRE_E_NOMEM, "model: out of memory");
     }
@@ -52,7 +54,7 @@ int rt_model_init(rt_model *md, const rt_tyre_params *p, const rt_cross_section 
 void rt_model_free(rt_model *md)
 {
     rt_mesh_free(&md->mesh);
-    free(md->x), free(md->v), free(md->fi), free(md->fp), free(md->fc), free(md->hints), free(md->tread);
+    free(md->x), free(md->v), free(md->fi), free(md->shell_work), free(md->fp), free(md->fc), free(md->hints), free(md->tread);
     memset(md, 0, sizeof *md);
 }
 
@@ -151,8 +153,7 @@ int rt_model_rhs(rt_model *md, double t, const double *y, double *ydot)
     memset(md->fi, 0, nb);
     memset(md->fp, 0, nb);
     memset(md->fc, 0, nb);
-    shell_membrane_forces(m, p, md->x, md->v, md->fi);
-    shell_bending_forces(m, p, md->x, md->v, md->fi);
+    shell_laminate_forces(m, p, md->x, md->v, md->shell_work, md->fi);
     if (md->use_friction)
         shell_inner_friction(m, p, md->x, md->v, &y[md->off_ef], md->fi, ydot ? &ydot[md->off_ef] : NULL);
     md->volume = shell_pressure_forces(m, md->pressure, md->x, s.c, md->fp);
@@ -223,8 +224,7 @@ double rt_model_potential_energy(rt_model *md, double t, const double *y)
     place_nodes(md, &s, y);
     const size_t nb = (size_t)md->mesh.nall * 3 * sizeof(double);
     memset(md->fi, 0, nb);
-    double E = shell_membrane_forces(&md->mesh, md->p, md->x, NULL, md->fi);
-    E += shell_bending_forces(&md->mesh, md->p, md->x, NULL, md->fi);
+    double E = shell_laminate_forces(&md->mesh, md->p, md->x, NULL, md->shell_work, md->fi);
     memset(md->fp, 0, nb);
     const double V = shell_pressure_forces(&md->mesh, md->pressure, md->x, s.c, md->fp);
     return E - md->pressure * V;

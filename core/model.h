@@ -59,6 +59,7 @@ typedef struct rt_model {
     int n, off_x, off_v, off_ef, off_zb, off_rim;
     /* work (owned) */
     double *x, *v, *fi, *fp, *fc; /* all-node arrays (3 * nall) */
+    double *shell_work;           /* shell_laminate_work doubles (NULL when none) */
     rt_road_hint *hints;
     rt_tread_state *tread;
     /* results of the last evaluation */

@@ -85,14 +85,13 @@ double shell_membrane_forces(const rt_mesh *m, const rt_tyre_params *p, const do
             to_local(q->T, E, eps);
             mat3v(L->A, eps, N);
             double w_e = 0.5 * (eps[0] * N[0] + eps[1] * N[1] + eps[2] * N[2]);
-            if (!p->membrane_bending_coupling) /* else at the bending nodes, with the curvature (§4.1) */
-                for (int l = 0; l < L->ncords; ++l) {
-                    const rt_cord_layer *cl = &L->cord[l];
-                    const double ef = cl->c2 * eps[0] + cl->s2 * eps[1] + cl->cs * eps[2];
-                    const double s = cl->soft * cl->k * smooth_neg(ef, RT_CORD_SMOOTHING);
-                    N[0] -= s * cl->c2, N[1] -= s * cl->s2, N[2] -= s * cl->cs;
-                    w_e -= cl->soft * cl->k * smooth_neg_energy(ef, RT_CORD_SMOOTHING);
-                }
+            for (int l = 0; l < L->ncords; ++l) {
+                const rt_cord_layer *cl = &L->cord[l];
+                const double ef = cl->c2 * eps[0] + cl->s2 * eps[1] + cl->cs * eps[2];
+                const double s = cl->soft * cl->k * smooth_neg(ef, RT_CORD_SMOOTHING);
+                N[0] -= s * cl->c2, N[1] -= s * cl->s2, N[2] -= s * cl->cs;
+                w_e -= cl->soft * cl->k * smooth_neg_energy(ef, RT_CORD_SMOOTHING);
+            }
             energy += q->w * w_e;
             if (tau > 0 && v) {
                 double h1[3], h2[3];
@@ -150,42 +149,78 @@ void shell_inner_friction(const rt_mesh *m, const rt_tyre_params *p, const doubl
     }
 }
 
-/* Green strain of a node half's difference tangents (t1 = x_e - x_w; t2 = x_c - x_s south, x_n - x_c
- * north) against the reference, in the half's local frame (Voigt e11, e22, g12; docs/theory.md §4) */
-static inline void half_strain(const rt_bend_node *b, int hf, const double t1[3], const double t2[3], double eps[3])
-{
-    const double *G = b->G[hf];
-    const double E[3] = {0.5 * (dot3(t1, t1) - G[0]), 0.5 * (dot3(t2, t2) - G[1]), 0.5 * (dot3(t1, t2) - G[2])};
-    to_local(b->T[hf], E, eps);
-}
+/* one bending node's deformed geometry: difference tangents, second differences, unit normal, and
+ * the curvature change kv (docs/theory.md §4) */
+typedef struct bend_geom {
+    double t1[3], t2[3], d11[3], d22[3], d12[3], nv[3], mn, kv[3];
+} bend_geom;
 
-/* its rate for tangent rates u1, u2 */
-static inline void half_strain_rate(const rt_bend_node *b, int hf, const double t1[3], const double t2[3],
-                                    const double u1[3], const double u2[3], double epsd[3])
+static inline void bend_geometry(const rt_bend_node *b, const double *x, bend_geom *g)
 {
-    const double Ed[3] = {dot3(t1, u1), dot3(t2, u2), 0.5 * (dot3(u1, t2) + dot3(t1, u2))};
-    to_local(b->T[hf], Ed, epsd);
-}
-
-/* Cords soft in compression (§2.2) in one half of a node, where the membrane strain eps and the
- * curvature change kv are both known: each cord layer's strain at its own height,
- * e_f = v.(eps - z kv), loses (1 - r) of its stiffness below zero, so a compressed ply softens its
- * share of A, B and D together and the half's A-B-D stays positive definite. Adds w dW/deps to N
- * and w dW/dkv to M; returns w times the energy per area. */
-static double cords_soft_in_compression(const rt_laminate *L, double w, const double eps[3], const double kv[3],
-                                        double N[3], double M[3])
-{
-    double w_e = 0.0;
-    for (int l = 0; l < L->ncords; ++l) {
-        const rt_cord_layer *cl = &L->cord[l];
-        const double v[3] = {cl->c2, cl->s2, cl->cs};
-        const double ef =
-            v[0] * (eps[0] - cl->z * kv[0]) + v[1] * (eps[1] - cl->z * kv[1]) + v[2] * (eps[2] - cl->z * kv[2]);
-        const double s = w * cl->soft * cl->k * smooth_neg(ef, RT_CORD_SMOOTHING);
-        for (int q = 0; q < 3; ++q) N[q] -= s * v[q], M[q] += s * cl->z * v[q];
-        w_e -= w * cl->soft * cl->k * smooth_neg_energy(ef, RT_CORD_SMOOTHING);
+    const double *xc = &x[3 * b->c], *xe = &x[3 * b->e], *xw = &x[3 * b->w], *xn = &x[3 * b->n];
+    const double *xs = &x[3 * b->s];
+    double mv[3];
+    for (int q = 0; q < 3; ++q) {
+        g->t1[q] = xe[q] - xw[q], g->t2[q] = xn[q] - xs[q];
+        g->d11[q] = xe[q] - 2 * xc[q] + xw[q];
+        g->d22[q] = (xn[q] - xc[q]) / b->hp - (xc[q] - xs[q]) / b->hm;
+        g->d12[q] = x[3 * b->ne + q] - x[3 * b->se + q] - x[3 * b->nw + q] + x[3 * b->sw + q];
     }
-    return w_e;
+    cross3(g->t2, g->t1, mv);
+    g->mn = sqrt(dot3(mv, mv));
+    for (int q = 0; q < 3; ++q) g->nv[q] = mv[q] / g->mn;
+    g->kv[0] = b->c11 * dot3(g->nv, g->d11) - b->kappa0[0];
+    g->kv[1] = b->c22 * dot3(g->nv, g->d22) - b->kappa0[1];
+    g->kv[2] = 2.0 * (b->c12 * dot3(g->nv, g->d12) - b->kappa0[2]);
+}
+
+/* the curvature rate kd for node velocities v: kd = n_dot.d + n.d_dot, zero for a rigid motion */
+static inline void bend_rate(const rt_bend_node *b, const bend_geom *g, const double *v, double kd[3])
+{
+    const double *vc = &v[3 * b->c], *ve = &v[3 * b->e], *vw = &v[3 * b->w], *vn = &v[3 * b->n];
+    const double *vs = &v[3 * b->s];
+    double u1[3], u2[3], md[3], a[3], bb[3], e11[3], e22[3], e12[3];
+    for (int q = 0; q < 3; ++q) {
+        u1[q] = ve[q] - vw[q], u2[q] = vn[q] - vs[q];
+        e11[q] = ve[q] - 2 * vc[q] + vw[q];
+        e22[q] = (vn[q] - vc[q]) / b->hp - (vc[q] - vs[q]) / b->hm;
+        e12[q] = v[3 * b->ne + q] - v[3 * b->se + q] - v[3 * b->nw + q] + v[3 * b->sw + q];
+    }
+    cross3(u2, g->t1, a);
+    cross3(g->t2, u1, bb);
+    for (int q = 0; q < 3; ++q) md[q] = a[q] + bb[q];
+    const double mdn = dot3(md, g->nv);
+    double nd[3];
+    for (int q = 0; q < 3; ++q) nd[q] = (md[q] - mdn * g->nv[q]) / g->mn;
+    kd[0] = b->c11 * (dot3(nd, g->d11) + dot3(g->nv, e11));
+    kd[1] = b->c22 * (dot3(nd, g->d22) + dot3(g->nv, e22));
+    kd[2] = 2.0 * b->c12 * (dot3(nd, g->d12) + dot3(g->nv, e12));
+}
+
+/* the nodal forces of moments M (conjugate to kv, per area): the exact gradient, the change of n
+ * included through q = (I - n n^T) D_eff / |t2 x t1| */
+static inline void bend_scatter(const rt_bend_node *b, const bend_geom *g, const double M[3], double *f)
+{
+    const double mu1 = b->area * M[0] * b->c11, mu2 = b->area * M[1] * b->c22, mu3 = b->area * 2.0 * M[2] * b->c12;
+    double *fc = &f[3 * b->c], *fe = &f[3 * b->e], *fw = &f[3 * b->w], *fn = &f[3 * b->n], *fs = &f[3 * b->s];
+    double *fne = &f[3 * b->ne], *fnw = &f[3 * b->nw], *fse = &f[3 * b->se], *fsw = &f[3 * b->sw];
+    double De[3];
+    for (int q = 0; q < 3; ++q) {
+        const double nq = g->nv[q];
+        fe[q] -= mu1 * nq, fw[q] -= mu1 * nq, fc[q] += 2.0 * mu1 * nq;
+        fn[q] -= mu2 * nq / b->hp, fs[q] -= mu2 * nq / b->hm, fc[q] += mu2 * nq * (1.0 / b->hp + 1.0 / b->hm);
+        fne[q] -= mu3 * nq, fsw[q] -= mu3 * nq, fse[q] += mu3 * nq, fnw[q] += mu3 * nq;
+        De[q] = mu1 * g->d11[q] + mu2 * g->d22[q] + mu3 * g->d12[q];
+    }
+    const double dn = dot3(De, g->nv);
+    double qv[3], gt1[3], gt2[3];
+    for (int q = 0; q < 3; ++q) qv[q] = (De[q] - dn * g->nv[q]) / g->mn;
+    cross3(qv, g->t2, gt1); /* d psi / d t1 */
+    cross3(g->t1, qv, gt2); /* d psi / d t2 */
+    for (int q = 0; q < 3; ++q) {
+        fe[q] -= gt1[q], fw[q] += gt1[q];
+        fn[q] -= gt2[q], fs[q] += gt2[q];
+    }
 }
 
 double shell_bending_forces(const rt_mesh *m, const rt_tyre_params *p, const double *x, const double *v, double *f)
@@ -194,105 +229,110 @@ double shell_bending_forces(const rt_mesh *m, const rt_tyre_params *p, const dou
     double energy = 0.0;
     for (int k = 0; k < m->nbend; ++k) {
         const rt_bend_node *b = &m->bend[k];
-        const double *xc = &x[3 * b->c], *xe = &x[3 * b->e], *xw = &x[3 * b->w], *xn = &x[3 * b->n];
-        const double *xs = &x[3 * b->s];
-        double t1[3], t2[3], th[2][3], mv[3], d11[3], d22[3], d12[3], nv[3];
-        for (int q = 0; q < 3; ++q) {
-            t1[q] = xe[q] - xw[q], t2[q] = xn[q] - xs[q];
-            th[0][q] = xc[q] - xs[q], th[1][q] = xn[q] - xc[q];
-            d11[q] = xe[q] - 2 * xc[q] + xw[q];
-            d22[q] = (xn[q] - xc[q]) / b->hp - (xc[q] - xs[q]) / b->hm;
-            d12[q] = x[3 * b->ne + q] - x[3 * b->se + q] - x[3 * b->nw + q] + x[3 * b->sw + q];
-        }
-        cross3(t2, t1, mv);
-        const double mn = sqrt(dot3(mv, mv));
-        for (int q = 0; q < 3; ++q) nv[q] = mv[q] / mn;
-        const double kv[3] = {b->c11 * dot3(nv, d11) - b->kappa0[0], b->c22 * dot3(nv, d22) - b->kappa0[1],
-                              2.0 * (b->c12 * dot3(nv, d12) - b->kappa0[2])};
+        bend_geom g;
+        bend_geometry(b, x, &g);
         double M[3];
-        mat3v(b->D, kv, M);
-        energy += 0.5 * b->area * (kv[0] * M[0] + kv[1] * M[1] + kv[2] * M[2]);
-        double w_e = 0.0;
-        /* A-B-D coupling (§2, §4), in each half of the node with the zone of its cell row and the
-         * membrane strain of its one-sided meridional difference: the strain at height z is
-         * eps + z chi with chi = -kv, so the coupling energy is -eps.B.kv */
-        const int coupled = p->membrane_bending_coupling;
-        double eps[2][3], Nc[2][3] = {{0, 0, 0}, {0, 0, 0}};
-        for (int hf = 0; hf < 2 && coupled; ++hf) {
-            const double w = hf == 0 ? b->wlam : 1.0 - b->wlam;
-            const rt_laminate *L = b->lam[hf];
-            double Bk[3], Be[3];
-            half_strain(b, hf, t1, th[hf], eps[hf]);
-            mat3v(L->B, kv, Bk);
-            mat3v(L->B, eps[hf], Be);
-            for (int q = 0; q < 3; ++q) M[q] -= w * Be[q], Nc[hf][q] = -w * Bk[q];
-            w_e -= w * (eps[hf][0] * Bk[0] + eps[hf][1] * Bk[1] + eps[hf][2] * Bk[2]);
-            if (w > 0.0) w_e += cords_soft_in_compression(L, w, eps[hf], kv, Nc[hf], M);
-        }
-        energy += b->area * w_e;
+        mat3v(b->D, g.kv, M);
+        energy += 0.5 * b->area * (g.kv[0] * M[0] + g.kv[1] * M[1] + g.kv[2] * M[2]);
         if (tau > 0 && v) {
-            const double *vc = &v[3 * b->c], *ve = &v[3 * b->e], *vw = &v[3 * b->w], *vn = &v[3 * b->n];
-            const double *vs = &v[3 * b->s];
-            double u1[3], u2[3], uh[2][3], md[3], a[3], bb[3], e11[3], e22[3], e12[3];
-            for (int q = 0; q < 3; ++q) {
-                u1[q] = ve[q] - vw[q], u2[q] = vn[q] - vs[q];
-                uh[0][q] = vc[q] - vs[q], uh[1][q] = vn[q] - vc[q];
-                e11[q] = ve[q] - 2 * vc[q] + vw[q];
-                e22[q] = (vn[q] - vc[q]) / b->hp - (vc[q] - vs[q]) / b->hm;
-                e12[q] = v[3 * b->ne + q] - v[3 * b->se + q] - v[3 * b->nw + q] + v[3 * b->sw + q];
-            }
-            cross3(u2, t1, a);
-            cross3(t2, u1, bb);
-            for (int q = 0; q < 3; ++q) md[q] = a[q] + bb[q];
-            const double mdn = dot3(md, nv);
-            double nd[3];
-            for (int q = 0; q < 3; ++q) nd[q] = (md[q] - mdn * nv[q]) / mn;
-            const double kd[3] = {b->c11 * (dot3(nd, d11) + dot3(nv, e11)), b->c22 * (dot3(nd, d22) + dot3(nv, e22)),
-                                  2.0 * b->c12 * (dot3(nd, d12) + dot3(nv, e12))};
-            double Mv[3];
+            double kd[3], Mv[3];
+            bend_rate(b, &g, v, kd);
             mat3v(b->D, kd, Mv);
             for (int q = 0; q < 3; ++q) M[q] += tau * Mv[q];
-            for (int hf = 0; hf < 2 && coupled; ++hf) {
-                const double w = hf == 0 ? b->wlam : 1.0 - b->wlam;
-                double epsd[3], Bkd[3], Bed[3];
-                half_strain_rate(b, hf, t1, th[hf], u1, uh[hf], epsd);
-                mat3v(b->lam[hf]->B, kd, Bkd);
-                mat3v(b->lam[hf]->B, epsd, Bed);
-                for (int q = 0; q < 3; ++q) M[q] -= tau * w * Bed[q], Nc[hf][q] -= tau * w * Bkd[q];
+        }
+        bend_scatter(b, &g, M, f);
+    }
+    return energy;
+}
+
+/* The A-B-D law's membrane part (§4.1): at every Gauss point the membrane strain eps, and the
+ * curvature change kq interpolated from the cell's corner nodes (kv, kd: 3 per bending node, the
+ * bending node of a grid node has its id); W = eps.A.eps/2 - eps.B.kq - cords soft in
+ * compression at their height. Adds the membrane forces to f and dW/dkv of every corner to gk. */
+static double coupled_membrane_forces(const rt_mesh *m, const rt_tyre_params *p, const double *x, const double *v,
+                                      const double *kv, const double *kd, double *gk, double *f)
+{
+    const double tau = p->membrane_damping_time;
+    /* the coupling's viscous time: the geometric mean keeps the viscous form as definite as the elastic */
+    const double tauc = sqrt(p->membrane_damping_time * p->bending_damping_time);
+    double energy = 0.0;
+    for (int ci = 0; ci < m->ncells; ++ci) {
+        const rt_cell *c = &m->cells[ci];
+        const rt_laminate *L = &m->lam[c->zone];
+        for (int qi = 0; qi < 4; ++qi) {
+            const rt_qp *q = &c->qp[qi];
+            double g1[3], g2[3];
+            qp_tangents(c, q, x, g1, g2);
+            const double E[3] = {0.5 * (dot3(g1, g1) - q->G[0]), 0.5 * (dot3(g2, g2) - q->G[1]),
+                                 0.5 * (dot3(g1, g2) - q->G[2])};
+            double eps[3], N[3], kq[3] = {0, 0, 0}, Bk[3], Be[3], Mq[3];
+            to_local(q->T, E, eps);
+            for (int n = 0; n < 4; ++n)
+                for (int a = 0; a < 3; ++a) kq[a] += q->N[n] * kv[3 * c->node[n] + a];
+            mat3v(L->A, eps, N);
+            mat3v(L->B, kq, Bk);
+            mat3v(L->B, eps, Be);
+            double w_e = 0.5 * (eps[0] * N[0] + eps[1] * N[1] + eps[2] * N[2]) -
+                         (eps[0] * Bk[0] + eps[1] * Bk[1] + eps[2] * Bk[2]);
+            for (int a = 0; a < 3; ++a) N[a] -= Bk[a], Mq[a] = -Be[a];
+            for (int l = 0; l < L->ncords; ++l) {
+                const rt_cord_layer *cl = &L->cord[l];
+                const double cv[3] = {cl->c2, cl->s2, cl->cs};
+                const double ef = cv[0] * (eps[0] - cl->z * kq[0]) + cv[1] * (eps[1] - cl->z * kq[1]) +
+                                  cv[2] * (eps[2] - cl->z * kq[2]);
+                const double s = cl->soft * cl->k * smooth_neg(ef, RT_CORD_SMOOTHING);
+                for (int a = 0; a < 3; ++a) N[a] -= s * cv[a], Mq[a] += s * cl->z * cv[a];
+                w_e -= cl->soft * cl->k * smooth_neg_energy(ef, RT_CORD_SMOOTHING);
             }
-        }
-        const double mu1 = b->area * M[0] * b->c11, mu2 = b->area * M[1] * b->c22, mu3 = b->area * 2.0 * M[2] * b->c12;
-        double *fc = &f[3 * b->c], *fe = &f[3 * b->e], *fw = &f[3 * b->w], *fn = &f[3 * b->n], *fs = &f[3 * b->s];
-        double *fne = &f[3 * b->ne], *fnw = &f[3 * b->nw], *fse = &f[3 * b->se], *fsw = &f[3 * b->sw];
-        double De[3];
-        for (int q = 0; q < 3; ++q) {
-            const double nq = nv[q];
-            fe[q] -= mu1 * nq, fw[q] -= mu1 * nq, fc[q] += 2.0 * mu1 * nq;
-            fn[q] -= mu2 * nq / b->hp, fs[q] -= mu2 * nq / b->hm, fc[q] += mu2 * nq * (1.0 / b->hp + 1.0 / b->hm);
-            fne[q] -= mu3 * nq, fsw[q] -= mu3 * nq, fse[q] += mu3 * nq, fnw[q] += mu3 * nq;
-            De[q] = mu1 * d11[q] + mu2 * d22[q] + mu3 * d12[q];
-        }
-        const double dn = dot3(De, nv);
-        double qv[3], gt1[3], gt2[3];
-        for (int q = 0; q < 3; ++q) qv[q] = (De[q] - dn * nv[q]) / mn;
-        cross3(qv, t2, gt1); /* d psi / d t1 */
-        cross3(t1, qv, gt2); /* d psi / d t2 */
-        for (int q = 0; q < 3; ++q) {
-            fe[q] -= gt1[q], fw[q] += gt1[q];
-            fn[q] -= gt2[q], fs[q] += gt2[q];
-        }
-        /* the halves' membrane stress through their tangents: dW/dt1 = area (S11 t1 + S12 t2h), ... */
-        for (int hf = 0; hf < 2 && coupled; ++hf) {
-            double S[3], g1[3], g2[3];
-            to_convected(b->T[hf], Nc[hf], S);
-            for (int q = 0; q < 3; ++q) {
-                g1[q] = b->area * (S[0] * t1[q] + S[2] * th[hf][q]);
-                g2[q] = b->area * (S[1] * th[hf][q] + S[2] * t1[q]);
-                fe[q] -= g1[q], fw[q] += g1[q];
+            energy += q->w * w_e;
+            if (v && (tau > 0 || tauc > 0)) {
+                double h1[3], h2[3], epsd[3], kdq[3] = {0, 0, 0}, Nv[3], Bkd[3], Bed[3];
+                qp_tangents(c, q, v, h1, h2);
+                const double Ed[3] = {dot3(g1, h1), dot3(g2, h2), 0.5 * (dot3(h1, g2) + dot3(g1, h2))};
+                to_local(q->T, Ed, epsd);
+                for (int n = 0; n < 4; ++n)
+                    for (int a = 0; a < 3; ++a) kdq[a] += q->N[n] * kd[3 * c->node[n] + a];
+                mat3v(L->A, epsd, Nv);
+                mat3v(L->B, kdq, Bkd);
+                mat3v(L->B, epsd, Bed);
+                for (int a = 0; a < 3; ++a) N[a] += tau * Nv[a] - tauc * Bkd[a], Mq[a] -= tauc * Bed[a];
             }
-            double *fa = hf == 0 ? fc : fn, *fb = hf == 0 ? fs : fc; /* t2h = x_a - x_b */
-            for (int q = 0; q < 3; ++q) fa[q] -= g2[q], fb[q] += g2[q];
+            for (int n = 0; n < 4; ++n)
+                for (int a = 0; a < 3; ++a) gk[3 * c->node[n] + a] += q->w * q->N[n] * Mq[a];
+            double S[3];
+            to_convected(q->T, N, S);
+            qp_scatter(c, q, S, g1, g2, f);
         }
+    }
+    return energy;
+}
+
+double shell_laminate_forces(const rt_mesh *m, const rt_tyre_params *p, const double *x, const double *v,
+                             double *work, double *f)
+{
+    if (!m->abd_law)
+        return shell_membrane_forces(m, p, x, v, f) + shell_bending_forces(m, p, x, v, f);
+    const double tau = p->bending_damping_time;
+    const int nb = m->nbend;
+    double *kv = work, *kd = work + 3 * (size_t)nb, *gk = work + 6 * (size_t)nb;
+    for (int k = 0; k < nb; ++k) {
+        bend_geom g;
+        bend_geometry(&m->bend[k], x, &g);
+        for (int a = 0; a < 3; ++a) kv[3 * k + a] = g.kv[a], gk[3 * k + a] = 0.0;
+        if (v && tau > 0) bend_rate(&m->bend[k], &g, v, &kd[3 * k]); /* without it the coupling's tau is 0 too */
+        else kd[3 * k] = kd[3 * k + 1] = kd[3 * k + 2] = 0.0;
+    }
+    double energy = coupled_membrane_forces(m, p, x, v, kv, kd, gk, f);
+    for (int k = 0; k < nb; ++k) {
+        const rt_bend_node *b = &m->bend[k];
+        bend_geom g;
+        bend_geometry(b, x, &g);
+        double M[3], Mv[3];
+        mat3v(b->D, g.kv, M);
+        energy += 0.5 * b->area * (g.kv[0] * M[0] + g.kv[1] * M[1] + g.kv[2] * M[2]);
+        mat3v(b->D, &kd[3 * k], Mv);
+        for (int a = 0; a < 3; ++a) M[a] += tau * Mv[a] + gk[3 * k + a] / b->area;
+        bend_scatter(b, &g, M, f);
     }
     return energy;
 }

@@ -8,6 +8,8 @@
 #ifndef RT_SHELL_H
 #define RT_SHELL_H
 
+#include <stddef.h>
+
 #include "mesh.h"
 #include "tyre_params.h"
 
@@ -29,6 +31,18 @@ void shell_inner_friction(const rt_mesh *m, const rt_tyre_params *p, const doubl
 
 /** Bending: discrete curvature change at every grid node, elastic + viscous. Returns energy [J]. */
 double shell_bending_forces(const rt_mesh *m, const rt_tyre_params *p, const double *x, const double *v, double *f);
+
+/** Work doubles shell_laminate_forces needs: 9 per bending node with the A-B-D law, else 0. */
+static inline size_t shell_laminate_work(const rt_mesh *m) { return m->abd_law ? 9 * (size_t)m->nbend : 0; }
+
+/**
+ * The laminate's forces, membrane and bending: the two routines above, or on a mesh built with
+ * the A-B-D law (m->abd_law) (docs/theory.md §4.1: the coupling and the cords'
+ * softening at each Gauss point with the curvature interpolated from the cell's corners). work:
+ * shell_laminate_work(m) doubles (NULL if 0). Returns the elastic energy [J].
+ */
+double shell_laminate_forces(const rt_mesh *m, const rt_tyre_params *p, const double *x, const double *v,
+                             double *work, double *f);
 
 /**
  * Follower inflation pressure on the deformed surface: f += P dV/dx, with V the volume of

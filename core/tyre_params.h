@@ -107,10 +107,9 @@ typedef struct rt_tyre_params {
     double membrane_damping_time; /* viscoelastic: stress = A (E + tau dE/dt) [s] */
     double bending_damping_time;  /* [s] */
     double inner_friction_ratio;  /* stiffness of the hysteresis element / membrane stiffness [-] */
-    /* the A-B-D law (docs/theory.md §4.1): membrane-bending coupling and the cords' compression
-     * softening at each cord's height, in the halves of the bending nodes. 0 (the default and
-     * the only value a tyre file gives): mid-plane bending with D, cords softened at the
-     * membrane's quadrature points. Not yet usable on a tyre: see §4.1 */
+    /* [MODEL] MEMBRANE_BENDING_COUPLING: 1, the A-B-D law (docs/theory.md §4.1: the coupling and
+     * the cords' compression softening at each cord's height, at the Gauss points); 0 (default):
+     * bending with D about the mid-plane, B neglected */
     int membrane_bending_coupling;
     double inner_friction_strain; /* strain amplitude at which it saturates [-] */
 

@@ -2,7 +2,8 @@
  * Shell force routines: (1) forces are minus the gradient of the energy (membrane, bending,
  * pressure), checked by central differences on a randomly deformed inflated shape;
  * (2) objectivity: a rigid rotation and translation of a deformed tyre changes no internal
- * force magnitude; a rigidly spinning undeformed tyre has no viscous or elastic force.
+ * force magnitude; a rigidly spinning undeformed tyre has no viscous or elastic force. Both for
+ * the shipped laminate law and for the A-B-D law (docs/theory.md §4.1).
  */
 #include <math.h>
 #include <stdlib.h>
@@ -24,7 +25,7 @@ static double energy_all(rt_model *md, const double *x)
     const rt_mesh *m = &md->mesh;
     double *f = calloc((size_t)m->nall * 3, sizeof *f);
     const double o[3] = {0, 0, 0};
-    double E = shell_membrane_forces(m, md->p, x, NULL, f) + shell_bending_forces(m, md->p, x, NULL, f);
+    double E = shell_laminate_forces(m, md->p, x, NULL, md->shell_work, f);
     E -= md->pressure * shell_pressure_forces(m, md->pressure, x, o, f);
     free(f);
     return E;
@@ -35,21 +36,17 @@ static void forces_all(rt_model *md, const double *x, const double *v, double *f
     const rt_mesh *m = &md->mesh;
     const double o[3] = {0, 0, 0};
     memset(f, 0, (size_t)m->nall * 3 * sizeof *f);
-    shell_membrane_forces(m, md->p, x, v, f);
-    shell_bending_forces(m, md->p, x, v, f);
+    shell_laminate_forces(m, md->p, x, v, md->shell_work, f);
     shell_pressure_forces(m, md->pressure, x, o, f);
 }
 
-int main(void)
+/* (1) and (2) for the shipped tyre's laminate law, or with the A-B-D law (abd) */
+static void check_shell(const rotyre_tyre *t, int abd)
 {
-    rotyre_tyre *t = rotyre_tyre_new();
-    if (rotyre_tyre_load(t, "../data/tyres/205_55R16.tir") < 0) {
-        fprintf(stderr, "%s\n", rotyre_last_error(t));
-        return 1;
-    }
     /* a coarser grid keeps the central-difference sweep short; the routines are the same */
     rt_tyre_params p = t->p;
     p.nc = 24;
+    p.membrane_bending_coupling = abd;
     rt_cross_section cs;
     rt_tyre_derived d;
     rt_err e = {{0}};
@@ -97,10 +94,8 @@ int main(void)
     /* pressure needs the same origin relative to the body: use internal forces only here */
     memset(f, 0, (size_t)N * sizeof *f);
     memset(fr, 0, (size_t)N * sizeof *fr);
-    shell_membrane_forces(m, &p, x, NULL, f);
-    shell_bending_forces(m, &p, x, NULL, f);
-    shell_membrane_forces(m, &p, xr, NULL, fr);
-    shell_bending_forces(m, &p, xr, NULL, fr);
+    shell_laminate_forces(m, &p, x, NULL, md.shell_work, f);
+    shell_laminate_forces(m, &p, xr, NULL, md.shell_work, fr);
     double maxdiff = 0.0;
     for (int k = 0; k < m->nall; ++k) {
         const double a = sqrt(f[3 * k] * f[3 * k] + f[3 * k + 1] * f[3 * k + 1] + f[3 * k + 2] * f[3 * k + 2]);
@@ -142,8 +137,7 @@ int main(void)
         v[3 * k + 2] = w[0] * X[1] - w[1] * X[0];
     }
     memset(f, 0, (size_t)N * sizeof *f);
-    shell_membrane_forces(m, &p, m->X, v, f);
-    shell_bending_forces(m, &p, m->X, v, f);
+    shell_laminate_forces(m, &p, m->X, v, md.shell_work, f);
     double fmaxs = 0;
     for (int k = 0; k < N; ++k) fmaxs = fmax(fmaxs, fabs(f[k]));
     CHECK_MSG(fmaxs < 1e-6, "rigid spin of the reference shape gives forces up to %g N", fmaxs);
@@ -156,10 +150,8 @@ int main(void)
         v[3 * k + 1] = w[2] * X[0] - w[0] * X[2];
         v[3 * k + 2] = w[0] * X[1] - w[1] * X[0];
     }
-    shell_membrane_forces(m, &p, x, v, f);
-    shell_bending_forces(m, &p, x, v, f);
-    shell_membrane_forces(m, &p, x, NULL, fr);
-    shell_bending_forces(m, &p, x, NULL, fr);
+    shell_laminate_forces(m, &p, x, v, md.shell_work, f);
+    shell_laminate_forces(m, &p, x, NULL, md.shell_work, fr);
     double dd = 0;
     for (int k = 0; k < N; ++k) dd = fmax(dd, fabs(f[k] - fr[k]));
     CHECK_MSG(dd < 1e-7 * fscale, "rigid spin of a deformed tyre changed forces by %g N", dd);
@@ -167,6 +159,17 @@ int main(void)
     free(x), free(f), free(v), free(xr), free(fr);
     rt_model_free(&md);
     rt_cross_section_free(&cs);
+}
+
+int main(void)
+{
+    rotyre_tyre *t = rotyre_tyre_new();
+    if (rotyre_tyre_load(t, "../data/tyres/205_55R16.tir") < 0) {
+        fprintf(stderr, "%s\n", rotyre_last_error(t));
+        return 1;
+    }
+    check_shell(t, 0);
+    check_shell(t, 1);
     rotyre_tyre_free(t);
     CHECK_DONE();
 }
