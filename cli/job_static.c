@@ -11,10 +11,15 @@
 
 static void help(FILE *f)
 {
-    fprintf(f, "usage: rotyre static [--tyre FILE.tir] [--load N | --axle-height M] [--camber DEG] [--out DIR]\n\n"
+    fprintf(f, "usage: rotyre static [--tyre FILE.tir] [--load N | --axle-height M] [--camber DEG] [--gas-law]\n"
+               "                     [--out DIR]\n\n"
                "Inflate the tyre on its rim, then load it on a flat road to the vertical load (default: FNOMIN of\n"
-               "the file) or hold the axle at a height. Writes to DIR (default out/static):\n"
-               "  summary.json   load_N, deflection_m, vertical_stiffness_N_per_mm, footprint_length_m,\n"
+               "the file) or hold the axle at a height. The inflation pressure is held, or with --gas-law the gas\n"
+               "mass is fixed at inflation (p V^n constant, n = GAS_POLYTROPIC_INDEX). The vertical stiffness is\n"
+               "printed both ways at the equilibrium. Writes to DIR (default out/static):\n"
+               "  summary.json   load_N, deflection_m, vertical_stiffness_N_per_mm (the run's pressure law),\n"
+               "                 vertical_stiffness_constant_pressure_N_per_mm, vertical_stiffness_gas_N_per_mm,\n"
+               "                 gas_law, pressure_Pa, cavity_volume_m3, gas_law_error, footprint_length_m,\n"
                "                 footprint_width_m, inflated_radius_m, axle_height_m\n"
                "  stiffness.csv  load-deflection curve;  footprint.csv  contact pressure per tread element\n"
                "  stiffness.png, footprint.png  (when gnuplot is installed)\n");
@@ -22,7 +27,7 @@ static void help(FILE *f)
 
 /* summary.json: the figures of the loaded tyre (r says whether they are complete) */
 static int write_summary(const char *out, const char *tyre_file, const cli_result *res, const rotyre_static_result *r,
-                         double wall)
+                         int gas_law, double wall)
 {
     cli_file js;
     if (cli_summary_open(&js, "static", out, res)) return -1;
@@ -30,6 +35,12 @@ static int write_summary(const char *out, const char *tyre_file, const cli_resul
     cli_json_num(&js, "load_N", r->load, 0);
     cli_json_num(&js, "deflection_m", r->deflection, 0);
     cli_json_num(&js, "vertical_stiffness_N_per_mm", r->vertical_stiffness * 1e-3, 0);
+    cli_json_num(&js, "vertical_stiffness_constant_pressure_N_per_mm", r->vertical_stiffness_constant_pressure * 1e-3, 0);
+    cli_json_num(&js, "vertical_stiffness_gas_N_per_mm", r->vertical_stiffness_gas * 1e-3, 0);
+    cli_json_num(&js, "gas_law", gas_law, 0);
+    cli_json_num(&js, "pressure_Pa", r->pressure, 0);
+    cli_json_num(&js, "cavity_volume_m3", r->cavity_volume, 0);
+    cli_json_num(&js, "gas_law_error", r->gas_law_error, 0);
     cli_json_num(&js, "footprint_length_m", r->footprint_length, 0);
     cli_json_num(&js, "footprint_width_m", r->footprint_width, 0);
     cli_json_num(&js, "inflated_radius_m", r->inflated_radius, 0);
@@ -75,6 +86,7 @@ int job_static(int argc, char **argv)
 {
     const char *tyre_file = cli_default_tyre(), *out = "out/static", *v;
     double load = NAN, height = NAN, camber = 0; /* NAN: not given */
+    int gas_law = 0;
     for (int i = 1; i < argc; ++i) {
         int r;
         if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
@@ -92,6 +104,8 @@ int job_static(int argc, char **argv)
             if (r < 0 || cli_double("static", "--axle-height", v, &height)) return 2;
         } else if ((r = cli_opt(argc, argv, &i, "--camber", &v))) {
             if (r < 0 || cli_double("static", "--camber", v, &camber)) return 2;
+        } else if (!strcmp(argv[i], "--gas-law")) {
+            gas_law = 1;
         } else {
             fprintf(stderr, "rotyre static: unknown option %s (see --help)\n", argv[i]);
             return 2;
@@ -106,7 +120,7 @@ int job_static(int argc, char **argv)
     if (!t) return 1;
     if (isnan(height)) height = 0;
     if (isnan(load)) load = height > 0 ? 0 : cli_nominal_load(t); /* FNOMIN from the file */
-    rotyre_static_opts o = {load, height, camber * M_PI / 180.0, 0};
+    rotyre_static_opts o = {load, height, camber * M_PI / 180.0, 0, gas_law};
     rotyre_static_result r;
     memset(&r, 0, sizeof r);
     const double w0 = rt_wall_seconds();
@@ -117,12 +131,16 @@ int job_static(int argc, char **argv)
     write_tables(out, &r, &res);
     if (!cli_result_failed(&res)) plot(out, &res);
     cli_result_report(&res, "static");
-    if (write_summary(out, tyre_file, &res, &r, wall) || cli_result_failed(&res)) {
+    if (write_summary(out, tyre_file, &res, &r, gas_law, wall) || cli_result_failed(&res)) {
         rotyre_tyre_free(t);
         return 1;
     }
     printf("load %.1f N  deflection %.2f mm  vertical stiffness %.1f N/mm  footprint %.1f x %.1f mm  (%.1f s)\n", r.load,
            r.deflection * 1e3, r.vertical_stiffness * 1e-3, r.footprint_length * 1e3, r.footprint_width * 1e3, wall);
+    printf("vertical stiffness %.1f N/mm with the pressure held, %.1f N/mm with the gas law (n %.2f); pressure %.0f Pa, "
+           "cavity %.5f m^3%s\n",
+           r.vertical_stiffness_constant_pressure * 1e-3, r.vertical_stiffness_gas * 1e-3,
+           r.gas_polytropic_index, r.pressure, r.cavity_volume, gas_law ? " (gas law from inflation)" : "");
     printf("results in %s/\n", out);
     rotyre_tyre_free(t);
     return 0;

@@ -68,6 +68,18 @@ int rt_rig_inflate(rt_rig *rig, rt_err *e)
     return ROTYRE_OK;
 }
 
+/* the enclosed volume at the state y (the model's evaluation there) */
+static double rig_volume(rt_rig *rig)
+{
+    rt_model_rhs(&rig->md, 0.0, rig->y, NULL);
+    return rig->md.volume;
+}
+
+void rt_rig_gas_fix(rt_rig *rig)
+{
+    rig->gas_pvn = rig->md.pressure * pow(rig_volume(rig), rig->tyre->p.gas_polytropic_index);
+}
+
 int rt_rig_static_at(rt_rig *rig, double h, double *Fz, rt_err *e)
 {
     /* move the free nodes rigidly with the axle: a good predictor, no spurious bead load */
@@ -77,6 +89,25 @@ int rt_rig_static_at(rt_rig *rig, double h, double *Fz, rt_err *e)
     int it = 0;
     int st = rt_static_equilibrium(&rig->S, &rig->md, 0.0, rig->y, force_tol(rig), 40, &it, e);
     rig->newton += it;
+    /* the gas law (docs/theory.md §10.1): an equilibrium at fixed pressure, then the pressure
+     * from its volume, until the equilibrium's pressure is the gas law's to 1e-9 (a contraction:
+     * n p dV/dp / V is about 0.03) */
+    const double n = rig->tyre->p.gas_polytropic_index;
+    for (int k = 0; !st && rig->gas_pvn > 0; ++k) {
+        const double P = rig->gas_pvn / pow(rig_volume(rig), n);
+        const double miss = fabs(rig->md.pressure / P - 1.0); /* p V^n / gas_pvn - 1 at this equilibrium */
+        if (miss <= 1e-9) {
+            rig->gas_error = fmax(rig->gas_error, miss);
+            break;
+        }
+        if (k == 30) {
+            st = rt_err_set(e, ROTYRE_E_SOLVER, "gas law: the pressure does not settle (%.3g off)", miss);
+            break;
+        }
+        rig->md.pressure = P;
+        st = rt_static_equilibrium(&rig->S, &rig->md, 0.0, rig->y, force_tol(rig), 40, &it, e);
+        rig->newton += it;
+    }
     if (st) return rt_err_prefix(e, st, "static equilibrium at axle height %.6g m", h);
     rig->axle_height = h;
     if (Fz) *Fz = rig->md.spindle.F[2];
@@ -138,6 +169,17 @@ int rt_rig_static_load(rt_rig *rig, double L, int curve_max, double *curve_d, do
 }
 
 /* ---------------------------------------------------------------- public API: static */
+
+/* dFz/d(deflection) at axle height h0: central difference of +-0.5 mm from the current state */
+static int stiffness_at(rt_rig *rig, double h0, double *k, rt_err *e)
+{
+    const double dh = 5e-4;
+    double Fm = 0.0, Fp = 0.0;
+    int st = rt_rig_static_at(rig, h0 - dh, &Fp, e);
+    if (!st) st = rt_rig_static_at(rig, h0 + dh, &Fm, e);
+    *k = (Fp - Fm) / (2 * dh);
+    return st;
+}
 
 static int store_arrays(rt_static_store *s, int ncurve, int nfoot)
 {
@@ -210,6 +252,7 @@ int rotyre_static_run(rotyre_tyre *t, rotyre_road *road, const rotyre_static_opt
     }
     rt_static_store *s = &t->store;
     st = rt_rig_inflate(&rig, e);
+    if (!st && o->gas_law) rt_rig_gas_fix(&rig); /* the gas mass of the inflated, unloaded tyre */
     double F = 0.0;
     if (!st) {
         if (o->axle_height > 0) {
@@ -225,21 +268,35 @@ int rotyre_static_run(rotyre_tyre *t, rotyre_road *road, const rotyre_static_opt
         }
     }
     if (!st) {
-        /* stiffness: central difference of +-0.5 mm around the equilibrium, then back */
-        const double h0 = rig.axle_height, dh = 5e-4;
-        double Fm = 0.0, Fp = 0.0;
+        /* stiffness both ways around the equilibrium (the run's own law last), then back */
+        const double h0 = rig.axle_height, P0 = rig.md.pressure;
         double *ysave = malloc((size_t)rig.md.n * sizeof *ysave);
         if (!ysave) st = rt_err_set(e, ROTYRE_E_NOMEM, "out of memory");
         if (!st) memcpy(ysave, rig.y, (size_t)rig.md.n * sizeof *ysave);
-        if (!st) st = rt_rig_static_at(&rig, h0 - dh, &Fp, e);
-        if (!st) st = rt_rig_static_at(&rig, h0 + dh, &Fm, e);
+        const double pvn = rig.gas_pvn;
+        r->pressure = P0;
+        r->gas_polytropic_index = t->p.gas_polytropic_index;
+        r->cavity_volume = st ? 0.0 : rig_volume(&rig);
+        for (int law = 0; law < 2 && !st; ++law) {
+            const int gas = o->gas_law ? law == 1 : law == 0;
+            memcpy(rig.y, ysave, (size_t)rig.md.n * sizeof *ysave);
+            rig.md.pressure = P0;
+            if (gas) rt_rig_gas_fix(&rig);
+            else rig.gas_pvn = 0.0;
+            double k = 0.0;
+            st = stiffness_at(&rig, h0, &k, e);
+            *(gas ? &r->vertical_stiffness_gas : &r->vertical_stiffness_constant_pressure) = k;
+        }
+        rig.gas_pvn = pvn;
         if (!st) {
             memcpy(rig.y, ysave, (size_t)rig.md.n * sizeof *ysave);
+            rig.md.pressure = P0;
             st = rt_rig_static_at(&rig, h0, &F, e);
         }
         free(ysave);
         if (!st) {
-            r->vertical_stiffness = (Fp - Fm) / (2 * dh);
+            r->vertical_stiffness = o->gas_law ? r->vertical_stiffness_gas : r->vertical_stiffness_constant_pressure;
+            r->gas_law_error = o->gas_law ? rig.gas_error : 0.0;
             r->load = F;
             r->axle_height = rig.axle_height;
             r->inflated_radius = rig.inflated_radius;

@@ -172,6 +172,7 @@ static void describe_json(const rotyre_tyre *t, rt_buf *b)
     NUM("mu_static", p->mu_static);
     NUM("mu_sliding", p->mu_sliding);
     NUM("stribeck_velocity_m_per_s", p->stribeck_velocity);
+    NUM("gas_polytropic_index", p->gas_polytropic_index);
     NUM("membrane_damping_time_s", p->membrane_damping_time);
     NUM("bending_damping_time_s", p->bending_damping_time);
     NUM("inner_friction_ratio", p->inner_friction_ratio);

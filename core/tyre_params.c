@@ -41,6 +41,7 @@ static const real_key REAL_KEYS[] = {
     {"DIMENSION", "RIM_WIDTH", RT_LENGTH, REQ, 0, 0.02, 1.5, F(rim_width)},
     {"OPERATING_CONDITIONS", "INFLPRES", RT_PRESSURE, REQ, 0, 2e4, 1.5e6, F(inflation_pressure)},
     {"OPERATING_CONDITIONS", "NOMPRES", RT_PRESSURE, OPT, -1, 2e4, 1.5e6, F(nominal_pressure)},
+    {"OPERATING_CONDITIONS", "GAS_POLYTROPIC_INDEX", RT_DIMLESS, OPT, 1.4, 1.0, 1.67, F(gas_polytropic_index)},
     {"VERTICAL", "FNOMIN", RT_FORCE, REQ, 0, 10.0, 2e5, F(nominal_load)},
     {"CROSS_SECTION", "BEAD_RADIUS", RT_LENGTH, REQ, 0, 0.05, 1.6, F(bead_radius)},
     {"CROSS_SECTION", "BEAD_WIDTH", RT_LENGTH, REQ, 0, 0.02, 1.5, F(bead_width)},

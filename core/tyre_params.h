@@ -61,6 +61,7 @@ typedef struct rt_tyre_params {
 
     /* [OPERATING_CONDITIONS], [VERTICAL] */
     double inflation_pressure;    /* [Pa] */
+    double gas_polytropic_index;  /* p V^n constant for the gas law (1.4 adiabatic, 1 isothermal) [-] */
     double nominal_pressure;      /* [Pa] */
     double nominal_load;          /* FNOMIN [N] */
 

@@ -97,7 +97,7 @@ int rotyre_envelope_geometric(rotyre_tyre *golden, rotyre_road *road, const roty
     int st = grid_of(golden, opts, &o, res);
     if (st) return st;
     /* the golden tyre's outline at the load: loaded radius and footprint length */
-    rotyre_static_opts so = {o.load > 0 ? o.load : golden->p.nominal_load, 0, 0, 2};
+    rotyre_static_opts so = {o.load > 0 ? o.load : golden->p.nominal_load, 0, 0, 2, 0};
     rotyre_static_result sr;
     if ((st = rotyre_static_run(golden, NULL, &so, &sr)) < 0) return rt_err_prefix(e, st, "rotyre_envelope_geometric");
     const double R = sr.axle_height, L = sr.footprint_length;

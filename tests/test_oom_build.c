@@ -141,7 +141,7 @@ static int run_sim_start(public_case *c, char *msg, size_t size)
 
 static int run_static(public_case *c, char *msg, size_t size)
 {
-    const rotyre_static_opts o = {4000.0, 0.0, 0.0, 0};
+    const rotyre_static_opts o = {4000.0, 0.0, 0.0, 0, 0};
     rotyre_static_result r;
     const int st = rotyre_static_run(c->t, NULL, &o, &r);
     snprintf(msg, size, "%s", rotyre_last_error(c->t));

@@ -32,7 +32,7 @@ int main(int argc, char **argv)
     rotyre_tyre *t = rotyre_tyre_new();
     CHECK(rotyre_tyre_load(t, argv[1]) >= 0);
     CHECK(test_set_coarse_mesh(t) == ROTYRE_OK);
-    rotyre_static_opts so = {4000.0, 0.0, 0.0, 0};
+    rotyre_static_opts so = {4000.0, 0.0, 0.0, 0, 0};
     rotyre_static_result sr;
     CHECK_MSG(rotyre_static_run(t, NULL, &so, &sr) == ROTYRE_OK, "%s", rotyre_last_error(t));
     const double k = sr.vertical_stiffness;

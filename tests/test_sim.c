@@ -134,7 +134,7 @@ int main(int argc, char **argv)
     rotyre_tyre *t = coarse_tyre(argv[1], 0), *t2 = coarse_tyre(argv[1], 2.0e5);
     CHECK(t && t2);
     /* the axle height for 4000 N from the static rig */
-    rotyre_static_opts so = {4000.0, 0.0, 0.0, 0};
+    rotyre_static_opts so = {4000.0, 0.0, 0.0, 0, 0};
     rotyre_static_result sr;
     CHECK_MSG(rotyre_static_run(t, NULL, &so, &sr) == ROTYRE_OK, "%s", rotyre_last_error(t));
     const double h = sr.axle_height, Re = sr.inflated_radius - sr.deflection / 3.0;

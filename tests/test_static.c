@@ -15,7 +15,7 @@ int main(void)
 {
     rotyre_tyre *t = rotyre_tyre_new();
     CHECK(rotyre_tyre_load(t, "../data/tyres/205_55R16.tir") == ROTYRE_OK);
-    rotyre_static_opts o = {4000.0, 0.0, 0.0, 0};
+    rotyre_static_opts o = {4000.0, 0.0, 0.0, 0, 0};
     rotyre_static_result r;
     int st = rotyre_static_run(t, NULL, &o, &r);
     CHECK_MSG(st == ROTYRE_OK, "%s", rotyre_last_error(t));
@@ -38,7 +38,7 @@ int main(void)
     CHECK_MSG(pmax > 1.5e5 && pmax < 1.5e6, "peak contact pressure %g Pa", pmax);
 
     /* impossible load: fails with a status and a reason, nothing crashes */
-    rotyre_static_opts bad = {2.0e5, 0.0, 0.0, 0};
+    rotyre_static_opts bad = {2.0e5, 0.0, 0.0, 0, 0};
     st = rotyre_static_run(t, NULL, &bad, &r);
     CHECK(st == ROTYRE_E_SOLVER);
     CHECK_MSG(strstr(rotyre_last_error(t), "impossible") || strstr(rotyre_last_error(t), "static"), "%s",

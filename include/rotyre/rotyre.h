@@ -188,6 +188,8 @@ typedef struct rotyre_static_opts {
     double axle_height;   /**< fixed wheel-centre height [m]; <= 0: find it for `load` */
     double camber;        /**< [rad] */
     int curve_points;     /**< points of the load-deflection curve (>= 2) */
+    int gas_law;          /**< 1: the gas mass fixed at inflation, p V^n = p0 V0^n (n: GAS_POLYTROPIC_INDEX)
+                               through the loading; 0: the inflation pressure held constant */
 } rotyre_static_opts;
 
 typedef struct rotyre_static_result {
@@ -195,7 +197,14 @@ typedef struct rotyre_static_result {
     double deflection;           /**< inflated unloaded radius minus axle height [m] */
     double axle_height;          /**< [m] */
     double inflated_radius;      /**< tread radius after inflation, unloaded [m] */
-    double vertical_stiffness;   /**< dFz/d(deflection) at the load, central difference [N/m] */
+    double vertical_stiffness;   /**< dFz/d(deflection) at the load, central difference [N/m], with the
+                                      run's pressure law (opts.gas_law) */
+    double vertical_stiffness_constant_pressure; /**< the same with the pressure held at its equilibrium value */
+    double vertical_stiffness_gas; /**< the same with the gas law, p V^n held at its equilibrium value */
+    double pressure;             /**< inflation pressure at equilibrium [Pa] */
+    double cavity_volume;        /**< enclosed volume at equilibrium [m^3] */
+    double gas_law_error;        /**< gas law: largest |p V^n / (p0 V0^n) - 1| over the run's equilibria */
+    double gas_polytropic_index; /**< n of the gas law (the tyre's GAS_POLYTROPIC_INDEX) */
     double footprint_length, footprint_width; /**< extents of the tread in contact [m] */
     int curve_n;                 /**< load-deflection curve: deflection [m], load [N] */
     const double *curve_deflection, *curve_load;
