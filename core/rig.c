@@ -91,7 +91,7 @@ int rt_rig_static_at(rt_rig *rig, double h, double *Fz, rt_err *e)
     rig->newton += it;
     /* the gas law (docs/theory.md §10.1): an equilibrium at fixed pressure, then the pressure
      * from its volume, until the equilibrium's pressure is the gas law's to 1e-9 (a contraction:
-     * n p dV/dp / V is about 0.03) */
+     * n p dV/dp / V is 0.02 on the coarse tyre) */
     const double n = rig->tyre->p.gas_polytropic_index;
     for (int k = 0; !st && rig->gas_pvn > 0; ++k) {
         const double P = rig->gas_pvn / pow(rig_volume(rig), n);
@@ -268,7 +268,7 @@ int rotyre_static_run(rotyre_tyre *t, rotyre_road *road, const rotyre_static_opt
         }
     }
     if (!st) {
-        /* stiffness both ways around the equilibrium (the run's own law last), then back */
+        /* stiffness around the equilibrium with the pressure held, then with the gas law, then back */
         const double h0 = rig.axle_height, P0 = rig.md.pressure;
         double *ysave = malloc((size_t)rig.md.n * sizeof *ysave);
         if (!ysave) st = rt_err_set(e, ROTYRE_E_NOMEM, "out of memory");
@@ -277,8 +277,7 @@ int rotyre_static_run(rotyre_tyre *t, rotyre_road *road, const rotyre_static_opt
         r->pressure = P0;
         r->gas_polytropic_index = t->p.gas_polytropic_index;
         r->cavity_volume = st ? 0.0 : rig_volume(&rig);
-        for (int law = 0; law < 2 && !st; ++law) {
-            const int gas = o->gas_law ? law == 1 : law == 0;
+        for (int gas = 0; gas < 2 && !st; ++gas) {
             memcpy(rig.y, ysave, (size_t)rig.md.n * sizeof *ysave);
             rig.md.pressure = P0;
             if (gas) rt_rig_gas_fix(&rig);

@@ -8,7 +8,7 @@
  *      spring, measured independently from constant-pressure equilibria: with V_h = dV/dh
  *      (loads 3800 and 4200 N against their axle heights) and V_p = dV/dp at a fixed axle
  *      (inflation pressures 2.5 and 2.55 bar), eliminating dp = -n p dV / V gives
- *      k_gas - k = n p V_h^2 / V / (1 + n p V_p / V). Within 2 % (measured 0.2 %): secants
+ *      k_gas - k = n p V_h^2 / V / (1 + n p V_p / V). Within 2 % (measured 0.02 %): secants
  *      against tangents and the stiffnesses' +-0.5 mm central differences.
  *  (c) a constant-pressure run reports the inflation pressure and no gas-law error.
  */
