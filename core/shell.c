@@ -280,9 +280,9 @@ static double coupled_membrane_forces(const rt_mesh *m, const rt_tyre_params *p,
                 const double cv[3] = {cl->c2, cl->s2, cl->cs};
                 const double ef = cv[0] * (eps[0] - cl->z * kq[0]) + cv[1] * (eps[1] - cl->z * kq[1]) +
                                   cv[2] * (eps[2] - cl->z * kq[2]);
-                const double s = cl->soft * cl->k * smooth_neg(ef, RT_CORD_SMOOTHING);
+                const double s = cl->soft * cl->k * smooth_neg(ef, RT_CORD_SMOOTHING_ABD);
                 for (int a = 0; a < 3; ++a) N[a] -= s * cv[a], Mq[a] += s * cl->z * cv[a];
-                w_e -= cl->soft * cl->k * smooth_neg_energy(ef, RT_CORD_SMOOTHING);
+                w_e -= cl->soft * cl->k * smooth_neg_energy(ef, RT_CORD_SMOOTHING_ABD);
             }
             energy += q->w * w_e;
             if (v && (tau > 0 || tauc > 0)) {

@@ -15,6 +15,12 @@
 
 /** Strain-smoothing width of the cord tension/compression switch [-]. */
 #define RT_CORD_SMOOTHING 1e-3
+/**
+ * The same with the A-B-D law, whose cord strain includes the curvature (z_c kq: up to about
+ * 1e-2 in the footprint). At 1e-3 the standing loaded steady state does not converge (Newton
+ * stalls at 3.7e-6 of the residual scale); at 3e-3 it does (1.1e-11). docs/theory.md §4.1.
+ */
+#define RT_CORD_SMOOTHING_ABD 3e-3
 
 /**
  * Membrane: elastic (cords stiff in tension, soft in compression) + viscoelastic stress on
