@@ -38,3 +38,6 @@ rotyre_add_test(test_strip_bending SOURCES test_strip_bending.c LIBS rotyre_core
 # the gas law in statics: p V^n kept, the gas spring against n p (dV/dh)^2 / V
 rotyre_add_test(test_static_gas SOURCES test_static_gas.c LIBS rotyre_core rotyre_roads rotyre_base
                 ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir)
+# the A-B-D law: the standing loaded steady state of the shipped tyre converges
+rotyre_add_test(test_abd_standing SOURCES test_abd_standing.c LIBS rotyre_linear rotyre_core rotyre_roads rotyre_base
+                ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/205_55R16.tir)
