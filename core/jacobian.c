@@ -30,10 +30,10 @@ static int rs_add(rowset *s, int r)
 static int cmp_int(const void *a, const void *b) { return (*(const int *)a > *(const int *)b) - (*(const int *)a < *(const int *)b); }
 
 /* Column kinds */
-enum { K_X, K_V, K_EF, K_ZB, K_RIM };
+enum { K_X, K_V, K_EF, K_MWM, K_MWB, K_ZB, K_RIM };
 
 typedef struct colinfo {
-    int kind, node_i, node_j, cell, elem, comp;
+    int kind, node_i, node_j, cell, elem, comp, bend;
 } colinfo;
 
 static colinfo column_info(const rt_model *md, int col)
@@ -46,8 +46,12 @@ static colinfo column_info(const rt_model *md, int col)
         const int id = m->node_of_free[f];
         c.node_i = id % m->nc, c.node_j = id / m->nc;
         c.comp = (col - (c.kind == K_X ? md->off_x : md->off_v)) % 3;
-    } else if (col < md->off_zb) {
+    } else if (col < md->off_mw) {
         c.kind = K_EF, c.cell = (col - md->off_ef) / 3;
+    } else if (col < md->off_mwb) {
+        c.kind = K_MWM, c.cell = (col - md->off_mw) / (3 * m->nmw);
+    } else if (col < md->off_zb) {
+        c.kind = K_MWB, c.bend = (col - md->off_mwb) / (3 * m->nmw);
     } else if (col < md->off_rim) {
         c.kind = K_ZB, c.elem = (col - md->off_zb) / 2;
         c.cell = m->tread[c.elem].cell;
@@ -81,15 +85,47 @@ static int add_node_rows(ctx *cx, rowset *s, int i, int j, int with_ext)
     return 0;
 }
 
-static int add_cell_rows(ctx *cx, rowset *s, int cell)
+/* the rows of a cell's internal states: inner friction, the membrane Maxwell branches (with_mw:
+ * their rates see the positions only), the bristles of its tread elements */
+static int add_cell_rows(ctx *cx, rowset *s, int cell, int with_mw)
 {
     const rt_model *md = cx->md;
     if (md->use_friction)
         for (int q = 0; q < 3; ++q)
             if (rs_add(s, md->off_ef + 3 * cell + q)) return -1;
+    const int w = 3 * md->mesh.nmw;
+    if (with_mw)
+        for (int q = 0; q < w; ++q)
+            if (rs_add(s, md->off_mw + w * cell + q)) return -1;
     for (int k = cx->elems_of_cell_ptr[cell]; k < cx->elems_of_cell_ptr[cell + 1]; ++k)
         for (int q = 0; q < 2; ++q)
             if (rs_add(s, md->off_zb + 2 * cx->elems_of_cell[k] + q)) return -1;
+    return 0;
+}
+
+/* the rows of the bending Maxwell branches of grid node (i, j), if it is one (0 <= j < nl) */
+static int add_bend_rows(ctx *cx, rowset *s, int i, int j)
+{
+    const rt_model *md = cx->md;
+    const rt_mesh *m = &md->mesh;
+    if (j < 0 || j >= m->nl) return 0;
+    const int w = 3 * m->nmw, b = rt_node_id(m, i, j);
+    for (int q = 0; q < w; ++q)
+        if (rs_add(s, md->off_mwb + w * b + q)) return -1;
+    return 0;
+}
+
+/* the nine nodes of bending node b's stencil */
+static int add_stencil_rows(ctx *cx, rowset *s, const rt_bend_node *b)
+{
+    const int nc = cx->md->mesh.nc;
+    const int ids[9] = {b->c, b->e, b->w, b->n, b->s, b->ne, b->nw, b->se, b->sw};
+    for (int k = 0; k < 9; ++k) {
+        const int id = ids[k], nl = cx->md->mesh.nl;
+        /* ghost ids (>= nc nl) back to rows -1 and nl */
+        const int i = id % nc, j = id < nc * nl ? id / nc : (id < nc * nl + nc ? -1 : nl);
+        if (add_node_rows(cx, s, i, j, 1)) return -1;
+    }
     return 0;
 }
 
@@ -117,8 +153,18 @@ static int column_rows(ctx *cx, int col, rowset *s)
                 const int j = c.node_j + dj;
                 if (j < 0 || j > nl - 2) continue;
                 const int i = ((c.node_i + di) % nc + nc) % nc;
-                if (add_cell_rows(cx, s, j * nc + i)) return -1;
+                if (add_cell_rows(cx, s, j * nc + i, c.kind == K_X)) return -1;
             }
+        if (c.kind == K_X && m->nmw > 0)
+            for (int dj = -1; dj <= 1; ++dj)
+                for (int di = -1; di <= 1; ++di)
+                    if (add_bend_rows(cx, s, c.node_i + di, c.node_j + dj)) return -1;
+    } else if (c.kind == K_MWM) {
+        const rt_cell *cell = &m->cells[c.cell];
+        for (int n = 0; n < 4; ++n)
+            if (add_node_rows(cx, s, cell->node[n] % nc, cell->node[n] / nc, 1)) return -1;
+    } else if (c.kind == K_MWB) {
+        if (add_stencil_rows(cx, s, &m->bend[c.bend])) return -1;
     } else if (c.kind == K_EF || c.kind == K_ZB) {
         const rt_cell *cell = &m->cells[c.cell];
         for (int n = 0; n < 4; ++n) {
@@ -138,8 +184,11 @@ static int column_rows(ctx *cx, int col, rowset *s)
                 if (add_node_rows(cx, s, i, j, 0)) return -1;
         }
         for (int i = 0; i < nc; ++i) {
-            if (add_cell_rows(cx, s, i)) return -1;
-            if (add_cell_rows(cx, s, (nl - 2) * nc + i)) return -1;
+            if (add_cell_rows(cx, s, i, 1)) return -1;
+            if (add_cell_rows(cx, s, (nl - 2) * nc + i, 1)) return -1;
+            if (m->nmw > 0)
+                for (int j = 0; j < nl; ++j)
+                    if ((j <= 1 || j >= nl - 2) && add_bend_rows(cx, s, i, j)) return -1;
         }
         for (int q = 0; q < 2; ++q)
             if (rs_add(s, md->off_rim + q)) return -1;
@@ -158,7 +207,9 @@ static double typical(const rt_model *md, int col)
 {
     if (col < md->off_v) return 0.1;        /* m */
     if (col < md->off_ef) return 1.0;       /* m/s */
-    if (col < md->off_zb) return md->p->inner_friction_strain;
+    if (col < md->off_mw) return md->p->inner_friction_strain;
+    if (col < md->off_mwb) return 1e-3;     /* membrane strain */
+    if (col < md->off_zb) return 0.1;       /* curvature change [1/m] */
     if (col < md->off_rim) return 1e-3;     /* m */
     return col == md->off_rim ? 1.0 : 10.0; /* rad, rad/s */
 }

@@ -46,12 +46,13 @@ typedef struct layer {
     double Qb[9];
 } layer;
 
-void rt_laminate_build(const rt_tyre_params *p, rt_zone z, rt_laminate *lam)
+/* the stack of zone z with rubber modulus Er */
+static void stack(const rt_tyre_params *p, rt_zone z, double Er, rt_laminate *lam)
 {
     memset(lam, 0, sizeof *lam);
     layer L[RT_MAX_PLIES + 2];
     int n = 0;
-    const double Er = p->rubber_modulus, nur = p->rubber_poisson;
+    const double nur = p->rubber_poisson;
     const double Qr[4] = {Er / (1 - nur * nur), Er / (1 - nur * nur), nur * Er / (1 - nur * nur),
                           Er / (2 * (1 + nur))};
     if (p->zone[z].inner_thickness > 0) {
@@ -101,7 +102,24 @@ void rt_laminate_build(const rt_tyre_params *p, rt_zone z, rt_laminate *lam)
         lam->mass_per_area += L[i].rho * L[i].t;
         zb = zt;
     }
+}
+
+void rt_laminate_build(const rt_tyre_params *p, rt_zone z, rt_laminate *lam)
+{
+    const double Er = p->rubber_modulus, h = 1e-4;
+    rt_laminate up, dn;
+    stack(p, z, Er * (1 + h), &up);
+    stack(p, z, Er * (1 - h), &dn);
+    stack(p, z, Er, lam);
     rt_laminate_neutral_bending(lam->A, lam->B, lam->D, lam->Dn);
+    /* Er dA/dEr by central differences: A is smooth in Er (Halpin-Tsai), so the O(h^2) error is
+     * about 1e-8 of the entries; exactly A for a rubber layer (A proportional to Er there) */
+    for (int k = 0; k < 9; ++k) {
+        lam->Ar[k] = (up.A[k] - dn.A[k]) / (2 * h);
+        lam->Br[k] = (up.B[k] - dn.B[k]) / (2 * h);
+        lam->Dr[k] = (up.D[k] - dn.D[k]) / (2 * h);
+    }
+    rt_laminate_neutral_bending(lam->Ar, lam->Br, lam->Dr, lam->Drn);
 }
 
 int rt_laminate_neutral_bending(const double A[9], const double B[9], const double D[9], double Dn[9])

@@ -24,6 +24,11 @@ typedef struct rt_laminate {
     double D[9];          /* bending stiffness about the geometric mid-plane [N m] */
     double Dn[9];         /* bending stiffness with the membrane forces free, D - B A^-1 B [N m]: about
                            * the neutral surface (reported) */
+    /* the part of A, B, D proportional to the rubber modulus, Er dA/dEr (rubber layers, and the
+     * matrix-governed moduli of the plies; the cords' own axial stiffness is not in it): what a
+     * viscoelastic rubber matrix relaxes (docs/theory.md §5c) */
+    double Ar[9], Br[9], Dr[9];
+    double Drn[9];        /* Dr - Br Ar^-1 Br: the rubber part's bending about its neutral surface */
     int ncords;
     rt_cord_layer cord[RT_MAX_PLIES];
 } rt_laminate;
@@ -39,7 +44,7 @@ void rt_ply_lamina(const rt_ply *ply, double Er, double nur, double Q[4]);
  */
 int rt_laminate_neutral_bending(const double A[9], const double B[9], const double D[9], double Dn[9]);
 
-/** Accumulate the stack of zone z (inner rubber, plies in file order, outer rubber). */
+/** Accumulate the stack of zone z (inner rubber, plies in file order, outer rubber), and its rubber part. */
 void rt_laminate_build(const rt_tyre_params *p, rt_zone z, rt_laminate *lam);
 
 #endif

@@ -89,13 +89,20 @@ int rt_mesh_build(const rt_tyre_params *p, const rt_cross_section *cs, rt_mesh *
     m->cells = calloc((size_t)m->ncells, sizeof *m->cells);
     m->bend = calloc((size_t)m->nbend, sizeof *m->bend);
     m->Drow = calloc((size_t)nl, sizeof *m->Drow);
-    if (!m->X || !m->mass || !m->free_of_node || !m->node_of_free || !m->cells || !m->bend || !m->Drow) {
+    m->Drow_r = calloc((size_t)nl, sizeof *m->Drow_r);
+    if (!m->X || !m->mass || !m->free_of_node || !m->node_of_free || !m->cells || !m->bend || !m->Drow || !m->Drow_r) {
         rt_mesh_free(m);
         return rt_err_set(e, ROTYRE_E_NOMEM, "mesh: out of memory");
     }
     for (int z = 0; z < RT_NZONES; ++z) rt_laminate_build(p, (rt_zone)z, &m->lam[z]);
     m->phase = p->grid_phase;
     m->abd_law = p->membrane_bending_coupling != 0;
+    m->nmw = 0;
+    for (int k = 0; k < RT_MAX_MAXWELL; ++k)
+        if (p->rubber_relaxation_time[k] > 0 && p->rubber_relaxation_ratio[k] > 0) {
+            m->mw_tau[m->nmw] = p->rubber_relaxation_time[k];
+            m->mw_g[m->nmw++] = p->rubber_relaxation_ratio[k];
+        }
     m->tread_thickness = p->tread_thickness;
     m->bead_radius = p->bead_radius;
 
@@ -151,15 +158,21 @@ int rt_mesh_build(const rt_tyre_params *p, const rt_cross_section *cs, rt_mesh *
         m->free_mass += m->mass[id];
     }
 
-    /* bending stiffness per row: arc-length blend of the zones of the two adjacent intervals */
+    /* bending stiffness per row: arc-length blend of the zones of the two adjacent intervals; the
+     * rubber part likewise (about the rubber's neutral surface with the A-B-D law, whose branch
+     * carries no coupling: docs/theory.md §5c) */
     for (int j = 0; j < nl; ++j) {
         const double lm = j > 0 ? cs->s[j] - cs->s[j - 1] : 0, lp = j < nl - 1 ? cs->s[j + 1] - cs->s[j] : 0;
-        const double *Dm = j > 0 ? m->lam[cs->zone[j - 1]].D : m->lam[cs->zone[0]].D;
-        const double *Dp = j < nl - 1 ? m->lam[cs->zone[j]].D : m->lam[cs->zone[nl - 2]].D;
-        const double wm = (lm + lp) > 0 ? lm / (lm + lp) : 0.5;
-        for (int k = 0; k < 9; ++k) m->Drow[j][k] = wm * Dm[k] + (1 - wm) * Dp[k];
-        if (j == 0) memcpy(m->Drow[j], m->lam[cs->zone[0]].D, sizeof m->Drow[j]);
-        if (j == nl - 1) memcpy(m->Drow[j], m->lam[cs->zone[nl - 2]].D, sizeof m->Drow[j]);
+        const rt_laminate *Lm = &m->lam[j > 0 ? cs->zone[j - 1] : cs->zone[0]];
+        const rt_laminate *Lp = &m->lam[j < nl - 1 ? cs->zone[j] : cs->zone[nl - 2]];
+        double wm = (lm + lp) > 0 ? lm / (lm + lp) : 0.5;
+        if (j == 0) wm = 0.0;      /* the bead rows take their own interval's zone */
+        if (j == nl - 1) wm = 1.0;
+        const double *Rm = m->abd_law ? Lm->Drn : Lm->Dr, *Rp = m->abd_law ? Lp->Drn : Lp->Dr;
+        for (int k = 0; k < 9; ++k) {
+            m->Drow[j][k] = wm * Lm->D[k] + (1 - wm) * Lp->D[k];
+            m->Drow_r[j][k] = wm * Rm[k] + (1 - wm) * Rp[k];
+        }
     }
     for (int j = 0; j < nl; ++j)
         for (int i = 0; i < nc; ++i) {
@@ -181,6 +194,7 @@ int rt_mesh_build(const rt_tyre_params *p, const rt_cross_section *cs, rt_mesh *
             b->c12 = 1.0 / (2.0 * h * (b->hp + b->hm));
             b->area = h * 0.5 * (b->hp + b->hm);
             b->D = m->Drow[j];
+            b->Dr = m->Drow_r[j];
         }
     for (int k = 0; k < m->nbend; ++k) rt_mesh_curvatures(m, m->X, k, m->bend[k].kappa0);
 
@@ -234,6 +248,6 @@ void rt_mesh_tread_first(const rt_mesh *m, int *first)
 void rt_mesh_free(rt_mesh *m)
 {
     free(m->X), free(m->mass), free(m->free_of_node), free(m->node_of_free);
-    free(m->cells), free(m->bend), free(m->Drow), free(m->tread), free(m->pq);
+    free(m->cells), free(m->bend), free(m->Drow), free(m->Drow_r), free(m->tread), free(m->pq);
     memset(m, 0, sizeof *m);
 }

@@ -39,6 +39,7 @@ typedef struct rt_bend_node {
     double kappa0[3];                  /* reference curvatures k11, k22, k12 [1/m] */
     double area;                       /* tributary reference area [m^2] */
     const double *D;                   /* bending stiffness row (3x3, row-major) */
+    const double *Dr;                  /* its rubber part, what the Maxwell branches relax (§5c) */
 } rt_bend_node;
 
 /** A brush (tread) element on a crown cell. */
@@ -65,6 +66,9 @@ typedef struct rt_mesh {
     int nbend;         /* nc * nl (bending at every grid node, beads included) */
     rt_bend_node *bend;
     double (*Drow)[9]; /* bending stiffness per row j (length-weighted blend of the adjacent zones) */
+    double (*Drow_r)[9]; /* its rubber part: Dr of the zones, or Drn with the A-B-D law (§5c) */
+    int nmw;           /* Maxwell branches of the rubber matrix (the file's, those with time and ratio > 0) */
+    double mw_tau[RT_MAX_MAXWELL], mw_g[RT_MAX_MAXWELL]; /* relaxation times [s], modulus ratios [-] */
     int ntread;
     rt_tread_elem *tread;
     int npq;           /* pressure quads: every cell, then the rim band closing bead to bead */

@@ -65,7 +65,9 @@ int rt_model_layout(rt_model *md, rt_err *e)
     md->off_x = 0;
     md->off_v = 3 * m->nfree;
     md->off_ef = 6 * m->nfree;
-    md->off_zb = md->off_ef + (md->use_friction ? 3 * m->ncells : 0);
+    md->off_mw = md->off_ef + (md->use_friction ? 3 * m->ncells : 0);
+    md->off_mwb = md->off_mw + 3 * m->nmw * m->ncells;
+    md->off_zb = md->off_mwb + 3 * m->nmw * m->nbend;
     md->off_rim = md->off_zb + 2 * m->ntread;
     md->n = md->off_rim + (md->spin == RT_SPIN_FREE ? 2 : 0);
     return ROTYRE_OK;
@@ -114,6 +116,15 @@ static void place_nodes(rt_model *md, const rt_rim_state *s, const double *y)
     }
 }
 
+void rt_model_relax_maxwell(rt_model *md, double t, double *y)
+{
+    if (md->mesh.nmw == 0) return;
+    rt_rim_state s;
+    rim_at(md, t, y, &s);
+    place_nodes(md, &s, y);
+    shell_rubber_maxwell_relax(&md->mesh, md->x, &y[md->off_mw], &y[md->off_mwb]);
+}
+
 void rt_model_initial_state(rt_model *md, double t, double *y)
 {
     memset(y, 0, (size_t)md->n * sizeof *y);
@@ -156,6 +167,13 @@ int rt_model_rhs(rt_model *md, double t, const double *y, double *ydot)
     shell_laminate_forces(m, p, md->x, md->v, md->shell_work, md->fi);
     if (md->use_friction)
         shell_inner_friction(m, p, md->x, md->v, &y[md->off_ef], md->fi, ydot ? &ydot[md->off_ef] : NULL);
+    if (m->nmw > 0) {
+        if (!md->maxwell_relaxed)
+            shell_rubber_maxwell_forces(m, md->x, &y[md->off_mw], &y[md->off_mwb], md->fi,
+                                        ydot ? &ydot[md->off_mw] : NULL, ydot ? &ydot[md->off_mwb] : NULL);
+        else if (ydot)
+            memset(&ydot[md->off_mw], 0, (size_t)(md->off_zb - md->off_mw) * sizeof *ydot);
+    }
     md->volume = shell_pressure_forces(m, md->pressure, md->x, s.c, md->fp);
     md->road_status = ROTYRE_OK;
     if (md->use_contact && md->road) {
@@ -225,6 +243,8 @@ double rt_model_potential_energy(rt_model *md, double t, const double *y)
     const size_t nb = (size_t)md->mesh.nall * 3 * sizeof(double);
     memset(md->fi, 0, nb);
     double E = shell_laminate_forces(&md->mesh, md->p, md->x, NULL, md->shell_work, md->fi);
+    if (md->mesh.nmw > 0 && !md->maxwell_relaxed)
+        E += shell_rubber_maxwell_forces(&md->mesh, md->x, &y[md->off_mw], &y[md->off_mwb], md->fi, NULL, NULL);
     memset(md->fp, 0, nb);
     const double V = shell_pressure_forces(&md->mesh, md->pressure, md->x, s.c, md->fp);
     return E - md->pressure * V;

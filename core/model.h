@@ -3,6 +3,7 @@
  * right-hand side y' = g(t, y) and spindle loads (docs/theory.md §7-§8).
  *
  * State y = [ x (3 per free node) | v (3 per free node) | ef (3 per cell, if inner friction)
+ *             | qm (3 per cell per rubber Maxwell branch) | qb (3 per bending node per branch)
  *             | zb (2 per tread element) | phi, omega (rim rotation, if the rim is free) ].
  */
 #ifndef RT_MODEL_H
@@ -55,8 +56,11 @@ typedef struct rt_model {
     double pressure;           /* current inflation pressure [Pa] */
     int use_friction;          /* inner-friction states present */
     int use_contact;
+    /* 1: the rubber's Maxwell branches fully relaxed whatever their states (no branch stress,
+     * zero rates): the static equilibrium, which is the long-time one (docs/theory.md §5c) */
+    int maxwell_relaxed;
     /* layout */
-    int n, off_x, off_v, off_ef, off_zb, off_rim;
+    int n, off_x, off_v, off_ef, off_mw, off_mwb, off_zb, off_rim;
     /* work (owned) */
     double *x, *v, *fi, *fp, *fc; /* all-node arrays (3 * nall) */
     double *shell_work;           /* shell_laminate_work doubles (NULL when none) */
@@ -79,6 +83,9 @@ void rt_model_free(rt_model *md);
 
 /** Set the layout for the chosen options (call after changing spin or use_friction). */
 int rt_model_layout(rt_model *md, rt_err *e);
+
+/** Set the Maxwell branch states in y fully relaxed at its positions (time t): no branch stress. */
+void rt_model_relax_maxwell(rt_model *md, double t, double *y);
 
 /** Undeformed state at time t (nodes at the reference shape moved rigidly with the rim). */
 void rt_model_initial_state(rt_model *md, double t, double *y);

@@ -512,7 +512,8 @@ int rt_reduced_solver(SUNLinearSolver *out, rt_model *md, void *ida, SUNContext 
     r->pos_of_p = malloc((size_t)r->np * sizeof *r->pos_of_p);
     r->blk_of_state = malloc((size_t)n * sizeof *r->blk_of_state);
     const int nef = md->use_friction ? m->ncells : 0;
-    r->nblocks = nef + m->ntread;
+    const int nmw = m->nmw * (m->ncells + m->nbend); /* Maxwell branches: 3 internal strains each */
+    r->nblocks = nef + nmw + m->ntread;
     r->blk = calloc((size_t)r->nblocks + 1, sizeof *r->blk);
     r->y0 = malloc((size_t)n * sizeof(double)), r->g0 = malloc((size_t)n * sizeof(double));
     r->g1 = malloc((size_t)n * sizeof(double)), r->yd = malloc((size_t)n * sizeof(double));
@@ -535,6 +536,10 @@ int rt_reduced_solver(SUNLinearSolver *out, rt_model *md, void *ida, SUNContext 
     for (int c = 0; c < nef; ++c, ++b) {
         r->blk[b].off = md->off_ef + 3 * c, r->blk[b].size = 3;
         for (int i = 0; i < 3; ++i) r->blk_of_state[md->off_ef + 3 * c + i] = b;
+    }
+    for (int c = 0; c < nmw; ++c, ++b) {
+        r->blk[b].off = md->off_mw + 3 * c, r->blk[b].size = 3;
+        for (int i = 0; i < 3; ++i) r->blk_of_state[md->off_mw + 3 * c + i] = b;
     }
     for (int k = 0; k < m->ntread; ++k, ++b) {
         r->blk[b].off = md->off_zb + 2 * k, r->blk[b].size = 2;

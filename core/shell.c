@@ -3,6 +3,7 @@
 #include "vec3.h"
 
 #include <math.h>
+#include <string.h>
 
 
 /* smooth min(e, 0), exactly 0 for e >= 0 so the reference shape is stress free, blended
@@ -335,6 +336,72 @@ double shell_laminate_forces(const rt_mesh *m, const rt_tyre_params *p, const do
         bend_scatter(b, &g, M, f);
     }
     return energy;
+}
+
+double shell_rubber_maxwell_forces(const rt_mesh *m, const double *x, const double *qm, const double *qb, double *f,
+                                   double *qmdot, double *qbdot)
+{
+    const int K = m->nmw;
+    double energy = 0.0;
+    for (int ci = 0; ci < m->ncells && K > 0; ++ci) {
+        const rt_cell *c = &m->cells[ci];
+        const rt_qp *q = &c->centre;
+        const double *Ar = m->lam[c->zone].Ar;
+        double g1[3], g2[3];
+        qp_tangents(c, q, x, g1, g2);
+        const double E[3] = {0.5 * (dot3(g1, g1) - q->G[0]), 0.5 * (dot3(g2, g2) - q->G[1]),
+                             0.5 * (dot3(g1, g2) - q->G[2])};
+        double eps[3], N[3] = {0, 0, 0};
+        to_local(q->T, E, eps);
+        for (int k = 0; k < K; ++k) {
+            const double *a = &qm[3 * ((size_t)ci * K + k)];
+            const double d[3] = {eps[0] - a[0], eps[1] - a[1], eps[2] - a[2]};
+            double Nk[3];
+            mat3v(Ar, d, Nk);
+            energy += 0.5 * m->mw_g[k] * q->w * dot3(d, Nk);
+            for (int r = 0; r < 3; ++r) N[r] += m->mw_g[k] * Nk[r];
+            if (qmdot)
+                for (int r = 0; r < 3; ++r) qmdot[3 * ((size_t)ci * K + k) + r] = d[r] / m->mw_tau[k];
+        }
+        if (f) {
+            double S[3];
+            to_convected(q->T, N, S);
+            qp_scatter(c, q, S, g1, g2, f);
+        }
+    }
+    for (int bi = 0; bi < m->nbend && K > 0; ++bi) {
+        const rt_bend_node *b = &m->bend[bi];
+        bend_geom g;
+        bend_geometry(b, x, &g);
+        double M[3] = {0, 0, 0};
+        for (int k = 0; k < K; ++k) {
+            const double *a = &qb[3 * ((size_t)bi * K + k)];
+            const double d[3] = {g.kv[0] - a[0], g.kv[1] - a[1], g.kv[2] - a[2]};
+            double Mk[3];
+            mat3v(b->Dr, d, Mk);
+            energy += 0.5 * m->mw_g[k] * b->area * dot3(d, Mk);
+            for (int r = 0; r < 3; ++r) M[r] += m->mw_g[k] * Mk[r];
+            if (qbdot)
+                for (int r = 0; r < 3; ++r) qbdot[3 * ((size_t)bi * K + k) + r] = d[r] / m->mw_tau[k];
+        }
+        if (f) bend_scatter(b, &g, M, f);
+    }
+    return energy;
+}
+
+void shell_rubber_maxwell_relax(const rt_mesh *m, const double *x, double *qm, double *qb)
+{
+    const int K = m->nmw;
+    for (int ci = 0; ci < m->ncells && K > 0; ++ci) {
+        double eps[3];
+        shell_cell_strain(m, x, ci, eps);
+        for (int k = 0; k < K; ++k) memcpy(&qm[3 * ((size_t)ci * K + k)], eps, sizeof eps);
+    }
+    for (int bi = 0; bi < m->nbend && K > 0; ++bi) {
+        bend_geom g;
+        bend_geometry(&m->bend[bi], x, &g);
+        for (int k = 0; k < K; ++k) memcpy(&qb[3 * ((size_t)bi * K + k)], g.kv, sizeof g.kv);
+    }
 }
 
 double shell_pressure_forces(const rt_mesh *m, double pressure, const double *x, const double *o, double *f)

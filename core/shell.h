@@ -51,6 +51,19 @@ double shell_laminate_forces(const rt_mesh *m, const rt_tyre_params *p, const do
                              double *work, double *f);
 
 /**
+ * The rubber matrix's Maxwell branches (docs/theory.md §5c): m->nmw branches of internal strains,
+ * qm (3 per branch per cell: the membrane strain at the cell centre, local Voigt) and qb (3 per
+ * branch per bending node: the curvature change), state index (cell * nmw + k) * 3 + a. Branch k's
+ * stresses g_k Ar (eps - qm_k) and moments g_k Dr (kv - qb_k) are added to f (if f), their rates
+ * (eps - q) / tau_k written to qmdot, qbdot (if not NULL). Returns the branches' stored energy [J].
+ */
+double shell_rubber_maxwell_forces(const rt_mesh *m, const double *x, const double *qm, const double *qb, double *f,
+                                   double *qmdot, double *qbdot);
+
+/** Fully relaxed branches (no branch stress): every branch's internal strains set to those of x. */
+void shell_rubber_maxwell_relax(const rt_mesh *m, const double *x, double *qm, double *qb);
+
+/**
  * Follower inflation pressure on the deformed surface: f += P dV/dx, with V the volume of
  * the cavity closed by the tyre and a band along the rim between the bead rows (so the
  * forces on the bead nodes include the pressure on the rim). Returns V [m^3].

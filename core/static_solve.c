@@ -96,8 +96,8 @@ static double residual(rt_static_solver *S, rt_model *md, double t, const double
     return mx;
 }
 
-int rt_static_equilibrium(rt_static_solver *S, rt_model *md, double t, double *y, double tol, int maxit, int *iters,
-                          rt_err *e)
+static int equilibrium(rt_static_solver *S, rt_model *md, double t, double *y, double tol, int maxit, int *iters,
+                       rt_err *e)
 {
     const int nx = S->nx;
     /* statics: everything at rest */
@@ -156,4 +156,18 @@ int rt_static_equilibrium(rt_static_solver *S, rt_model *md, double t, double *y
                           "tolerance %g N)",
                           t, maxit, fmax, tol);
     return ROTYRE_OK;
+}
+
+/* the static equilibrium is the long-time one: the rubber's Maxwell branches relaxed while it is
+ * solved, and their states left relaxed at it (docs/theory.md §5c) */
+int rt_static_equilibrium(rt_static_solver *S, rt_model *md, double t, double *y, double tol, int maxit, int *iters,
+                          rt_err *e)
+{
+    const int relaxed = md->maxwell_relaxed;
+    md->maxwell_relaxed = 1;
+    const int st = equilibrium(S, md, t, y, tol, maxit, iters, e);
+    md->maxwell_relaxed = relaxed;
+    rt_model_relax_maxwell(md, t, y);
+    if (!relaxed && md->mesh.nmw > 0) rt_model_rhs(md, t, y, NULL); /* the model's last evaluation at y again */
+    return st;
 }

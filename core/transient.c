@@ -170,7 +170,11 @@ static void set_atol(rt_transient *tr)
         else if (k < md->off_ef) v = p->atol_velocity;
         /* internal states: accurate to a few percent of their saturation values, which is what
          * the forces see (tighter only forces steps to follow microscopic state detail) */
-        else if (k < md->off_zb) v = 0.05 * p->inner_friction_strain;
+        else if (k < md->off_mw) v = 0.05 * p->inner_friction_strain;
+        /* the rubber's internal strains: as accurate as the positions make the strains and
+         * curvatures over a 1 cm cell */
+        else if (k < md->off_mwb) v = p->atol_position / 0.01;
+        else if (k < md->off_zb) v = p->atol_position / 1e-4;
         else if (k < md->off_rim) v = 0.01 * p->mu_static * p->nominal_load / (md->mesh.ntread * 0.1) /
                                       (p->tread_shear_stiffness * md->mesh.tread[0].area);
         else v = k == md->off_rim ? 1e-6 : 1e-4;
@@ -373,7 +377,8 @@ static double error_shares(rt_transient *tr, double share[RT_ERR_BLOCKS])
     for (int k = 0; k < md->n; ++k) {
         const int b = k < md->off_v ? RT_ERR_POSITIONS
                       : k < md->off_ef ? RT_ERR_VELOCITIES
-                      : k < md->off_zb ? RT_ERR_INNER_FRICTION
+                      : k < md->off_mw ? RT_ERR_INNER_FRICTION
+                      : k < md->off_zb ? RT_ERR_RUBBER
                       : k < md->off_rim ? RT_ERR_BRISTLES
                                         : RT_ERR_RIM;
         const double x = w[k] * el[k];

@@ -176,6 +176,12 @@ static void describe_json(const rotyre_tyre *t, rt_buf *b)
     NUM("membrane_damping_time_s", p->membrane_damping_time);
     NUM("bending_damping_time_s", p->bending_damping_time);
     NUM("inner_friction_ratio", p->inner_friction_ratio);
+    NUM("rubber_relaxation_time_1_s", p->rubber_relaxation_time[0]);
+    NUM("rubber_relaxation_ratio_1", p->rubber_relaxation_ratio[0]);
+    NUM("rubber_relaxation_time_2_s", p->rubber_relaxation_time[1]);
+    NUM("rubber_relaxation_ratio_2", p->rubber_relaxation_ratio[1]);
+    NUM("rubber_relaxation_time_3_s", p->rubber_relaxation_time[2]);
+    NUM("rubber_relaxation_ratio_3", p->rubber_relaxation_ratio[2]);
     NUM("rim_mass_kg", p->rim_mass);
     NUM("rim_iyy_kg_m2", p->rim_inertia);
     NUM("rtol", p->rtol);
@@ -300,6 +306,23 @@ static void describe_text(const rotyre_tyre *t, rt_buf *b)
         rt_buf_printf(b, "%-9s %10.4g %10.4g %10.4g %10.4g %10.4g %10.3g %10.3g\n", RT_ZONE_NAMES[z], L->B[0], L->B[4],
                       L->B[1], L->Dn[0], L->Dn[4], L->D[0] / L->Dn[0], L->D[4] / L->Dn[4]);
     }
+    /* the rubber part, Er dA/dEr, which the Maxwell branches relax (docs/theory.md §5c) */
+    rt_buf_printf(b, "\nrubber part of the laminate (Er dA/dEr: what the rubber's Maxwell branches relax)\n"
+                     "%-9s %10s %10s %10s %10s %10s %10s\n",
+                  "zone", "Ar11[N/m]", "Ar22[N/m]", "Ar12[N/m]", "Ar66[N/m]", "Dr11[Nm]", "Dr22[Nm]");
+    for (int z = 0; z < RT_NZONES; ++z) {
+        const rt_laminate *L = &d->lam[z];
+        rt_buf_printf(b, "%-9s %10.4g %10.4g %10.4g %10.4g %10.4g %10.4g\n", RT_ZONE_NAMES[z], L->Ar[0], L->Ar[4],
+                      L->Ar[1], L->Ar[8], L->Dr[0], L->Dr[4]);
+    }
+    int nmw = 0;
+    for (int k = 0; k < RT_MAX_MAXWELL; ++k)
+        if (p->rubber_relaxation_time[k] > 0 && p->rubber_relaxation_ratio[k] > 0) {
+            if (!nmw++) rt_buf_printf(b, "rubber Maxwell branches: ");
+            rt_buf_printf(b, "%stau %.4g s (%.4g Hz), g %.3g", nmw > 1 ? "; " : "", p->rubber_relaxation_time[k],
+                          1.0 / (2 * M_PI * p->rubber_relaxation_time[k]), p->rubber_relaxation_ratio[k]);
+        }
+    rt_buf_printf(b, nmw ? "\n" : "rubber Maxwell branches: none\n");
     rt_buf_printf(b, "\n");
     ROW("tyre mass", d->total_mass, "kg");
     ROW("  of which tread rubber", d->tread_mass, "kg");

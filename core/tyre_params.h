@@ -22,6 +22,8 @@ typedef enum rt_zone {
 extern const char *const RT_ZONE_NAMES[RT_NZONES];
 
 #define RT_MAX_PLIES 16
+/** Most Maxwell branches of the rubber matrix ([DAMPING] RUBBER_RELAXATION_TIME_1..3). */
+#define RT_MAX_MAXWELL 3
 
 /** One cord-reinforced layer. */
 typedef struct rt_ply {
@@ -108,6 +110,10 @@ typedef struct rt_tyre_params {
     double membrane_damping_time; /* viscoelastic: stress = A (E + tau dE/dt) [s] */
     double bending_damping_time;  /* [s] */
     double inner_friction_ratio;  /* stiffness of the hysteresis element / membrane stiffness [-] */
+    /* Maxwell branches of the rubber matrix (docs/theory.md §5c): relaxation time [s] and branch
+     * modulus over the rubber's relaxed modulus [-]; a branch with either 0 is absent */
+    double rubber_relaxation_time[RT_MAX_MAXWELL];
+    double rubber_relaxation_ratio[RT_MAX_MAXWELL];
     /* [MODEL] MEMBRANE_BENDING_COUPLING: 1, the A-B-D law (docs/theory.md §4.1: the coupling and
      * the cords' compression softening at each cord's height, at the Gauss points); 0 (default):
      * bending with D about the mid-plane, B neglected */

@@ -7,10 +7,11 @@
 
 #include "rotyre/rotyre.h"
 
-/* block of a state index: 0 positions, 1 velocities, 2 inner friction, 3 bristles/other */
+/* block of a state index: 0 positions, 1 velocities, 2 inner friction, 3 bristles/other, 4 and 5
+ * the rubber's Maxwell branches (membrane, bending) */
 static int block_of(const rt_model *md, int k)
 {
-    return k < md->off_v ? 0 : k < md->off_ef ? 1 : k < md->off_zb ? 2 : 3;
+    return k < md->off_v ? 0 : k < md->off_ef ? 1 : k < md->off_mw ? 2 : k < md->off_mwb ? 4 : k < md->off_zb ? 5 : 3;
 }
 
 static int add_line(rt_euler *E, int len, double h, rt_cdiff_kind kind)
@@ -24,8 +25,9 @@ static int add_line(rt_euler *E, int len, double h, rt_cdiff_kind kind)
     return l->start;
 }
 
-/* Lines: each component of x and v per free row, each inner-friction component per cell row,
- * each bristle component per tread row (sub-elements around: spacing h / sub_c). */
+/* Lines: each component of x and v per free row, each inner-friction and Maxwell-branch component
+ * per cell row, each bending Maxwell-branch component per grid row, each bristle component per
+ * tread row (sub-elements around: spacing h / sub_c). */
 static int build_lines(rt_euler *E, rt_err *e)
 {
     const rt_model *md = E->md;
@@ -35,9 +37,10 @@ static int build_lines(rt_euler *E, rt_err *e)
     const int sc = md->p->tread_sub_c, sl = md->p->tread_sub_l;
     const int ntread_rows = sc > 0 && sl > 0 ? m->ntread / (nc * sc) : 0;
     const int nfree_rows = nl - 2, ncell_rows = nl - 1;
-    const int maxlines = 6 * nfree_rows + (md->use_friction ? 3 * ncell_rows : 0) + 2 * ntread_rows;
+    const int wmw = 3 * m->nmw; /* Maxwell-branch components per cell and per bending node */
+    const int maxlines = 6 * nfree_rows + (md->use_friction ? 3 * ncell_rows : 0) + wmw * (ncell_rows + nl) + 2 * ntread_rows;
     E->lines = calloc((size_t)maxlines, sizeof *E->lines);
-    E->off = malloc((size_t)(6 * m->nfree + 3 * m->ncells + 2 * m->ntread + 1) * sizeof *E->off);
+    E->off = malloc((size_t)(6 * m->nfree + (3 + wmw) * m->ncells + wmw * m->nbend + 2 * m->ntread + 1) * sizeof *E->off);
     if (!E->lines || !E->off) return rt_err_set(e, ROTYRE_E_NOMEM, "Eulerian model: out of memory");
     if (m->ntread != ntread_rows * nc * sc)
         return rt_err_set(e, ROTYRE_E_STATE, "Eulerian model: %d tread elements are not whole rows of %d x %d", m->ntread,
@@ -58,6 +61,16 @@ static int build_lines(rt_euler *E, rt_err *e)
                 const int s = add_line(E, nc, h, RT_CDIFF_UPWIND3);
                 for (int i = 0; i < nc; ++i) E->off[s + i] = md->off_ef + 3 * (j * nc + i) + q;
             }
+    for (int j = 0; j < ncell_rows; ++j)
+        for (int q = 0; q < wmw; ++q) {
+            const int s = add_line(E, nc, h, RT_CDIFF_UPWIND3);
+            for (int i = 0; i < nc; ++i) E->off[s + i] = md->off_mw + wmw * (j * nc + i) + q;
+        }
+    for (int j = 0; j < nl; ++j)
+        for (int q = 0; q < wmw; ++q) {
+            const int s = add_line(E, nc, h, RT_CDIFF_UPWIND3);
+            for (int i = 0; i < nc; ++i) E->off[s + i] = md->off_mwb + wmw * (j * nc + i) + q;
+        }
     /* tread element k = ((row * nc + i) * sl + b) * sc + a with row = (j - j0); a line per (row, b) */
     for (int row = 0; row < ntread_rows / sl; ++row)
         for (int b = 0; b < sl; ++b)
@@ -302,8 +315,11 @@ int rt_euler_rhs(rt_euler *E, const double *y, double *F)
         const double *fp = &md->fp[3 * id];
         aref = fmax(aref, sqrt(fp[0] * fp[0] + fp[1] * fp[1] + fp[2] * fp[2]) / m->mass[id]);
     }
-    const double ref[4] = {vref, aref, md->p->inner_friction_strain * fmax(fabs(E->omega0), 1.0), vref};
-    for (int b = 0; b < 4; ++b) E->last_scale[b] = ref[b];
+    double tau_min = 1.0; /* (no branches: a block without rows) */
+    for (int k = 0; k < m->nmw; ++k) tau_min = k ? fmin(tau_min, m->mw_tau[k]) : m->mw_tau[k];
+    const double ref[RT_EULER_BLOCKS] = {vref, aref, md->p->inner_friction_strain * fmax(fabs(E->omega0), 1.0), vref,
+                                         1e-3 / tau_min, 0.1 / tau_min};
+    for (int b = 0; b < RT_EULER_BLOCKS; ++b) E->last_scale[b] = ref[b];
     for (int k = 0; k < md->off_rim; ++k) {
         const int b = block_of(md, k);
         E->last_scale[b] = fmax(E->last_scale[b], fabs(E->g[k]) + fabs(E->omega0 * E->tr[k]));
@@ -311,16 +327,16 @@ int rt_euler_rhs(rt_euler *E, const double *y, double *F)
     return st;
 }
 
-double rt_euler_relative_residual(const rt_euler *E, const double *F, double block[4])
+double rt_euler_relative_residual(const rt_euler *E, const double *F, double block[RT_EULER_BLOCKS])
 {
     const rt_model *md = E->md;
-    double r[4] = {0, 0, 0, 0};
+    double r[RT_EULER_BLOCKS] = {0};
     for (int k = 0; k < md->off_rim; ++k) {
         const int b = block_of(md, k);
         r[b] = fmax(r[b], fabs(F[k]));
     }
     double worst = 0;
-    for (int b = 0; b < 4; ++b) {
+    for (int b = 0; b < RT_EULER_BLOCKS; ++b) {
         double rel = r[b] / E->last_scale[b];
         if (b == 3 && E->free_rim) {
             /* the spin row, I dOmega/dt = My: the moment against the load times the radius */

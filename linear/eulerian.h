@@ -21,6 +21,9 @@
 #include "model.h"
 #include "road.h"
 
+/** Residual blocks: positions, velocities, inner friction, bristles and rim, Maxwell membrane, Maxwell bending. */
+#define RT_EULER_BLOCKS 6
+
 typedef struct rt_euler_line {
     int start, len;    /* samples off[start .. start + len - 1], in the order of increasing theta */
     double h;          /* spacing [rad] */
@@ -46,7 +49,7 @@ typedef struct rt_euler {
     int64_t nd, *map_d;      /* position in Ax of the k-th D entry */
     double *dval;            /* D entries (without -Omega0) */
     double *g, *tr;          /* work: Lagrangian rhs, transport term */
-    double last_scale[4];    /* block scales of the last residual (x, v, ef, zb) */
+    double last_scale[RT_EULER_BLOCKS]; /* block scales of the last residual (rt_euler_relative_residual) */
     /* free rim (md->spin == RT_SPIN_FREE, steady rolling): y[off_rim + 1] is the rim's spin
      * kappa1 Omega0, an unknown closed by its row My = 0; the transport spin follows it, and
      * the rim angle beyond Omega0 t is pinned to 0 (the belt's windup is in the positions) */
@@ -84,9 +87,11 @@ int rt_euler_rhs(rt_euler *E, const double *y, double *F);
  * (max |g| + |Omega0 D y| of the block, from the last rt_euler_rhs), but at least the block's
  * reference: positions and bristles |Omega0| R + speed + 1 mm/s, velocities the largest
  * pressure acceleration of a node, inner friction its saturation strain times max(|Omega0|,
- * 1/s). Returns the maximum over the blocks.
+ * 1/s), the rubber's Maxwell branches a strain of 1e-3 (membrane) or a curvature of 0.1 1/m
+ * (bending) relaxing at the shortest relaxation time. Blocks: positions, velocities, inner
+ * friction, bristles (and rim), Maxwell membrane, Maxwell bending. Returns the maximum.
  */
-double rt_euler_relative_residual(const rt_euler *E, const double *F, double block[4]);
+double rt_euler_relative_residual(const rt_euler *E, const double *F, double block[RT_EULER_BLOCKS]);
 
 /** The Jacobian dF/dy at y into E->Ap/Ai/Ax (CSC, n x n). */
 int rt_euler_jacobian(rt_euler *E, const double *y, rt_err *e);

@@ -108,11 +108,11 @@ int rt_lin_state_matrix(rt_euler *E, const double *y, rt_lin_rim rim, int inner_
         free(old_of), free(new_of);
         return rt_err_set(e, ROTYRE_E_NOMEM, "state matrix: out of memory");
     }
-    /* the linear model's states: all but the inner-friction fields (§15.5, unless asked for),
-     * and for a driven rim not the rim's own */
+    /* the linear model's states: all but the inner-friction fields (§15.5, unless asked for; the
+     * rubber's Maxwell branches are kept), and for a driven rim not the rim's own */
     int n = 0;
     for (int k = 0; k < E->n; ++k) {
-        int keep = inner_friction || k < md->off_ef || k >= md->off_zb;
+        int keep = inner_friction || k < md->off_ef || k >= md->off_mw;
         if (E->free_rim && rim == RT_LIN_RIM_DRIVEN && k >= md->off_rim) keep = 0;
         if (follow && k == md->off_rim) keep = 0;
         new_of[k] = keep ? n : -1;
@@ -165,7 +165,14 @@ static int make_names(rt_linear *L, const rt_model *md, rt_err *e)
         char *nm;
         if (s < md->off_v) nm = name_printf("x_%d_%c", (s - md->off_x) / 3, ax[(s - md->off_x) % 3]);
         else if (s < md->off_ef) nm = name_printf("v_%d_%c", (s - md->off_v) / 3, ax[(s - md->off_v) % 3]);
-        else if (s < md->off_zb) nm = name_printf("friction_%d_%d", (s - md->off_ef) / 3, (s - md->off_ef) % 3);
+        else if (s < md->off_mw) nm = name_printf("friction_%d_%d", (s - md->off_ef) / 3, (s - md->off_ef) % 3);
+        else if (s < md->off_mwb) {
+            const int w = 3 * md->mesh.nmw, q = (s - md->off_mw) % w;
+            nm = name_printf("maxwell_membrane_%d_%d_%d", (s - md->off_mw) / w, q / 3, q % 3);
+        } else if (s < md->off_zb) {
+            const int w = 3 * md->mesh.nmw, q = (s - md->off_mwb) % w;
+            nm = name_printf("maxwell_bending_%d_%d_%d", (s - md->off_mwb) / w, q / 3, q % 3);
+        }
         else if (s < md->off_rim) nm = name_printf("bristle_%d_%c", (s - md->off_zb) / 2, ax[(s - md->off_zb) % 2]);
         else nm = name_printf("%s", s == md->off_rim ? "rim_angle" : "rim_spin");
         if (!(L->state_names[k] = nm)) goto oom;

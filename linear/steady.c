@@ -90,15 +90,16 @@ static int freeze_rows(rt_euler *E, const char *frozen, rt_err *e)
 /* one Newton solve at the current operating point; returns 0 when converged */
 /* the largest relative block residual among the blocks with unknowns (a frozen block's
  * residual cannot be changed by Newton; it is reported, not iterated on) */
-static double active_residual(const rt_euler *E, const newton_ws *w, const double *F, double block[4])
+static double active_residual(const rt_euler *E, const newton_ws *w, const double *F, double block[RT_EULER_BLOCKS])
 {
     rt_euler_relative_residual(E, F, block);
     const rt_model *md = E->md;
-    const int first[4] = {md->off_x, md->off_v, md->off_ef, md->off_zb};
+    const int first[RT_EULER_BLOCKS] = {md->off_x, md->off_v, md->off_ef, md->off_zb, md->off_mw, md->off_mwb};
+    const int end[RT_EULER_BLOCKS] = {md->off_v, md->off_ef, md->off_mw, E->n, md->off_mwb, md->off_zb};
     double worst = 0;
-    for (int b = 0; b < 4; ++b) {
+    for (int b = 0; b < RT_EULER_BLOCKS; ++b) {
         const int k = first[b];
-        if (k < E->n && !w->frozen[k]) worst = fmax(worst, block[b]);
+        if (k < end[b] && !w->frozen[k]) worst = fmax(worst, block[b]);
     }
     return worst;
 }
@@ -182,7 +183,7 @@ static int newton(rt_euler *E, double *y, const rt_steady_opts *o, newton_ws *w,
         }
         /* backtracking on the relative residual (and the border's) */
         const double merit = fmax(res, bres);
-        double lam = 1.0, rt = INFINITY, brt = INFINITY, blk[4];
+        double lam = 1.0, rt = INFINITY, brt = INFINITY, blk[RT_EULER_BLOCKS];
         for (int bt = 0; bt < 8; ++bt, lam *= 0.5) {
             for (int k = 0; k < n; ++k) w->yt[k] = y[k] + lam * w->dy[k];
             if (bd) bd->set(bd->user, *bd->p + lam * dp);
@@ -242,7 +243,7 @@ int rt_steady_solve(rt_euler *E, double *y, const rt_steady_opts *opts, rt_stead
         return rt_err_set(e, ROTYRE_E_NOMEM, "steady state: out of memory");
     }
     if (o.freeze_friction)
-        for (int k = md->off_ef; k < md->off_zb; ++k) w.frozen[k] = 1;
+        for (int k = md->off_ef; k < md->off_mw; ++k) w.frozen[k] = 1;
     if (o.freeze_bristles)
         for (int k = md->off_zb; k < md->off_rim; ++k) w.frozen[k] = 1;
     if (o.freeze_rim)
@@ -277,9 +278,9 @@ int rt_steady_solve(rt_euler *E, double *y, const rt_steady_opts *opts, rt_stead
     } else if (st) {
         st = rt_err_set(e, ROTYRE_E_SOLVER,
                         "steady state at %g rad/s, %g m/s: Newton stalled at relative residual %.3g (positions %.2g, "
-                        "velocities %.2g, friction %.2g, bristles %.2g) after %d iterations",
+                        "velocities %.2g, friction %.2g, bristles %.2g, rubber %.2g / %.2g) after %d iterations",
                         E->omega0, E->speed, rep.residual, rep.block[0], rep.block[1], rep.block[2], rep.block[3],
-                        rep.newton);
+                        rep.block[4], rep.block[5], rep.newton);
     }
     if (r) *r = rep;
     ws_free(&w);

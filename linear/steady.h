@@ -55,7 +55,7 @@ typedef struct rt_steady_opts {
 
 typedef struct rt_steady_report {
     double residual;       /* relative residual reached (largest block, frozen blocks included) */
-    double block[4];       /* per block: positions, velocities, inner friction, bristles */
+    double block[RT_EULER_BLOCKS]; /* per block (rt_euler_relative_residual) */
     int newton;            /* iterations in all */
     int factorisations;
     int continuation_steps;

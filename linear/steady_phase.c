@@ -46,6 +46,18 @@ static int fields_to_phase(const rt_model *md0, const double *y0, const rt_model
             for (int a = 0; a < 3; ++a)
                 y[md->off_ef + 3 * c + a] = (1.0 - d) * y0[md0->off_ef + 3 * c + a] + d * y0[md0->off_ef + 3 * c1 + a];
         }
+    /* the rubber's Maxwell branches: per cell and per grid node, from the next slot */
+    const int w = 3 * m->nmw;
+    for (int c = 0; c < m->ncells; ++c) {
+        const int i = c % nc, j = c / nc, c1 = j * nc + (i + 1) % nc;
+        for (int a = 0; a < w; ++a)
+            y[md->off_mw + w * c + a] = (1.0 - d) * y0[md0->off_mw + w * c + a] + d * y0[md0->off_mw + w * c1 + a];
+    }
+    for (int b = 0; b < m->nbend; ++b) {
+        const int i = b % nc, j = b / nc, b1 = j * nc + (i + 1) % nc;
+        for (int a = 0; a < w; ++a)
+            y[md->off_mwb + w * b + a] = (1.0 - d) * y0[md0->off_mwb + w * b + a] + d * y0[md0->off_mwb + w * b1 + a];
+    }
     /* bristles: with the element at the same place in the next cell */
     int *first = malloc(((size_t)m->ncells + 1) * sizeof *first);
     if (!first) return ROTYRE_E_NOMEM;
@@ -66,7 +78,7 @@ int rt_rolling_solve_from(rt_rolling *R, const rt_rolling *R0, rt_err *e)
     rt_model *md = &R->rig.md;
     const rt_model *md0 = &R0->rig.md;
     if (!R0->ready || md0->spin != RT_SPIN_FREE || md->mesh.nc != md0->mesh.nc || md->mesh.nl != md0->mesh.nl ||
-        md->mesh.ntread != md0->mesh.ntread || md->use_friction != md0->use_friction)
+        md->mesh.ntread != md0->mesh.ntread || md->use_friction != md0->use_friction || md->mesh.nmw != md0->mesh.nmw)
         return rt_err_set(e, ROTYRE_E_ARG, "steady rolling (from another grid phase): not a solved state of the same grid");
     double d = fmod(md->mesh.phase - md0->mesh.phase, 1.0);
     if (d < 0) d += 1.0;

@@ -36,6 +36,16 @@ static int map_to_slots(const rt_model *md, const double *yl, int k, const doubl
             const int i = c % nc, j = c / nc, c2 = j * nc + ((i + k) % nc + nc) % nc;
             for (int a = 0; a < 3; ++a) ye[md->off_ef + 3 * c2 + a] = yl[md->off_ef + 3 * c + a];
         }
+    /* the rubber's Maxwell branches: per cell and per grid node, shifted likewise */
+    const int w = 3 * m->nmw;
+    for (int c = 0; c < m->ncells; ++c) {
+        const int i = c % nc, j = c / nc, c2 = j * nc + ((i + k) % nc + nc) % nc;
+        for (int a = 0; a < w; ++a) ye[md->off_mw + w * c2 + a] = yl[md->off_mw + w * c + a];
+    }
+    for (int b = 0; b < m->nbend; ++b) {
+        const int i = b % nc, j = b / nc, b2 = j * nc + ((i + k) % nc + nc) % nc;
+        for (int a = 0; a < w; ++a) ye[md->off_mwb + w * b2 + a] = yl[md->off_mwb + w * b + a];
+    }
     /* bristles: the element with the same place in the shifted cell */
     int *first = malloc(((size_t)m->ncells + 1) * sizeof *first);
     if (!first) return ROTYRE_E_NOMEM;

@@ -35,6 +35,8 @@ set_tests_properties(test_cli_poster_pulse PROPERTIES ENVIRONMENT OPENBLAS_NUM_T
 rotyre_add_test(test_laminate SOURCES test_laminate.c LIBS rotyre_core rotyre_roads rotyre_base ARGS ${ROTYRE_SOURCE_DIR})
 # the A-B-D law: a cantilevered two-layer strip under an end moment against the closed form
 rotyre_add_test(test_strip_bending SOURCES test_strip_bending.c LIBS rotyre_core rotyre_roads rotyre_base)
+# the rubber's Maxwell branches: rubber part of the laminate, gradient, objectivity, loss per cycle, the shipped loss factor
+rotyre_add_test(test_rubber_maxwell SOURCES test_rubber_maxwell.c LIBS rotyre_core rotyre_roads rotyre_base)
 # the gas law in statics: p V^n kept, the gas spring against n p (dV/dh)^2 / V
 rotyre_add_test(test_static_gas SOURCES test_static_gas.c LIBS rotyre_core rotyre_roads rotyre_base
                 ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir)

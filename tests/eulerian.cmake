@@ -114,3 +114,7 @@ set_tests_properties(test_kinematic_lu PROPERTIES TIMEOUT 600)
 rotyre_add_test(test_linear_reference SOURCES test_linear_reference.c LIBS rotyre_linear rotyre_core rotyre_roads rotyre_base
                 ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/205_55R16.tir ${ROTYRE_TEST_DATA}/linear_coarse_ref.txt)
 set_tests_properties(test_linear_reference PROPERTIES TIMEOUT 600)
+# the rubber's Maxwell branches in steady rolling on the shipped mesh: a speed-flat rolling resistance
+rotyre_add_test(test_rubber_rolling SOURCES test_rubber_rolling.c LIBS rotyre_linear rotyre_core rotyre_roads rotyre_base
+                ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/205_55R16.tir)
+set_tests_properties(test_rubber_rolling PROPERTIES TIMEOUT 900)

@@ -187,7 +187,7 @@ int main(int argc, char **argv)
     rotyre_run_stats rs;
     CHECK(rotyre_sim_stats(s1, &rs) == ROTYRE_OK);
     double share = 0;
-    for (int q = 0; q < 5; ++q) {
+    for (int q = 0; q < 6; ++q) {
         CHECK(rs.local_error_share[q] >= 0.0 && rs.local_error_share[q] <= 1.0);
         share += rs.local_error_share[q];
     }

@@ -56,7 +56,7 @@ int main(int argc, char **argv)
     rt_euler_stream_velocities(&E, rig.y);
     double *F = malloc((size_t)E.n * sizeof *F);
     rt_euler_rhs(&E, rig.y, F);
-    double blk[4];
+    double blk[RT_EULER_BLOCKS];
     const double res0 = rt_euler_relative_residual(&E, F, blk);
     fprintf(stderr, "nc %d x nl %d, %d states; inflated state streamed at %g rad/s: relative residual %.3g\n",
             md->mesh.nc, md->mesh.nl, E.n, OMEGA, res0);

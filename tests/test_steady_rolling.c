@@ -73,10 +73,10 @@ int main(int argc, char **argv)
         double dn = 0, an = 0;
         const rt_model *md = E->md;
         for (int c = 0; c < E->n; ++c) {
-            if (c >= md->off_ef && c < md->off_zb) continue; /* friction fields: not states of the linear model */
+            if (c >= md->off_ef && c < md->off_mw) continue; /* friction fields: not states of the linear model */
             for (int64_t q = E->Ap[c]; q < E->Ap[c + 1]; ++q) {
                 const int64_t r = E->Ai[q];
-                if (r >= md->off_ef && r < md->off_zb) continue;
+                if (r >= md->off_ef && r < md->off_mw) continue;
                 dn += (E->Ax[q] - A1[q]) * (E->Ax[q] - A1[q]);
                 an += A1[q] * A1[q];
             }
