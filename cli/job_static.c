@@ -131,6 +131,7 @@ int job_static(int argc, char **argv)
     write_tables(out, &r, &res);
     if (!cli_result_failed(&res)) plot(out, &res);
     cli_result_report(&res, "static");
+    gas_law = gas_law || r.gas_law; /* the option, or the file's GAS_LAW */
     if (write_summary(out, tyre_file, &res, &r, gas_law, wall) || cli_result_failed(&res)) {
         rotyre_tyre_free(t);
         return 1;

@@ -423,14 +423,30 @@ static int jac_build(rt_jac *J, rt_model *md, int ncols, int combo, rt_err *e)
 
 static int jac_eval(rt_jac *J, rt_model *md, double t, const double *y, const double *g0, double cj);
 
+/* the base evaluation at y (the gas law's pressure there), then the perturbed ones with that
+ * pressure held: a pressure of the whole volume would couple every column of a colour, so the
+ * gas law's rank-one stiffness is not in these Jacobians (docs/theory.md §10.2) */
+static int jac_eval_held(rt_jac *J, rt_model *md, double t, const double *y, const double *g0, double cj)
+{
+    if (!g0) {
+        const int st = rt_model_rhs(md, t, y, J->g0);
+        if (st < 0) return st;
+        g0 = J->g0;
+    }
+    md->pressure_held++;
+    const int st = jac_eval(J, md, t, y, g0, cj);
+    md->pressure_held--;
+    return st;
+}
+
 int rt_jac_eval(rt_jac *J, rt_model *md, double t, const double *y, const double *g0)
 {
-    return jac_eval(J, md, t, y, g0, 0.0);
+    return jac_eval_held(J, md, t, y, g0, 0.0);
 }
 
 int rt_jac_eval_combo(rt_jac *J, rt_model *md, double t, const double *y, const double *g0, double cj)
 {
-    return jac_eval(J, md, t, y, g0, cj);
+    return jac_eval_held(J, md, t, y, g0, cj);
 }
 
 /* the state index that moves with col in a combined perturbation (or -1) */
@@ -447,8 +463,7 @@ static int jac_eval(rt_jac *J, rt_model *md, double t, const double *y, const do
     int st;
     /* a caller passing g0 has just evaluated the model at (t, y): its rim-node forces and
      * geometry are the unperturbed ones */
-    if (g0) memcpy(J->g0, g0, (size_t)n * sizeof *g0);
-    else if ((st = rt_model_rhs(md, t, y, J->g0)) < 0) return st;
+    if (g0 != J->g0) memcpy(J->g0, g0, (size_t)n * sizeof *g0);
     rt_model_rim_forces(md, J->rf0);
     double ey[3] = {md->rim.R[3], md->rim.R[4], md->rim.R[5]};
     const double *c = md->rim.c;

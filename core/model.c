@@ -116,6 +116,13 @@ static void place_nodes(rt_model *md, const rt_rim_state *s, const double *y)
     }
 }
 
+void rt_model_gas_fix(rt_model *md, double t, const double *y)
+{
+    md->gas_pvn = 0.0;
+    rt_model_rhs(md, t, y, NULL);
+    md->gas_pvn = md->pressure * pow(md->volume, md->p->gas_polytropic_index);
+}
+
 void rt_model_relax_maxwell(rt_model *md, double t, double *y)
 {
     if (md->mesh.nmw == 0) return;
@@ -174,7 +181,14 @@ int rt_model_rhs(rt_model *md, double t, const double *y, double *ydot)
         else if (ydot)
             memset(&ydot[md->off_mw], 0, (size_t)(md->off_zb - md->off_mw) * sizeof *ydot);
     }
-    md->volume = shell_pressure_forces(m, md->pressure, md->x, s.c, md->fp);
+    if (md->gas_pvn > 0 && !md->pressure_held) {
+        /* the gas law: the forces of unit pressure, then the pressure of this volume */
+        md->volume = shell_pressure_forces(m, 1.0, md->x, s.c, md->fp);
+        md->pressure = md->gas_pvn / pow(md->volume, p->gas_polytropic_index);
+        for (size_t k = 0; k < 3 * (size_t)m->nall; ++k) md->fp[k] *= md->pressure;
+    } else {
+        md->volume = shell_pressure_forces(m, md->pressure, md->x, s.c, md->fp);
+    }
     md->road_status = ROTYRE_OK;
     if (md->use_contact && md->road) {
         /* the ground body: the model's own (a stepping host's), else the road's (fixed,
@@ -247,6 +261,11 @@ double rt_model_potential_energy(rt_model *md, double t, const double *y)
         E += shell_rubber_maxwell_forces(&md->mesh, md->x, &y[md->off_mw], &y[md->off_mwb], md->fi, NULL, NULL);
     memset(md->fp, 0, nb);
     const double V = shell_pressure_forces(&md->mesh, md->pressure, md->x, s.c, md->fp);
+    if (md->gas_pvn > 0 && !md->pressure_held) {
+        /* the gas's internal energy C V^(1-n) / (n - 1), whose -dV derivative is p */
+        const double n = md->p->gas_polytropic_index;
+        return E + md->gas_pvn * pow(V, 1.0 - n) / (n - 1.0);
+    }
     return E - md->pressure * V;
 }
 

@@ -53,7 +53,15 @@ typedef struct rt_model {
     void *carrier_user;
     rt_spin_mode spin;
     double drive_torque;       /* free rim: external torque about the carrier y axis [N m] */
-    double pressure;           /* current inflation pressure [Pa] */
+    double pressure;           /* current inflation pressure [Pa]: held, or the gas law's at the last evaluation */
+    /* > 0: the gas law p V^n = gas_pvn (n: GAS_POLYTROPIC_INDEX), the pressure set from the enclosed
+     * volume at every evaluation (docs/theory.md §10.2); 0: the pressure held */
+    double gas_pvn;
+    /* > 0: the pressure held at md->pressure whatever gas_pvn (finite-difference Jacobians: a
+     * pressure of the whole volume would couple every column of a colour; statics, which iterate
+     * on it) */
+    int pressure_held;
+    double gas_error;          /* the last static equilibrium's |p V^n / gas_pvn - 1| */
     int use_friction;          /* inner-friction states present */
     int use_contact;
     /* 1: the rubber's Maxwell branches fully relaxed whatever their states (no branch stress,
@@ -83,6 +91,9 @@ void rt_model_free(rt_model *md);
 
 /** Set the layout for the chosen options (call after changing spin or use_friction). */
 int rt_model_layout(rt_model *md, rt_err *e);
+
+/** The gas law from the state y (time t): gas_pvn = pressure V^n with V enclosed there. */
+void rt_model_gas_fix(rt_model *md, double t, const double *y);
 
 /** Set the Maxwell branch states in y fully relaxed at its positions (time t): no branch stress. */
 void rt_model_relax_maxwell(rt_model *md, double t, double *y);

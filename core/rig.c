@@ -54,6 +54,7 @@ int rt_rig_inflate(rt_rig *rig, rt_err *e)
 {
     const double P = rig->tyre->p.inflation_pressure;
     int it = 0;
+    rig->md.gas_pvn = 0.0; /* inflation sets the pressure; the gas mass is fixed after it */
     for (int k = 1; k <= 4; ++k) {
         rig->md.pressure = P * k / 4.0;
         int st = rt_static_equilibrium(&rig->S, &rig->md, 0.0, rig->y, force_tol(rig), 30, &it, e);
@@ -65,6 +66,7 @@ int rt_rig_inflate(rt_rig *rig, rt_err *e)
     for (int k = 0; k < rig->md.mesh.ntread; ++k) zmin = fmin(zmin, rig->md.tread[k].p[2]);
     rig->inflated_radius = rig->line.c0[2] - zmin;
     rig->axle_height = rig->line.c0[2];
+    if (rig->tyre->p.gas_law) rt_rig_gas_fix(rig); /* the file's GAS_LAW: the gas mass of the inflated tyre */
     return ROTYRE_OK;
 }
 
@@ -75,10 +77,7 @@ static double rig_volume(rt_rig *rig)
     return rig->md.volume;
 }
 
-void rt_rig_gas_fix(rt_rig *rig)
-{
-    rig->gas_pvn = rig->md.pressure * pow(rig_volume(rig), rig->tyre->p.gas_polytropic_index);
-}
+void rt_rig_gas_fix(rt_rig *rig) { rt_model_gas_fix(&rig->md, 0.0, rig->y); }
 
 int rt_rig_static_at(rt_rig *rig, double h, double *Fz, rt_err *e)
 {
@@ -89,25 +88,8 @@ int rt_rig_static_at(rt_rig *rig, double h, double *Fz, rt_err *e)
     int it = 0;
     int st = rt_static_equilibrium(&rig->S, &rig->md, 0.0, rig->y, force_tol(rig), 40, &it, e);
     rig->newton += it;
-    /* the gas law (docs/theory.md §10.1): an equilibrium at fixed pressure, then the pressure
-     * from its volume, until the equilibrium's pressure is the gas law's to 1e-9 (a contraction:
-     * n p dV/dp / V is 0.02 on the coarse tyre) */
-    const double n = rig->tyre->p.gas_polytropic_index;
-    for (int k = 0; !st && rig->gas_pvn > 0; ++k) {
-        const double P = rig->gas_pvn / pow(rig_volume(rig), n);
-        const double miss = fabs(rig->md.pressure / P - 1.0); /* p V^n / gas_pvn - 1 at this equilibrium */
-        if (miss <= 1e-9) {
-            rig->gas_error = fmax(rig->gas_error, miss);
-            break;
-        }
-        if (k == 30) {
-            st = rt_err_set(e, ROTYRE_E_SOLVER, "gas law: the pressure does not settle (%.3g off)", miss);
-            break;
-        }
-        rig->md.pressure = P;
-        st = rt_static_equilibrium(&rig->S, &rig->md, 0.0, rig->y, force_tol(rig), 40, &it, e);
-        rig->newton += it;
-    }
+    /* with the gas law the equilibrium's pressure is the gas law's (rt_static_equilibrium, §10.1) */
+    if (!st && rig->md.gas_pvn > 0) rig->gas_error = fmax(rig->gas_error, rig->md.gas_error);
     if (st) return rt_err_prefix(e, st, "static equilibrium at axle height %.6g m", h);
     rig->axle_height = h;
     if (Fz) *Fz = rig->md.spindle.F[2];
@@ -252,7 +234,8 @@ int rotyre_static_run(rotyre_tyre *t, rotyre_road *road, const rotyre_static_opt
     }
     rt_static_store *s = &t->store;
     st = rt_rig_inflate(&rig, e);
-    if (!st && o->gas_law) rt_rig_gas_fix(&rig); /* the gas mass of the inflated, unloaded tyre */
+    const int gas_law = o->gas_law || t->p.gas_law;
+    if (!st && gas_law && !(rig.md.gas_pvn > 0)) rt_rig_gas_fix(&rig); /* the gas mass of the inflated, unloaded tyre */
     double F = 0.0;
     if (!st) {
         if (o->axle_height > 0) {
@@ -273,7 +256,7 @@ int rotyre_static_run(rotyre_tyre *t, rotyre_road *road, const rotyre_static_opt
         double *ysave = malloc((size_t)rig.md.n * sizeof *ysave);
         if (!ysave) st = rt_err_set(e, ROTYRE_E_NOMEM, "out of memory");
         if (!st) memcpy(ysave, rig.y, (size_t)rig.md.n * sizeof *ysave);
-        const double pvn = rig.gas_pvn;
+        const double pvn = rig.md.gas_pvn;
         r->pressure = P0;
         r->gas_polytropic_index = t->p.gas_polytropic_index;
         r->cavity_volume = st ? 0.0 : rig_volume(&rig);
@@ -281,12 +264,12 @@ int rotyre_static_run(rotyre_tyre *t, rotyre_road *road, const rotyre_static_opt
             memcpy(rig.y, ysave, (size_t)rig.md.n * sizeof *ysave);
             rig.md.pressure = P0;
             if (gas) rt_rig_gas_fix(&rig);
-            else rig.gas_pvn = 0.0;
+            else rig.md.gas_pvn = 0.0;
             double k = 0.0;
             st = stiffness_at(&rig, h0, &k, e);
             *(gas ? &r->vertical_stiffness_gas : &r->vertical_stiffness_constant_pressure) = k;
         }
-        rig.gas_pvn = pvn;
+        rig.md.gas_pvn = pvn;
         if (!st) {
             memcpy(rig.y, ysave, (size_t)rig.md.n * sizeof *ysave);
             rig.md.pressure = P0;
@@ -294,8 +277,9 @@ int rotyre_static_run(rotyre_tyre *t, rotyre_road *road, const rotyre_static_opt
         }
         free(ysave);
         if (!st) {
-            r->vertical_stiffness = o->gas_law ? r->vertical_stiffness_gas : r->vertical_stiffness_constant_pressure;
-            r->gas_law_error = o->gas_law ? rig.gas_error : 0.0;
+            r->vertical_stiffness = gas_law ? r->vertical_stiffness_gas : r->vertical_stiffness_constant_pressure;
+            r->gas_law_error = gas_law ? rig.gas_error : 0.0;
+            r->gas_law = gas_law;
             r->load = F;
             r->axle_height = rig.axle_height;
             r->inflated_radius = rig.inflated_radius;

@@ -18,9 +18,8 @@ typedef struct rt_rig {
     double *y;
     double inflated_radius;   /* tread radius after inflation [m] */
     double axle_height;       /* current static axle height [m] */
-    double gas_pvn;           /* > 0: the gas law, the pressure set by p V^n = gas_pvn at every
-                               * equilibrium (rt_rig_static_at); 0: md.pressure held */
-    double gas_error;         /* largest |p V^n / gas_pvn - 1| of those equilibria */
+    double gas_error;         /* with the gas law (md.gas_pvn > 0): the largest |p V^n / gas_pvn - 1|
+                               * of the static equilibria */
     int newton;
 } rt_rig;
 
@@ -30,7 +29,8 @@ void rt_rig_free(rt_rig *rig);
 /** Inflate from the mould shape (pressure ramp), axle high above the road. */
 int rt_rig_inflate(rt_rig *rig, rt_err *e);
 
-/** Fix the gas mass at the current state: gas_pvn = p V^n with V the enclosed volume now. */
+/** Fix the gas mass at the current state: md.gas_pvn = p V^n with V the enclosed volume now; from
+ *  then on the statics and the dynamics of the rig's model follow the gas law. */
 void rt_rig_gas_fix(rt_rig *rig);
 
 /** Static equilibrium with the axle at height h (warm start from the current state). */

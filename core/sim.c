@@ -239,11 +239,14 @@ int rotyre_sim_start(rotyre_sim *s, rotyre_tyre *tyre, rotyre_road *road, double
     rt_model_initial_state(md, t0, s->rig.y);
     const double P = tyre->p.inflation_pressure;
     const double tol = 1e-6 * P * md->mesh.cells[md->mesh.ncells / 2].area;
+    md->gas_pvn = 0.0;
     for (int k = 1; k <= 4 && !st; ++k) {
         md->pressure = P * k / 4.0;
         int it = 0;
         st = rt_static_equilibrium(&s->rig.S, md, t0, s->rig.y, tol, 30, &it, e);
     }
+    /* GAS_LAW: the gas mass of the inflated tyre, for the static lowering and the dynamics (§10.2) */
+    if (!st && tyre->p.gas_law) rt_model_gas_fix(md, t0, s->rig.y);
     /* lower onto the road in steps of at most 1.5 mm (each a static equilibrium) */
     const int nsteps = (int)ceil(0.10 / 1.5e-3);
     rotyre_wheel_state prev = up;

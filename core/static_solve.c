@@ -159,15 +159,39 @@ static int equilibrium(rt_static_solver *S, rt_model *md, double t, double *y, d
 }
 
 /* the static equilibrium is the long-time one: the rubber's Maxwell branches relaxed while it is
- * solved, and their states left relaxed at it (docs/theory.md §5c) */
+ * solved, and their states left relaxed at it (docs/theory.md §5c). With the gas law (§10.1) an
+ * equilibrium at held pressure, then the pressure from its volume, until the equilibrium's
+ * pressure is the gas law's to 1e-9 (a contraction: n p dV/dp / V is 0.02 on the coarse tyre) */
 int rt_static_equilibrium(rt_static_solver *S, rt_model *md, double t, double *y, double tol, int maxit, int *iters,
                           rt_err *e)
 {
     const int relaxed = md->maxwell_relaxed;
     md->maxwell_relaxed = 1;
-    const int st = equilibrium(S, md, t, y, tol, maxit, iters, e);
+    md->pressure_held++;
+    int st = equilibrium(S, md, t, y, tol, maxit, iters, e);
+    const double n = md->p->gas_polytropic_index;
+    md->gas_error = 0.0;
+    for (int k = 0; !st && md->gas_pvn > 0; ++k) {
+        rt_model_rhs(md, t, y, NULL);
+        const double P = md->gas_pvn / pow(md->volume, n);
+        const double miss = fabs(md->pressure / P - 1.0); /* p V^n / gas_pvn - 1 at this equilibrium */
+        if (miss <= 1e-9) {
+            md->gas_error = miss;
+            break;
+        }
+        if (k == 30) {
+            st = rt_err_set(e, ROTYRE_E_SOLVER, "gas law: the pressure does not settle (%.3g off)", miss);
+            break;
+        }
+        md->pressure = P;
+        int more = 0;
+        st = equilibrium(S, md, t, y, tol, maxit, &more, e);
+        if (iters) *iters += more;
+    }
+    md->pressure_held--;
     md->maxwell_relaxed = relaxed;
     rt_model_relax_maxwell(md, t, y);
-    if (!relaxed && md->mesh.nmw > 0) rt_model_rhs(md, t, y, NULL); /* the model's last evaluation at y again */
+    /* the model's last evaluation at y again, as the caller will see it */
+    if ((!relaxed && md->mesh.nmw > 0) || md->gas_pvn > 0) rt_model_rhs(md, t, y, NULL);
     return st;
 }

@@ -103,6 +103,7 @@ typedef struct int_key {
 static const int_key INT_KEYS[] = {
     {"MODEL", "USE_MODE", OPT, 1, 0, 999999, F(use_mode)},
     {"MODEL", "MEMBRANE_BENDING_COUPLING", OPT, 0, 0, 1, F(membrane_bending_coupling)},
+    {"OPERATING_CONDITIONS", "GAS_LAW", OPT, 0, 0, 1, F(gas_law)},
     {"DISCRETISATION", "NC", REQ, 0, 12, 2000, F(nc)},
     {"DISCRETISATION", "NL_BEAD", REQ, 0, 1, 100, F(nl_bead)},
     {"DISCRETISATION", "NL_SIDEWALL", REQ, 0, 1, 200, F(nl_sidewall)},

@@ -118,6 +118,10 @@ typedef struct rt_tyre_params {
      * the cords' compression softening at each cord's height, at the Gauss points); 0 (default):
      * bending with D about the mid-plane, B neglected */
     int membrane_bending_coupling;
+    /* [OPERATING_CONDITIONS] GAS_LAW: 1, the inflation pressure follows p V^n = const with the gas
+     * mass of the inflated unloaded tyre in every job's statics and dynamics (docs/theory.md §10.2);
+     * 0 (default): held at INFLPRES (static --gas-law asks for it in statics) */
+    int gas_law;
     double inner_friction_strain; /* strain amplitude at which it saturates [-] */
 
     /* [RIM] */

@@ -121,6 +121,9 @@ int rt_free_modes(rt_rig *rig, double fmax_hz, int max_modes, rt_free_mode *mode
     const int n = S->nx;
     *nmodes = 0;
     if (!(fmax_hz > 0) || max_modes < 1) return rt_err_set(e, ROTYRE_E_ARG, "free modes: band 0-%g Hz, %d modes", fmax_hz, max_modes);
+    if (md->gas_pvn > 0)
+        return rt_err_set(e, ROTYRE_E_ARG, "free modes: the gas law (GAS_LAW = 1) is not in the modal stiffness yet: its "
+                                           "rank-one term would be missing (docs/theory.md §10.2)");
     /* the Jacobian at the current state (velocities and internal states at rest) */
     memset(&rig->y[md->off_v], 0, (size_t)n * sizeof *rig->y);
     if (rt_jac_eval(&S->J, md, 0.0, rig->y, NULL) < 0)

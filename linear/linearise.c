@@ -83,10 +83,13 @@ static int lin_eval(lin_ctx *c, const double *y, const lin_pert *p, double *F, d
 }
 
 int rt_lin_state_matrix(rt_euler *E, const double *y, rt_lin_rim rim, int inner_friction, rt_csc *A, int **state_of,
-                        rt_err *e)
+                        rt_lin_gas *gas, rt_err *e)
 {
     memset(A, 0, sizeof *A);
     *state_of = NULL;
+    rt_lin_gas own;
+    if (!gas) gas = &own;
+    memset(gas, 0, sizeof *gas);
     /* free rim as a state: the transport spin follows the rim's spin (the steady problem's
      * pinned form, §17.1), so a change of spin carries the material with it and the rim angle
      * beyond the transport angle stays 0: it is not a state. With the rim angle beyond a fixed
@@ -136,7 +139,15 @@ int rt_lin_state_matrix(rt_euler *E, const double *y, rt_lin_rim rim, int inner_
     A->p[n] = nz;
     free(new_of);
     *state_of = old_of;
-    return ROTYRE_OK;
+    /* the gas law: the pressure state, last (linear/gas_state.h) */
+    st = rt_lin_gas_augment(E, y, A, state_of, gas, e);
+    if (gas == &own) rt_lin_gas_free(&own);
+    if (st) {
+        rt_csc_free(A);
+        free(*state_of);
+        *state_of = NULL;
+    }
+    return st;
 }
 
 static char *name_printf(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
@@ -163,7 +174,8 @@ static int make_names(rt_linear *L, const rt_model *md, rt_err *e)
     for (int k = 0; k < nx; ++k) {
         const int s = L->state_of[k];
         char *nm;
-        if (s < md->off_v) nm = name_printf("x_%d_%c", (s - md->off_x) / 3, ax[(s - md->off_x) % 3]);
+        if (s < 0) nm = name_printf("gas_pressure");
+        else if (s < md->off_v) nm = name_printf("x_%d_%c", (s - md->off_x) / 3, ax[(s - md->off_x) % 3]);
         else if (s < md->off_ef) nm = name_printf("v_%d_%c", (s - md->off_v) / 3, ax[(s - md->off_v) % 3]);
         else if (s < md->off_mw) nm = name_printf("friction_%d_%d", (s - md->off_ef) / 3, (s - md->off_ef) % 3);
         else if (s < md->off_mwb) {
@@ -264,7 +276,7 @@ int rt_linearise(rt_euler *E, const double *y, const rt_lin_opts *opts, rt_linea
     L->omega0 = E->omega0, L->speed = E->speed;
     /* the Jacobian's steps scale too (for the step check) */
     for (int k = 0; k < E->J.ncols; ++k) E->J.h[k] *= sc;
-    int st = rt_lin_state_matrix(E, y, L->rim, o.inner_friction, &L->sys.A, &L->state_of, e);
+    int st = rt_lin_state_matrix(E, y, L->rim, o.inner_friction, &L->sys.A, &L->state_of, &L->gas, e);
     for (int k = 0; k < E->J.ncols; ++k) E->J.h[k] /= sc;
     if (st) return st;
     const int nx = L->sys.A.nrows;
@@ -286,7 +298,9 @@ int rt_linearise(rt_euler *E, const double *y, const rt_lin_opts *opts, rt_linea
         st = rt_err_set(e, ROTYRE_E_NOMEM, "linearise: out of memory (%d states)", nx);
         goto done;
     }
-    for (int k = 0; k < nx; ++k) L->x0[k] = y[L->state_of[k]];
+    for (int k = 0; k < nx; ++k) L->x0[k] = L->state_of[k] >= 0 ? y[L->state_of[k]] : L->gas.p;
+    /* the gas law's pressure is a state (linear/gas_state.h): every difference below holds it */
+    md->pressure_held += L->gas.active;
     {
         int k = 0;
         for (int id = 0; id < md->mesh.nall; ++id)
@@ -325,7 +339,17 @@ int rt_linearise(rt_euler *E, const double *y, const rt_lin_opts *opts, rt_linea
     for (int k = 0; k < nx; ++k) {
         const int oc = L->state_of[k];
         double out[6];
-        if (E->free_rim && oc >= md->off_rim) {
+        if (oc < 0) { /* the pressure state: the spindle loads of unit pressure on the rim band and beads */
+            const double h = sc * 1e-3 * L->gas.p, p0 = md->pressure;
+            double sp[6], sm[6];
+            md->pressure = p0 + h;
+            st = lin_eval(&c, y, NULL, c.F, sp);
+            md->pressure = p0 - h;
+            if (!st) st = lin_eval(&c, y, NULL, c.F, sm);
+            md->pressure = p0;
+            if (st) goto eval_failed;
+            for (int r = 0; r < 6; ++r) out[r] = (sp[r] - sm[r]) / (2 * h);
+        } else if (E->free_rim && oc >= md->off_rim) {
             const double h = sc * (oc == md->off_rim ? 1e-6 : 1e-5);
             double sp[6], sm[6];
             lin_pert p;
@@ -351,13 +375,24 @@ int rt_linearise(rt_euler *E, const double *y, const rt_lin_opts *opts, rt_linea
             double sp[6], sm[6];
             input_pert(L, k, rate, h, &p);
             if ((st = lin_eval(&c, y, &p, Fp, sp))) goto eval_failed;
+            const double Vp = md->volume;
             input_pert(L, k, rate, -h, &p);
             if ((st = lin_eval(&c, y, &p, c.F, sm))) goto eval_failed;
             double *Bc = rate ? &Bpd[(size_t)k * nx] : &Bd[(size_t)k * nx];
             double *Dc = rate ? &Dpd[(size_t)k * RT_LIN_NOUT] : &Dd[(size_t)k * RT_LIN_NOUT];
             for (int r = 0; r < nx; ++r) {
                 const int orow = L->state_of[r];
+                if (orow < 0) continue;
                 Bc[r] = Fp[orow] == c.F[orow] ? 0.0 : (Fp[orow] - c.F[orow]) / (2 * h);
+            }
+            if (L->gas.active) {
+                /* d(pi)/dt = w^T (B u + Bp du/dt) + (dp/du) du/dt: the rim's displacement moves the
+                 * beads, and the volume with them */
+                const int q = L->gas.n0;
+                double s = 0.0;
+                for (int r = 0; r < q; ++r) s += L->gas.w[r] * Bc[r];
+                Bc[q] += s; /* (Bp's row already holds dp/du from the displacement pass) */
+                if (rate == 0) Bpd[(size_t)k * nx + q] += -L->gas.n * L->gas.p / L->gas.V * (Vp - md->volume) / (2 * h);
             }
             for (int r = 0; r < 6; ++r) Dc[r] = sp[r] == sm[r] ? 0.0 : (sp[r] - sm[r]) / (2 * h);
         }
@@ -373,6 +408,8 @@ int rt_linearise(rt_euler *E, const double *y, const rt_lin_opts *opts, rt_linea
 eval_failed:
     st = rt_err_set(e, st, "linearise: the model could not be evaluated at a perturbed input (status %d)", st);
 done:
+    md->pressure_held -= L->gas.active;
+    if (L->gas.active) md->pressure = L->gas.p;
     md->carrier = carrier0;
     md->carrier_user = carrier_user0;
     md->patch = patch0;
@@ -399,6 +436,7 @@ void rt_linear_free(rt_linear *L)
     free_names(L->output_names, RT_LIN_NOUT);
     rt_lti_free(&L->sys);
     free(L->state_of), free(L->x0);
+    rt_lin_gas_free(&L->gas);
     rt_road_patch_free(&L->patch);
     memset(L, 0, sizeof *L);
 }

@@ -33,6 +33,7 @@
 #define RT_LINEARISE_H
 
 #include "eulerian.h"
+#include "gas_state.h"
 #include "lti.h"
 #include "road_patch.h"
 
@@ -69,15 +70,18 @@ typedef struct rt_linear {
     int npatch;
     double omega0, speed;
     double footprint_length, footprint_width; /* extent of the elements in contact [m] */
+    rt_lin_gas gas;                /* the gas law's pressure state (the last; state_of -1), if active */
 } rt_linear;
 
 /**
  * The Eulerian state matrix at the steady state y: the Jacobian with the rim angle as a state
  * (E->pin_rim off during the call), restricted to the linear model's states (driven: without
- * the rim angle and spin; inner_friction 0: without the inner-friction fields). state_of (malloc'd, A->nrows entries) maps them to E's states.
+ * the rim angle and spin; inner_friction 0: without the inner-friction fields), and with the
+ * gas law the pressure state last (gas: its terms, may be NULL; linear/gas_state.h). state_of
+ * (malloc'd, A->nrows entries) maps them to E's states, -1 for the pressure.
  */
 int rt_lin_state_matrix(rt_euler *E, const double *y, rt_lin_rim rim, int inner_friction, rt_csc *A, int **state_of,
-                        rt_err *e);
+                        rt_lin_gas *gas, rt_err *e);
 
 /** Linearise at the steady state y of E (free-rim layout, as rt_rolling leaves it, or driven). */
 int rt_linearise(rt_euler *E, const double *y, const rt_lin_opts *o, rt_linear *L, rt_err *e);

@@ -78,7 +78,7 @@ int rt_rolling_modes(rt_euler *E, const double *y, double fmin_hz, double fmax_h
      * way and, transported, fills the band with clusters) */
     rt_csc Ac;
     int *old_of = NULL;
-    int st = rt_lin_state_matrix(E, y, RT_LIN_RIM_FREE, 0, &Ac, &old_of, e);
+    int st = rt_lin_state_matrix(E, y, RT_LIN_RIM_FREE, 0, &Ac, &old_of, NULL, e);
     if (st) return st;
     const rt_model *md = E->md;
     const int on_road = md->use_contact && md->road && md->contact.in_contact > 0;
@@ -117,6 +117,7 @@ int rt_rolling_modes(rt_euler *E, const double *y, double fmin_hz, double fmax_h
         for (int q = 0; q < n; ++q) {
             const double a2 = creal(v[q] * conj(v[q]));
             const int oq = old_of[q];
+            if (oq < 0) continue; /* the gas law's pressure: a function of the positions */
             const double R0 = md->p->unloaded_radius;
             if (oq < md->off_v) sx += a2;
             else if (oq < md->off_ef) sv += a2 / (al * al);

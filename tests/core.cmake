@@ -43,3 +43,6 @@ rotyre_add_test(test_static_gas SOURCES test_static_gas.c LIBS rotyre_core rotyr
 # the A-B-D law: the standing loaded steady state of the shipped tyre converges
 rotyre_add_test(test_abd_standing SOURCES test_abd_standing.c LIBS rotyre_linear rotyre_core rotyre_roads rotyre_base
                 ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/205_55R16.tir)
+# the gas law in the dynamics (GAS_LAW = 1): statics follow it, the poster's dynamic stiffness gains the static gas spring
+rotyre_add_test(test_gas_transient SOURCES test_gas_transient.c LIBS rotyre_core rotyre_roads rotyre_base
+                ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir)

@@ -190,7 +190,8 @@ typedef struct rotyre_static_opts {
     double camber;        /**< [rad] */
     int curve_points;     /**< points of the load-deflection curve (>= 2) */
     int gas_law;          /**< 1: the gas mass fixed at inflation, p V^n = p0 V0^n (n: GAS_POLYTROPIC_INDEX)
-                               through the loading; 0: the inflation pressure held constant */
+                               through the loading; 0: the inflation pressure held constant, unless the
+                               tyre file's GAS_LAW = 1 */
 } rotyre_static_opts;
 
 typedef struct rotyre_static_result {
@@ -199,7 +200,7 @@ typedef struct rotyre_static_result {
     double axle_height;          /**< [m] */
     double inflated_radius;      /**< tread radius after inflation, unloaded [m] */
     double vertical_stiffness;   /**< dFz/d(deflection) at the load, central difference [N/m], with the
-                                      run's pressure law (opts.gas_law) */
+                                      run's pressure law (gas_law) */
     double vertical_stiffness_constant_pressure; /**< the same with the pressure held at its equilibrium value */
     double vertical_stiffness_gas; /**< the same with the gas law, p V^n held at its equilibrium value */
     double pressure;             /**< inflation pressure at equilibrium [Pa] */
@@ -212,6 +213,7 @@ typedef struct rotyre_static_result {
     int foot_n;                  /**< contact elements: x, y [m] and pressure [Pa] */
     const double *foot_x, *foot_y, *foot_pressure;
     int newton_iterations;
+    int gas_law;                 /**< the run's pressure law: 1 gas law (opts.gas_law or the file's GAS_LAW) */
 } rotyre_static_result;
 
 /** Inflate, then load. Arrays in the result stay valid until the next run on the tyre. */
