@@ -165,7 +165,7 @@ static int modes_unloaded(rotyre_tyre *t, const rotyre_modes_opts *o, rt_rolling
         else st = shapes_out(t, &rig.md, rig.y, modes, *nm, shapes, o, e);
         free(shapes);
         res->wall_modes_s = rt_wall_seconds() - w0;
-        res->states = E.n - (rig.md.off_mw - rig.md.off_ef);
+        res->states = E.n - (rig.md.off_mw - rig.md.off_ef) + (rig.md.gas_pvn > 0); /* + the gas law's pressure */
     }
     rt_euler_free(&E);
     rt_rig_free(&rig);
@@ -196,7 +196,7 @@ static int modes_rolling(rotyre_tyre *t, const rotyre_modes_opts *o, rt_rolling_
         else st = shapes_out(t, &R.rig.md, R.y, modes, *nm, shapes, o, e);
         free(shapes);
         res->wall_modes_s = rt_wall_seconds() - w0;
-        res->states = R.E.n - (R.rig.md.off_mw - R.rig.md.off_ef);
+        res->states = R.E.n - (R.rig.md.off_mw - R.rig.md.off_ef) + (R.rig.md.gas_pvn > 0); /* + the gas law's pressure */
     }
     rt_rolling_free(&R);
     return st;
@@ -275,7 +275,7 @@ static void *camp_worker(void *arg)
             break;
         }
         r->wall_modes_s = rt_wall_seconds() - w0;
-        r->states = R.E.n - (R.rig.md.off_mw - R.rig.md.off_ef);
+        r->states = R.E.n - (R.rig.md.off_mw - R.rig.md.off_ef) + (R.rig.md.gas_pvn > 0);
         rotyre_mode *out = &w->all[(size_t)s * o->max_modes];
         r->n = public_modes(modes, nm, NULL, 0, 0, out);
         r->modes = out;
