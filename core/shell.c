@@ -100,7 +100,8 @@ double shell_membrane_forces(const rt_mesh *m, const rt_tyre_params *p, const do
                 const double Ed[3] = {dot3(g1, h1), dot3(g2, h2), 0.5 * (dot3(h1, g2) + dot3(g1, h2))};
                 double epsd[3], Nv[3];
                 to_local(q->T, Ed, epsd);
-                mat3v(L->A, epsd, Nv);
+                /* with the rubber's Maxwell branches the viscous term is the rubber's too (§5c) */
+                mat3v(m->nmw > 0 ? L->Ar : L->A, epsd, Nv);
                 for (int k = 0; k < 3; ++k) N[k] += tau * Nv[k];
             }
             double S[3];
@@ -238,7 +239,7 @@ double shell_bending_forces(const rt_mesh *m, const rt_tyre_params *p, const dou
         if (tau > 0 && v) {
             double kd[3], Mv[3];
             bend_rate(b, &g, v, kd);
-            mat3v(b->D, kd, Mv);
+            mat3v(m->nmw > 0 ? b->Dr : b->D, kd, Mv);
             for (int q = 0; q < 3; ++q) M[q] += tau * Mv[q];
         }
         bend_scatter(b, &g, M, f);
@@ -293,9 +294,9 @@ static double coupled_membrane_forces(const rt_mesh *m, const rt_tyre_params *p,
                 to_local(q->T, Ed, epsd);
                 for (int n = 0; n < 4; ++n)
                     for (int a = 0; a < 3; ++a) kdq[a] += q->N[n] * kd[3 * c->node[n] + a];
-                mat3v(L->A, epsd, Nv);
-                mat3v(L->B, kdq, Bkd);
-                mat3v(L->B, epsd, Bed);
+                mat3v(m->nmw > 0 ? L->Ar : L->A, epsd, Nv);
+                mat3v(m->nmw > 0 ? L->Br : L->B, kdq, Bkd);
+                mat3v(m->nmw > 0 ? L->Br : L->B, epsd, Bed);
                 for (int a = 0; a < 3; ++a) N[a] += tau * Nv[a] - tauc * Bkd[a], Mq[a] -= tauc * Bed[a];
             }
             for (int n = 0; n < 4; ++n)
@@ -331,7 +332,7 @@ double shell_laminate_forces(const rt_mesh *m, const rt_tyre_params *p, const do
         double M[3], Mv[3];
         mat3v(b->D, g.kv, M);
         energy += 0.5 * b->area * (g.kv[0] * M[0] + g.kv[1] * M[1] + g.kv[2] * M[2]);
-        mat3v(b->D, &kd[3 * k], Mv);
+        mat3v(m->nmw > 0 ? b->Dr : b->D, &kd[3 * k], Mv);
         for (int a = 0; a < 3; ++a) M[a] += tau * Mv[a] + gk[3 * k + a] / b->area;
         bend_scatter(b, &g, M, f);
     }

@@ -10,9 +10,10 @@
  * (4) the energy a branch dissipates per cycle of a small harmonic deformation of amplitude a at
  *     angular frequency w is pi a^2 g w tau / (1 + (w tau)^2) (phi.Kr.phi), Kr the rubber part's
  *     stiffness (integrated with RK4 to steady oscillation) - the loss of a standard linear solid;
- * (5) the rubber's loss factor sum_k g_k x_k / (1 + x_k^2) over 1 + sum_k g_k x_k^2 / (1 + x_k^2),
- *     x_k = w tau_k, of the branch set docs/tir-format.md gives stays within a factor 2 over
- *     5-500 Hz (issue 23); the shipped tyre does not use it yet (docs/theory.md §5c).
+ * (5) the rubber's loss factor (w tau_v + sum_k g_k x_k / (1 + x_k^2)) over
+ *     1 + sum_k g_k x_k^2 / (1 + x_k^2), x_k = w tau_k, tau_v the Kelvin-Voigt time that acts on
+ *     the rubber part with branches, of the set docs/tir-format.md gives stays within a factor 2
+ *     over 5-500 Hz (issue 23); the shipped tyre does not use it yet (docs/theory.md §5c).
  */
 #include <math.h>
 #include <stdlib.h>
@@ -230,21 +231,23 @@ int main(void)
         free(phi), free(xt);
     }
 
-    /* (5) the loss factor of the branch set docs/tir-format.md gives (and test_rubber_rolling
-     * rolls with) over 5-500 Hz, by the formula that (4) checks branch by branch */
+    /* (5) the loss factor of the set docs/tir-format.md gives (and test_rubber_rolling rolls with)
+     * over 5-500 Hz, by the formula that (4) checks branch by branch: two branches and the
+     * Kelvin-Voigt time on the rubber part, whose loss is w tau_v over the relaxed modulus */
     {
-        const double taus[2] = {1.0 / (2 * M_PI * 10.0), 1.0 / (2 * M_PI * 250.0)}, gs[2] = {0.4, 0.6};
+        const double taus[2] = {1.0 / (2 * M_PI * 10.0), 1.0 / (2 * M_PI * 120.0)}, gs[2] = {0.5, 0.6}, tau_v = 1e-4;
         double lo = INFINITY, hi = 0;
         for (int q = 0; q <= 200; ++q) {
             const double fq = 5.0 * pow(100.0, q / 200.0), w = 2 * M_PI * fq;
-            double loss = 0, store = 1.0;
+            double loss = w * tau_v, store = 1.0;
             for (int k = 0; k < 2; ++k) {
                 const double xk = w * taus[k];
                 loss += gs[k] * xk / (1 + xk * xk), store += gs[k] * xk * xk / (1 + xk * xk);
             }
             lo = fmin(lo, loss / store), hi = fmax(hi, loss / store);
         }
-        fprintf(stderr, "branches 10 Hz / 0.4, 250 Hz / 0.6: rubber loss factor %.3f - %.3f over 5-500 Hz (ratio %.2f)\n",
+        fprintf(stderr, "branches 10 Hz / 0.5, 120 Hz / 0.6, Kelvin-Voigt 1e-4 s: rubber loss factor %.3f - %.3f over 5-500 Hz "
+                        "(ratio %.2f)\n",
                 lo, hi, hi / lo);
         CHECK_MSG(lo > 0.1 && hi <= 2.0 * lo, "loss factor %.3g - %.3g over 5-500 Hz", lo, hi);
     }

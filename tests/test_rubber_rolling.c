@@ -1,11 +1,13 @@
 /*
  * Rolling resistance of the rubber's Maxwell branches (docs/theory.md §5c, issue 23): the shipped
  * tyre with its Kelvin-Voigt laminate damping and the tread's Hunt-Crossley damping replaced by
- * two Maxwell branches of the rubber matrix (10 Hz, g 0.4; 250 Hz, g 0.6: a loss factor of
- * 0.13-0.19 over 5-500 Hz), steady free rolling at 4000 N, 10 and 30 m/s. A loss factor that
- * hardly varies with frequency gives a rolling resistance that hardly varies with speed: issue
- * 23's line RRC(30) / RRC(10) <= 1.4 (Kelvin-Voigt: 3.2). What is left of the speed dependence
- * is the bristles' viscous damping and the branches' own loss-factor ripple.
+ * the rubber's viscoelasticity: two Maxwell branches (10 Hz, g 0.5; 120 Hz, g 0.6) and, with them,
+ * the Kelvin-Voigt time 1e-4 s on the rubber part only (its loss above the branches, which damps
+ * the grid's kHz modes): a loss factor of 0.20-0.24 over 5-500 Hz. Steady free rolling at 4000 N,
+ * 10 and 30 m/s. A loss factor that hardly varies with frequency gives a rolling resistance that
+ * hardly varies with speed: issue 23's line RRC(30) / RRC(10) <= 1.4 (Kelvin-Voigt on the whole
+ * laminate: 3.2). What is left of the speed dependence is the bristles' viscous damping and the
+ * loss factor's own ripple.
  * Usage: test_rubber_rolling TYRE.tir
  */
 #include <math.h>
@@ -41,10 +43,10 @@ int main(int argc, char **argv)
     if (argc < 2) return 1;
     rotyre_tyre *t = rotyre_tyre_new();
     CHECK_MSG(rotyre_tyre_load(t, argv[1]) >= 0, "%s", rotyre_last_error(t));
-    t->p.membrane_damping_time = t->p.bending_damping_time = 0.0;
+    t->p.membrane_damping_time = t->p.bending_damping_time = 1e-4; /* on the rubber part, with branches */
     t->p.tread_normal_damping = 0.0;
-    t->p.rubber_relaxation_time[0] = 1.0 / (2 * M_PI * 10.0), t->p.rubber_relaxation_ratio[0] = 0.4;
-    t->p.rubber_relaxation_time[1] = 1.0 / (2 * M_PI * 250.0), t->p.rubber_relaxation_ratio[1] = 0.6;
+    t->p.rubber_relaxation_time[0] = 1.0 / (2 * M_PI * 10.0), t->p.rubber_relaxation_ratio[0] = 0.5;
+    t->p.rubber_relaxation_time[1] = 1.0 / (2 * M_PI * 120.0), t->p.rubber_relaxation_ratio[1] = 0.6;
     CHECK(rt_tyre_rederive(t) == 0);
     const double r10 = roll(t, 10.0), r30 = roll(t, 30.0);
     fprintf(stderr, "RRC(30) / RRC(10) = %.3f\n", r30 / r10);
