@@ -109,7 +109,8 @@ int rt_rolling_modes(rt_euler *E, const double *y, double fmin_hz, double fmax_h
         md_k->damping_ratio = cabs(l) > 0 ? -creal(l) / cabs(l) : 0.0;
         const double complex *v = &vec[(size_t)n * k];
         /* shares in comparable units: velocities over |lambda| (a displacement), friction and
-         * Maxwell-branch strains times a cell length (curvatures times its square), bristle deflections as they are, the rim angle (and spin
+         * Maxwell-branch strains times a cell length (curvatures times its square; the branches'
+         * below), bristle deflections as they are, the rim angle (and spin
          * over |lambda|) times the radius; positions, velocities and the rim are structural */
         const double al = cabs(l) > 0 ? cabs(l) : 1.0;
         const double lc = 2.0 * M_PI * md->p->unloaded_radius / md->mesh.nc;
@@ -121,8 +122,11 @@ int rt_rolling_modes(rt_euler *E, const double *y, double fmin_hz, double fmax_h
             const double R0 = md->p->unloaded_radius;
             if (oq < md->off_v) sx += a2;
             else if (oq < md->off_ef) sv += a2 / (al * al);
-            else if (oq < md->off_mwb) other += a2 * lc * lc;
-            else if (oq < md->off_zb) other += a2 * lc * lc * lc * lc;
+            /* the rubber's Maxwell strains follow a structural mode's strains (q ~ eps / (1 + lambda tau)),
+             * six of them per node: weighted 1/100 so that only a relaxation mode, whose positions
+             * barely move, is internal (the coarse tyre's structural modes fell to shares < 0.5) */
+            else if (oq < md->off_mwb) other += 1e-2 * a2 * lc * lc;
+            else if (oq < md->off_zb) other += 1e-2 * a2 * lc * lc * lc * lc;
             else if (oq < md->off_rim) other += a2;
             else if (oq == md->off_rim) sx += a2 * R0 * R0;       /* rim angle: arc at the tread */
             else sv += a2 * R0 * R0 / (al * al);                   /* rim spin */
