@@ -118,3 +118,6 @@ set_tests_properties(test_linear_reference PROPERTIES TIMEOUT 600)
 rotyre_add_test(test_rubber_rolling SOURCES test_rubber_rolling.c LIBS rotyre_linear rotyre_core rotyre_roads rotyre_base
                 ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/205_55R16.tir)
 set_tests_properties(test_rubber_rolling PROPERTIES TIMEOUT 900)
+# the loaded modes with the rubber's Maxwell branches: the same structural modes listed (coarse tyre)
+rotyre_add_test(test_rubber_modes SOURCES test_rubber_modes.c LIBS rotyre_linear rotyre_core rotyre_roads rotyre_base
+                ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir)
