@@ -56,6 +56,26 @@ static inline void qp_tangents(const rt_cell *c, const rt_qp *q, const double *x
     }
 }
 
+/* the membrane strain at a quadrature point: tangents g1, g2 (kept for the scatter), the Green
+ * strain E_ab = (g_a.g_b - G_ab) / 2 in local Voigt form (docs/theory.md §3) */
+static inline void qp_strain(const rt_cell *c, const rt_qp *q, const double *x, double g1[3], double g2[3],
+                             double eps[3])
+{
+    qp_tangents(c, q, x, g1, g2);
+    const double E[3] = {0.5 * (dot3(g1, g1) - q->G[0]), 0.5 * (dot3(g2, g2) - q->G[1]), 0.5 * (dot3(g1, g2) - q->G[2])};
+    to_local(q->T, E, eps);
+}
+
+/* its rate for node velocities v at tangents g1, g2: E_dot_ab = (g_a_dot.g_b + g_a.g_b_dot) / 2 */
+static inline void qp_strain_rate(const rt_cell *c, const rt_qp *q, const double *v, const double g1[3],
+                                  const double g2[3], double epsd[3])
+{
+    double h1[3], h2[3];
+    qp_tangents(c, q, v, h1, h2);
+    const double Ed[3] = {dot3(g1, h1), dot3(g2, h2), 0.5 * (dot3(h1, g2) + dot3(g1, h2))};
+    to_local(q->T, Ed, epsd);
+}
+
 /* f_n -= w sum_ab S^ab dN_n,b g_a */
 static inline void qp_scatter(const rt_cell *c, const rt_qp *q, const double S[3], const double g1[3],
                               const double g2[3], double *f)
@@ -78,12 +98,9 @@ double shell_membrane_forces(const rt_mesh *m, const rt_tyre_params *p, const do
         const rt_laminate *L = &m->lam[c->zone];
         for (int qi = 0; qi < 4; ++qi) {
             const rt_qp *q = &c->qp[qi];
-            double g1[3], g2[3];
-            qp_tangents(c, q, x, g1, g2);
-            const double E[3] = {0.5 * (dot3(g1, g1) - q->G[0]), 0.5 * (dot3(g2, g2) - q->G[1]),
-                                 0.5 * (dot3(g1, g2) - q->G[2])};
-            double eps[3], N[3];
-            to_local(q->T, E, eps);
+            double g1[3], g2[3], eps[3];
+            qp_strain(c, q, x, g1, g2, eps);
+            double N[3];
             mat3v(L->A, eps, N);
             double w_e = 0.5 * (eps[0] * N[0] + eps[1] * N[1] + eps[2] * N[2]);
             for (int l = 0; l < L->ncords; ++l) {
@@ -95,11 +112,8 @@ double shell_membrane_forces(const rt_mesh *m, const rt_tyre_params *p, const do
             }
             energy += q->w * w_e;
             if (tau > 0 && v) {
-                double h1[3], h2[3];
-                qp_tangents(c, q, v, h1, h2);
-                const double Ed[3] = {dot3(g1, h1), dot3(g2, h2), 0.5 * (dot3(h1, g2) + dot3(g1, h2))};
                 double epsd[3], Nv[3];
-                to_local(q->T, Ed, epsd);
+                qp_strain_rate(c, q, v, g1, g2, epsd);
                 /* with the rubber's Maxwell branches the viscous term is the rubber's too (§5c) */
                 mat3v(m->nmw > 0 ? L->Ar : L->A, epsd, Nv);
                 for (int k = 0; k < 3; ++k) N[k] += tau * Nv[k];
@@ -116,10 +130,7 @@ void shell_cell_strain(const rt_mesh *m, const double *x, int ci, double eps[3])
 {
     const rt_cell *c = &m->cells[ci];
     double g1[3], g2[3];
-    qp_tangents(c, &c->centre, x, g1, g2);
-    const double E[3] = {0.5 * (dot3(g1, g1) - c->centre.G[0]), 0.5 * (dot3(g2, g2) - c->centre.G[1]),
-                         0.5 * (dot3(g1, g2) - c->centre.G[2])};
-    to_local(c->centre.T, E, eps);
+    qp_strain(c, &c->centre, x, g1, g2, eps);
 }
 
 void shell_inner_friction(const rt_mesh *m, const rt_tyre_params *p, const double *x, const double *v,
@@ -131,12 +142,9 @@ void shell_inner_friction(const rt_mesh *m, const rt_tyre_params *p, const doubl
     for (int ci = 0; ci < m->ncells; ++ci) {
         const rt_cell *c = &m->cells[ci];
         const rt_qp *q = &c->centre;
-        double g1[3], g2[3], h1[3], h2[3];
+        double g1[3], g2[3], epsd[3];
         qp_tangents(c, q, x, g1, g2);
-        qp_tangents(c, q, v, h1, h2);
-        const double Ed[3] = {dot3(g1, h1), dot3(g2, h2), 0.5 * (dot3(h1, g2) + dot3(g1, h2))};
-        double epsd[3];
-        to_local(q->T, Ed, epsd);
+        qp_strain_rate(c, q, v, g1, g2, epsd);
         const double rate = sqrt(dot3(epsd, epsd) + rate0 * rate0) - rate0;
         const double *e = &ef[3 * ci];
         if (efdot)
@@ -263,12 +271,9 @@ static double coupled_membrane_forces(const rt_mesh *m, const rt_tyre_params *p,
         const rt_laminate *L = &m->lam[c->zone];
         for (int qi = 0; qi < 4; ++qi) {
             const rt_qp *q = &c->qp[qi];
-            double g1[3], g2[3];
-            qp_tangents(c, q, x, g1, g2);
-            const double E[3] = {0.5 * (dot3(g1, g1) - q->G[0]), 0.5 * (dot3(g2, g2) - q->G[1]),
-                                 0.5 * (dot3(g1, g2) - q->G[2])};
-            double eps[3], N[3], kq[3] = {0, 0, 0}, Bk[3], Be[3], Mq[3];
-            to_local(q->T, E, eps);
+            double g1[3], g2[3], eps[3];
+            qp_strain(c, q, x, g1, g2, eps);
+            double N[3], kq[3] = {0, 0, 0}, Bk[3], Be[3], Mq[3];
             for (int n = 0; n < 4; ++n)
                 for (int a = 0; a < 3; ++a) kq[a] += q->N[n] * kv[3 * c->node[n] + a];
             mat3v(L->A, eps, N);
@@ -288,10 +293,8 @@ static double coupled_membrane_forces(const rt_mesh *m, const rt_tyre_params *p,
             }
             energy += q->w * w_e;
             if (v && (tau > 0 || tauc > 0)) {
-                double h1[3], h2[3], epsd[3], kdq[3] = {0, 0, 0}, Nv[3], Bkd[3], Bed[3];
-                qp_tangents(c, q, v, h1, h2);
-                const double Ed[3] = {dot3(g1, h1), dot3(g2, h2), 0.5 * (dot3(h1, g2) + dot3(g1, h2))};
-                to_local(q->T, Ed, epsd);
+                double epsd[3], kdq[3] = {0, 0, 0}, Nv[3], Bkd[3], Bed[3];
+                qp_strain_rate(c, q, v, g1, g2, epsd);
                 for (int n = 0; n < 4; ++n)
                     for (int a = 0; a < 3; ++a) kdq[a] += q->N[n] * kd[3 * c->node[n] + a];
                 mat3v(m->nmw > 0 ? L->Ar : L->A, epsd, Nv);
@@ -348,12 +351,9 @@ double shell_rubber_maxwell_forces(const rt_mesh *m, const double *x, const doub
         const rt_cell *c = &m->cells[ci];
         const rt_qp *q = &c->centre;
         const double *Ar = m->lam[c->zone].Ar;
-        double g1[3], g2[3];
-        qp_tangents(c, q, x, g1, g2);
-        const double E[3] = {0.5 * (dot3(g1, g1) - q->G[0]), 0.5 * (dot3(g2, g2) - q->G[1]),
-                             0.5 * (dot3(g1, g2) - q->G[2])};
-        double eps[3], N[3] = {0, 0, 0};
-        to_local(q->T, E, eps);
+        double g1[3], g2[3], eps[3];
+        qp_strain(c, q, x, g1, g2, eps);
+        double N[3] = {0, 0, 0};
         for (int k = 0; k < K; ++k) {
             const double *a = &qm[3 * ((size_t)ci * K + k)];
             const double d[3] = {eps[0] - a[0], eps[1] - a[1], eps[2] - a[2]};
