@@ -52,6 +52,7 @@ pkg_check_modules(FFTW3   REQUIRED IMPORTED_TARGET fftw3)
 find_library(FFTW3_THREADS_LIB fftw3_threads REQUIRED)  # libfftw3-dev: the planner lock (base/libguard.c)
 pkg_check_modules(MATIO   REQUIRED IMPORTED_TARGET matio)
 pkg_check_modules(ARPACK  REQUIRED IMPORTED_TARGET arpack)
+pkg_check_modules(BLAS    REQUIRED IMPORTED_TARGET blas)
 find_library(M_LIB m REQUIRED)
 # CHOLMOD (libsuitesparse-dev): nested-dissection fill ordering for the sparse LU factorisations
 find_library(CHOLMOD_LIB cholmod REQUIRED)
@@ -61,11 +62,12 @@ find_library(UMFPACK_LIB umfpack REQUIRED)
 set(ROTYRE_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 include_directories(${CMAKE_CURRENT_SOURCE_DIR}/include)
 
-# one library per folder; arrows: base <- roads <- core <- linear <- sti, cli
+# one library per folder; arrows: base <- roads <- core <- linear <- fast <- sti, cli
 add_subdirectory(base)
 add_subdirectory(roads)
 add_subdirectory(core)
 add_subdirectory(linear)
+add_subdirectory(fast)
 add_subdirectory(sti)
 add_subdirectory(cli)
 add_subdirectory(bench)

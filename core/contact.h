@@ -43,4 +43,23 @@ int tread_contact_forces(const rt_mesh *m, const rt_tyre_params *p, const rt_roa
                          const double *zb, rt_road_hint *hints, double *f, double *zbdot,
                          rt_tread_state *st, rt_contact_totals *tot);
 
+/**
+ * The fast model's contact (docs/theory.md §19): the elements elem[0..nelem) only, each
+ * bristle stepped by backward Euler over h > 0 from zb_old (2 per listed element) with the
+ * slip and rate of this evaluation; zb_new receives the stepped deflections, which the forces
+ * use. hints, st: one per listed element (or NULL). Forces are added to f (all-node layout).
+ */
+int tread_contact_step(const rt_mesh *m, const rt_tyre_params *p, const rt_road *road, const rt_ground_state *gs,
+                       double t, int nelem, const int *elem, const double *x, const double *v, const double *zb_old,
+                       double h, rt_road_hint *hints, double *f, double *zb_new, rt_tread_state *st,
+                       rt_contact_totals *tot);
+
+/**
+ * Footprint length and width (world x, y) of n evaluated elements: st[k] of element idx[k]
+ * (idx NULL: k), over the tips whose pressure is at least 2 % of the peak (below is the
+ * smoothing tail), each standing for its pitch.
+ */
+void tread_footprint_extent(int n, const rt_tread_state *st, const rt_tread_elem *elems, const int *idx, double pitch_x,
+                            double pitch_y, double *len, double *wid);
+
 #endif

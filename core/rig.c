@@ -175,14 +175,21 @@ static int store_arrays(rt_static_store *s, int ncurve, int nfoot)
     return s->curve_d && s->curve_F && s->foot_x && s->foot_y && s->foot_p ? 0 : -1;
 }
 
-/* footprint extents from the elements in contact, each standing for its own pitch */
+void rt_rig_tread_pitch(const rt_rig *rig, double pitch[2])
+{
+    const rt_mesh *m = &rig->md.mesh;
+    pitch[0] = 2.0 * M_PI * rig->inflated_radius / (m->nc * rig->tyre->p.tread_sub_c);
+    /* lateral pitch: crown cell width over the lateral sub-division */
+    const rt_cross_section *cs = &rig->tyre->cs;
+    const int jm = cs->nl / 2;
+    pitch[1] = (cs->s[jm + 1] - cs->s[jm]) / rig->tyre->p.tread_sub_l;
+}
+
+/* the contact pressures (stored) and the footprint extents, each element standing for its own pitch */
 static void footprint(const rt_rig *rig, rt_static_store *s, double *len, double *wid)
 {
     const rt_model *md = &rig->md;
     const rt_mesh *m = &md->mesh;
-    double pmax = 0.0;
-    for (int k = 0; k < m->ntread; ++k) pmax = fmax(pmax, md->tread[k].fn / m->tread[k].area);
-    double xmin = 1e30, xmax = -1e30, ymin = 1e30, ymax = -1e30;
     s->foot_n = 0;
     for (int k = 0; k < m->ntread; ++k) {
         const double pr = md->tread[k].fn / m->tread[k].area;
@@ -190,18 +197,10 @@ static void footprint(const rt_rig *rig, rt_static_store *s, double *len, double
         const double *p = md->tread[k].p;
         s->foot_x[s->foot_n] = p[0] - md->rim.c[0], s->foot_y[s->foot_n] = p[1] - md->rim.c[1];
         s->foot_p[s->foot_n++] = pr;
-        /* a pressure below 2 % of the peak is the smoothing tail at the edge, not footprint */
-        if (pr < 0.02 * pmax) continue;
-        xmin = fmin(xmin, p[0]), xmax = fmax(xmax, p[0]);
-        ymin = fmin(ymin, p[1]), ymax = fmax(ymax, p[1]);
     }
-    const double pitch_x = 2.0 * M_PI * rig->inflated_radius / (m->nc * rig->tyre->p.tread_sub_c);
-    /* lateral pitch: crown cell width over the lateral sub-division */
-    const rt_cross_section *cs = &rig->tyre->cs;
-    const int jm = cs->nl / 2;
-    const double pitch_y = (cs->s[jm + 1] - cs->s[jm]) / rig->tyre->p.tread_sub_l;
-    *len = xmax >= xmin ? xmax - xmin + pitch_x : 0.0;
-    *wid = ymax >= ymin ? ymax - ymin + pitch_y : 0.0;
+    double pitch[2];
+    rt_rig_tread_pitch(rig, pitch);
+    tread_footprint_extent(m->ntread, md->tread, m->tread, NULL, pitch[0], pitch[1], len, wid);
 }
 
 int rotyre_static_run(rotyre_tyre *t, rotyre_road *road, const rotyre_static_opts *o, rotyre_static_result *r)

@@ -40,4 +40,8 @@ int rt_rig_static_at(rt_rig *rig, double h, double *Fz, rt_err *e);
 int rt_rig_static_load(rt_rig *rig, double L, int curve_max, double *curve_d, double *curve_F, int *curve_n,
                        rt_err *e);
 
+/** Tread-element pitch around (at the inflated tread radius) and across the crown [m]: what one
+ *  element in contact stands for in a footprint's extent. */
+void rt_rig_tread_pitch(const rt_rig *rig, double pitch[2]);
+
 #endif

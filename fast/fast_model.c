@@ -1,0 +1,293 @@
+/* The fast tyre: reduced carcass, nonlinear contact, fixed-step BDF2 (docs/theory.md §19.4). */
+#include "fast_model.h"
+
+#include <cblas.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "rotyre/rotyre.h"
+
+/* Newton stops when no active node moves by more than this in an iteration [m] and no bristle
+ * deflection changes by more than RT_FAST_BRISTLE_TOL */
+#define RT_FAST_NEWTON_TOL 1e-10
+#define RT_FAST_BRISTLE_TOL 1e-8
+#define RT_FAST_NEWTON_MAX 40
+/* iterations after which the iteration matrix is refreshed at the iterate (once a step) when an
+ * iteration still takes off less than 70 % of the motion */
+#define RT_FAST_REFRESH_AFTER 6
+
+void rt_fast_model_free(rt_fast_model *F)
+{
+    if (!F) return;
+    free(F->q), free(F->q1), free(F->zb), free(F->tread), free(F->x), free(F->v), free(F->f), free(F->zb_new);
+    free(F->zb_in), free(F->g), free(F->res), free(F->u), free(F->qi), free(F->lu1), free(F->lu2), free(F->piv1);
+    free(F->piv2), free(F->hints);
+    memset(F, 0, sizeof *F);
+}
+
+/* out = LU of I - c (A + Ac) */
+static int iteration_matrix(const rt_fast_op *O, double c, double *out, lapack_int *piv)
+{
+    const int N = O->N;
+    for (size_t k = 0; k < (size_t)N * N; ++k) out[k] = -c * (O->A[k] + O->Ac[k]);
+    for (int k = 0; k < N; ++k) out[(size_t)N * k + k] += 1.0;
+    return LAPACKE_dgetrf(LAPACK_COL_MAJOR, N, N, out, N, piv) == 0 ? 0 : -1;
+}
+
+int rt_fast_model_init(rt_fast_model *F, const rt_fast_op *O, const rt_model *md, const rt_road *road, double t0,
+                       double h, rt_err *e)
+{
+    memset(F, 0, sizeof *F);
+    const rt_fast_basis *B = O->B;
+    if (!(h > 0)) return rt_err_set(e, ROTYRE_E_ARG, "fast model: step %g s", h);
+    if (md->mesh.nall != B->nall) return rt_err_set(e, ROTYRE_E_ARG, "fast model: the basis is of another mesh");
+    if (!road) return rt_err_set(e, ROTYRE_E_ARG, "fast model: no road");
+    F->O = O, F->B = B, F->md = md, F->road = road, F->h = h, F->t = t0;
+    const int N = O->N, m = B->m, na = B->nact, nall = B->nall;
+    F->q = calloc((size_t)N, sizeof *F->q), F->q1 = calloc((size_t)N, sizeof *F->q1);
+    F->qi = malloc((size_t)N * sizeof *F->qi), F->res = malloc((size_t)N * sizeof *F->res);
+    F->g = malloc((size_t)m * sizeof *F->g), F->u = malloc(3 * (size_t)B->nnode * sizeof *F->u);
+    F->zb = malloc(2 * (size_t)(na ? na : 1) * sizeof *F->zb), F->zb_new = malloc(2 * (size_t)(na ? na : 1) * sizeof *F->zb_new);
+    F->zb_in = malloc(2 * (size_t)(na ? na : 1) * sizeof *F->zb_in);
+    F->tread = calloc((size_t)(na ? na : 1), sizeof *F->tread), F->hints = calloc((size_t)(na ? na : 1), sizeof *F->hints);
+    F->x = malloc(3 * (size_t)nall * sizeof *F->x), F->v = malloc(3 * (size_t)nall * sizeof *F->v);
+    F->f = calloc(3 * (size_t)nall, sizeof *F->f);
+    F->lu1 = malloc((size_t)N * N * sizeof *F->lu1), F->lu2 = malloc((size_t)N * N * sizeof *F->lu2);
+    F->piv1 = malloc((size_t)N * sizeof *F->piv1), F->piv2 = malloc((size_t)N * sizeof *F->piv2);
+    if (!F->q || !F->q1 || !F->qi || !F->res || !F->g || !F->u || !F->zb || !F->zb_new || !F->zb_in || !F->tread ||
+        !F->hints || !F->x || !F->v || !F->f || !F->lu1 || !F->lu2 || !F->piv1 || !F->piv2) {
+        rt_fast_model_free(F);
+        return rt_err_set(e, ROTYRE_E_NOMEM, "fast model: out of memory (%d states, %d elements)", N, na);
+    }
+    memcpy(F->x, O->x0, 3 * (size_t)nall * sizeof *F->x);
+    memcpy(F->v, O->v0, 3 * (size_t)nall * sizeof *F->v);
+    memcpy(F->zb, O->zb0, 2 * (size_t)na * sizeof *F->zb);
+    if (iteration_matrix(O, h, F->lu1, F->piv1) || iteration_matrix(O, 2.0 * h / 3.0, F->lu2, F->piv2)) {
+        rt_fast_model_free(F);
+        return rt_err_set(e, ROTYRE_E_SOLVER, "fast model: the iteration matrix is singular");
+    }
+    memcpy(F->spindle, O->out0, sizeof F->spindle);
+    return ROTYRE_OK;
+}
+
+/* The active elements' nodes at the reduced state q, their contact forces at time t (bristles
+ * stepped over hb from zb_in into F->zb_new, or zb_in as the state with hb = 0);
+ * F->g = Phi_n^T (f - f0). Returns the road's status. */
+static int contact_eval(rt_fast_model *F, double t, const double *q, double hb, const double *zb_in)
+{
+    const rt_fast_op *O = F->O;
+    const rt_fast_basis *B = F->B;
+    const rt_model *md = F->md;
+    const int m = B->m, nn = 3 * B->nnode;
+    double *u = F->u;
+    cblas_dgemv(CblasColMajor, CblasNoTrans, nn, m, 1.0, B->phin, nn, q, 1, 0.0, u, 1);
+    for (int a = 0; a < B->nnode; ++a) {
+        const int id = B->node[a];
+        for (int k = 0; k < 3; ++k) F->x[3 * id + k] = O->x0[3 * id + k] + u[3 * a + k] + (k == 2 ? F->axle_shift : 0.0);
+    }
+    cblas_dgemv(CblasColMajor, CblasNoTrans, nn, m, 1.0, B->phin, nn, &q[m], 1, 0.0, u, 1);
+    for (int a = 0; a < B->nnode; ++a) {
+        const int id = B->node[a];
+        for (int k = 0; k < 3; ++k) F->v[3 * id + k] = O->v0[3 * id + k] + u[3 * a + k], F->f[3 * id + k] = 0.0;
+    }
+    /* the road's own ground body, moving under the carrier at the operating point's road speed */
+    rt_ground_state gs;
+    rt_ground_state_at(rt_road_ground_const(F->road), t, &gs);
+    for (int k = 0; k < 3; ++k) gs.pos[k] += O->road_vel[k] * t, gs.vel[k] += O->road_vel[k];
+    const int st = tread_contact_step(&md->mesh, md->p, F->road, &gs, t, B->nact, B->act, F->x, F->v, zb_in, hb,
+                                      F->hints, F->f, F->zb_new, F->tread, &F->contact);
+    for (int a = 0; a < B->nnode; ++a)
+        for (int k = 0; k < 3; ++k) u[3 * a + k] = F->f[3 * B->node[a] + k] - O->f0[3 * B->node[a] + k];
+    cblas_dgemv(CblasColMajor, CblasTrans, nn, m, 1.0, B->phin, nn, u, 1, 0.0, F->g, 1);
+    return st;
+}
+
+static void spindle_eval(rt_fast_model *F)
+{
+    const rt_fast_op *O = F->O;
+    memcpy(F->spindle, O->out0, sizeof F->spindle);
+    cblas_dgemv(CblasColMajor, CblasNoTrans, 6, O->N, 1.0, O->C, 6, F->q, 1, 1.0, F->spindle, 1);
+}
+
+/* the largest nodal motion at the active nodes of the reduced position increment d */
+static double active_motion(rt_fast_model *F, const double *d)
+{
+    const rt_fast_basis *B = F->B;
+    const int nn = 3 * B->nnode;
+    cblas_dgemv(CblasColMajor, CblasNoTrans, nn, B->m, 1.0, B->phin, nn, d, 1, 0.0, F->u, 1);
+    double mx = 0.0;
+    for (int k = 0; k < nn; ++k) mx = fmax(mx, fabs(F->u[k]));
+    return mx;
+}
+
+/* The contact's tangent at the iterate q (bristles stepped from zb_in over h), by central
+ * differences along the reduced positions and velocities, into the iteration matrix
+ * I - c (A + Ac) (LU in lu, piv): for when the footprint has moved away from the operating
+ * point's, whose tangent the matrices were factored with. Returns 0, or -1 (road, singular). */
+static int refresh_iteration_matrix(rt_fast_model *F, double t, const double *q, double h, double c, double *lu,
+                                    lapack_int *piv)
+{
+    const rt_fast_op *O = F->O;
+    const int N = O->N, m = O->m;
+    double *qp = malloc((size_t)N * sizeof *qp), *gp = malloc((size_t)m * sizeof *gp);
+    if (!qp || !gp) {
+        free(qp), free(gp);
+        return -1;
+    }
+    int st = 0;
+    memcpy(qp, q, (size_t)N * sizeof *qp);
+    for (size_t k = 0; k < (size_t)N * N; ++k) lu[k] = -c * O->A[k];
+    for (int j = 0; j < 2 * m && !st; ++j) {
+        /* a step that moves the active nodes by about 1e-8 m (or m/s) */
+        double pmax = 0.0;
+        for (int k = 0; k < 3 * F->B->nnode; ++k) pmax = fmax(pmax, fabs(F->B->phin[(size_t)3 * F->B->nnode * (j % m) + k]));
+        const double dq = 1e-8 / (pmax > 0 ? pmax : 1.0);
+        qp[j] = q[j] + dq;
+        st |= contact_eval(F, t, qp, h, F->zb_in);
+        memcpy(gp, F->g, (size_t)m * sizeof *gp);
+        qp[j] = q[j] - dq;
+        st |= contact_eval(F, t, qp, h, F->zb_in);
+        qp[j] = q[j];
+        for (int i = 0; i < m; ++i) lu[(size_t)N * j + m + i] -= c * (gp[i] - F->g[i]) / (2.0 * dq);
+    }
+    for (int k = 0; k < N; ++k) lu[(size_t)N * k + k] += 1.0;
+    if (!st && LAPACKE_dgetrf(LAPACK_COL_MAJOR, N, N, lu, N, piv) != 0) st = -1;
+    free(qp), free(gp);
+    return st ? -1 : 0;
+}
+
+/* zb_in = zb - h omega0 D z (D z = T z + tc): the transport through the slots, backward Euler with
+ * z the current iterate */
+static void bristle_inflow(rt_fast_model *F, const double *z)
+{
+    const rt_fast_op *O = F->O;
+    const int n2 = 2 * F->B->nact;
+    for (int r = 0; r < n2; ++r) {
+        double dz = O->tc[r];
+        for (int k = O->tp[r]; k < O->tp[r + 1]; ++k) dz += O->tw[k] * z[O->ti[k]];
+        F->zb_in[r] = F->zb[r] - F->h * O->omega0 * dz;
+    }
+}
+
+int rt_fast_model_step(rt_fast_model *F, rt_err *e)
+{
+    const rt_fast_op *O = F->O;
+    const int N = O->N, m = O->m, n2 = 2 * F->B->nact;
+    const double h = F->h, t1 = F->t + h;
+    const int bdf2 = F->steps > 0;
+    const double c = bdf2 ? 2.0 * h / 3.0 : h;
+    /* the known part of the BDF formula and the predictor */
+    double *qb = F->qi;
+    for (int k = 0; k < N; ++k) qb[k] = bdf2 ? (4.0 * F->q[k] - F->q1[k]) / 3.0 : F->q[k];
+    double *q = malloc((size_t)N * sizeof *q), *z = malloc((size_t)(n2 ? n2 : 1) * sizeof *z);
+    if (!q || !z) {
+        free(q), free(z);
+        return rt_err_set(e, ROTYRE_E_NOMEM, "fast model: out of memory");
+    }
+    for (int k = 0; k < N; ++k) q[k] = bdf2 ? 2.0 * F->q[k] - F->q1[k] : F->q[k];
+    memcpy(z, F->zb, (size_t)n2 * sizeof *z);
+    int st = ROTYRE_OK, it;
+    double *lu = bdf2 ? F->lu2 : F->lu1, relax = 1.0, amot_prev = 1e300, contraction = 0.0;
+    int refreshed = 0;
+    lapack_int *piv = bdf2 ? F->piv2 : F->piv1;
+    for (it = 0; it < RT_FAST_NEWTON_MAX; ++it) {
+        bristle_inflow(F, z);
+        if (it >= RT_FAST_REFRESH_AFTER && !refreshed && contraction > 0.3) {
+            /* slow: the footprint has moved; the tangent here from now on (kept for the next steps) */
+            if (refresh_iteration_matrix(F, t1, q, h, c, lu, piv)) {
+                st = rt_err_set(e, ROTYRE_E_SOLVER, "fast model at t = %.6g s: the iteration matrix could not be refreshed", t1);
+                break;
+            }
+            F->refreshes++;
+            refreshed = 1;
+        }
+        const int rs = contact_eval(F, t1, q, h, F->zb_in);
+        if (rs != ROTYRE_OK) {
+            st = rt_err_set(e, rs, "fast model at t = %.6g s: the road could not be evaluated", t1);
+            break;
+        }
+        /* residual q - qb - c (A q + G g) */
+        for (int k = 0; k < N; ++k) F->res[k] = q[k] - qb[k];
+        for (int k = 0; k < m; ++k) F->res[m + k] -= c * F->g[k];
+        cblas_dgemv(CblasColMajor, CblasNoTrans, N, N, -c, O->A, N, q, 1, 1.0, F->res, 1);
+        LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', N, 1, lu, N, piv, F->res, N);
+        /* an iteration that does not contract (a tip on an edge of the road, where the gap's
+         * normal jumps) is relaxed, more the longer it lasts: the iterates close in on the edge */
+        const double amot = active_motion(F, F->res);
+        if (it > RT_FAST_REFRESH_AFTER && amot > 0.5 * amot_prev) relax *= 0.5;
+        contraction = amot / amot_prev;
+        amot_prev = amot;
+        for (int k = 0; k < N; ++k) q[k] -= relax * F->res[k];
+        double dzmax = 0.0;
+        for (int k = 0; k < n2; ++k) {
+            const double zk = z[k] + relax * (F->zb_new[k] - z[k]);
+            dzmax = fmax(dzmax, fabs(zk - z[k]));
+            z[k] = zk;
+        }
+        F->iterations++;
+        if (relax * amot < RT_FAST_NEWTON_TOL && dzmax < RT_FAST_BRISTLE_TOL) break;
+    }
+    if (!st && it == RT_FAST_NEWTON_MAX)
+        st = rt_err_set(e, ROTYRE_E_SOLVER, "fast model at t = %.6g s: Newton did not converge in %d iterations", t1,
+                        RT_FAST_NEWTON_MAX);
+    if (!st) {
+        memcpy(F->q1, F->q, (size_t)N * sizeof *F->q);
+        memcpy(F->q, q, (size_t)N * sizeof *F->q);
+        memcpy(F->zb, z, (size_t)n2 * sizeof *F->zb);
+        F->t = t1;
+        F->steps++;
+        spindle_eval(F);
+    }
+    free(q), free(z);
+    return st;
+}
+
+int rt_fast_model_static(rt_fast_model *F, double dz, rt_err *e)
+{
+    const rt_fast_basis *B = F->B;
+    const rt_fast_op *O = F->O;
+    if (O->nr != 0 || O->omega0 != 0.0) return rt_err_set(e, ROTYRE_E_ARG, "fast model static: a standing operating point only");
+    const int m = B->m, N = O->N;
+    double *K = malloc((size_t)m * m * sizeof *K), *res = malloc((size_t)m * sizeof *res);
+    lapack_int *piv = malloc((size_t)m * sizeof *piv);
+    int st = ROTYRE_OK;
+    if (!K || !res || !piv) st = rt_err_set(e, ROTYRE_E_NOMEM, "fast model: out of memory");
+    if (!st) {
+        for (size_t k = 0; k < (size_t)m * m; ++k) K[k] = B->kr[k] + B->kc[k];
+        if (LAPACKE_dgetrf(LAPACK_COL_MAJOR, m, m, K, m, piv) != 0)
+            st = rt_err_set(e, ROTYRE_E_SOLVER, "fast model static: the static stiffness is singular");
+    }
+    F->axle_shift = dz;
+    memset(&F->q[m], 0, (size_t)(N - m) * sizeof *F->q);
+    memcpy(F->zb, O->zb0, 2 * (size_t)B->nact * sizeof *F->zb);
+    const int maxit = 200;
+    int it;
+    for (it = 0; !st && it < maxit; ++it) {
+        const int rs = contact_eval(F, F->t, F->q, 0.0, F->zb);
+        if (rs != ROTYRE_OK) {
+            st = rt_err_set(e, rs, "fast model static: the road could not be evaluated");
+            break;
+        }
+        /* kr eta - g = 0 by the operating point's tangent (modified Newton) */
+        for (int k = 0; k < m; ++k) res[k] = -F->g[k];
+        cblas_dgemv(CblasColMajor, CblasNoTrans, m, m, 1.0, B->kr, m, F->q, 1, 1.0, res, 1);
+        LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', m, 1, K, m, piv, res, m);
+        for (int k = 0; k < m; ++k) F->q[k] -= res[k];
+        if (active_motion(F, res) < RT_FAST_NEWTON_TOL) break;
+    }
+    if (!st && it == maxit) st = rt_err_set(e, ROTYRE_E_SOLVER, "fast model static: no equilibrium in %d iterations", maxit);
+    if (!st) {
+        contact_eval(F, F->t, F->q, 0.0, F->zb);
+        memcpy(F->q1, F->q, (size_t)N * sizeof *F->q);
+        F->steps = 0; /* the next step starts BDF afresh from this rest */
+        spindle_eval(F);
+    }
+    free(K), free(res), free(piv);
+    return st;
+}
+
+void rt_fast_model_footprint(const rt_fast_model *F, double *len, double *wid)
+{
+    tread_footprint_extent(F->B->nact, F->tread, F->md->mesh.tread, F->B->act, F->B->pitch[0], F->B->pitch[1], len, wid);
+}

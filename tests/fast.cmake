@@ -1,0 +1,9 @@
+# The fast model (issue 24, docs/theory.md §19).
+# standing, against the shell: static stiffness and footprint, a ground pulse (the shell's
+# transient on the same pulse, 0.25 s)
+rotyre_add_test(test_fast_standing SOURCES test_fast_standing.c LIBS rotyre_fast rotyre_linear rotyre_core rotyre_roads rotyre_base
+                ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/205_55R16.tir)
+# rolling at 10 m/s: the steady state kept on the flat road, the 4 x 200 mm cleat against the
+# shell's transient (bench/transient's event)
+rotyre_add_test(test_fast_rolling SOURCES test_fast_rolling.c LIBS rotyre_fast rotyre_linear rotyre_core rotyre_roads rotyre_base
+                ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/205_55R16.tir ${ROTYRE_SOURCE_DIR}/data/roads/cleat_4x200.rdf)
