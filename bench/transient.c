@@ -8,6 +8,12 @@
  * step and the state blocks that set it, and the peak memory; --json prints one
  * JSON object. --poster-duration S shortens the poster
  * run (default 1 s); --tyre FILE selects another property file.
+ * The fast model (issue 24, docs/theory.md §19) runs the same two events after the shell: its
+ * basis build and operating points are reported apart (once per tyre, per operating point),
+ * its wall s per simulated s beside the shell's and their ratio; --json adds "fast" with
+ * "cleat", "poster" and "basis_build_s". Its poster stands on a fixed rim (the shell's rim is
+ * free; Fz does not see the rim's rotation standing); its cleat starts from the steady free
+ * rolling at 10 m/s instead of the shell's 0.05 s settling from the static preload.
  */
 #include <math.h>
 #include <stdio.h>
@@ -15,8 +21,13 @@
 #include <string.h>
 #include <sys/resource.h>
 
+#include "fast_model.h"
 #include "malloc_policy.h"
+#include "rig.h"
 #include "rotyre/rotyre.h"
+#include "steady_rolling.h"
+#include "tyre_internal.h"
+#include "wall_clock.h"
 
 #ifndef ROTYRE_SOURCE_DIR
 #define ROTYRE_SOURCE_DIR "."
@@ -54,6 +65,92 @@ static void run(result *r, const char *tyre_file, rotyre_road *road, const rotyr
     rotyre_tyre_free(t);
 }
 
+/* the fast model's figures of one event */
+typedef struct fast_result {
+    int status;
+    double op_s;       /* its operating point: steady state and projection [s] */
+    double wall_s, simulated_s;
+    long steps, iterations, refreshes;
+    int states;
+} fast_result;
+
+typedef struct fast_results {
+    int status;
+    char msg[512];
+    double preload_s, basis_build_s;
+    int basis, active;
+    fast_result cleat, poster;
+} fast_results;
+
+/* step F from its time for T simulated seconds at its step */
+static int fast_run(rt_fast_model *F, double T, fast_result *r, rt_err *e)
+{
+    const double w0 = rt_wall_seconds(), t0 = F->t;
+    const long n = (long)(T / F->h + 0.5);
+    int st = ROTYRE_OK;
+    for (long k = 0; k < n && !st; ++k) st = rt_fast_model_step(F, e);
+    r->wall_s = rt_wall_seconds() - w0;
+    r->simulated_s = F->t - t0;
+    r->steps = F->steps, r->iterations = F->iterations, r->refreshes = F->refreshes;
+    r->states = F->O->N + 2 * F->B->nact;
+    return r->status = st;
+}
+
+/* the fast model on the shell's two events: the basis standing at 4000 N, the poster on it, the
+ * steady free rolling at 10 m/s and the cleat 4 x 200 mm (leading edge at 1.0 m, the carrier at
+ * x = 0, the road moving at -10 m/s: at tau = 0.1 s the axle is over road x = 1.0 m) */
+static void fast_runs(fast_results *R, const char *tyre_file, rotyre_road *poster, rotyre_road *cleat, double poster_T)
+{
+    memset(R, 0, sizeof *R);
+    rt_err e = {{0}};
+    rotyre_tyre *t = rotyre_tyre_new();
+    rotyre_road *flat = rotyre_road_new();
+    rt_rig rig;
+    rt_fast_basis B;
+    rt_fast_op O;
+    rt_rolling Rr;
+    memset(&rig, 0, sizeof rig), memset(&B, 0, sizeof B), memset(&O, 0, sizeof O), memset(&Rr, 0, sizeof Rr);
+    int st = rotyre_tyre_load(t, tyre_file) < 0 ? ROTYRE_E_ARG : ROTYRE_OK;
+    if (st) snprintf(e.msg, sizeof e.msg, "%.500s", rotyre_last_error(t));
+    double w0 = rt_wall_seconds();
+    if (!st) st = rt_rig_init(&rig, t, (const rt_road *)flat, 1, &e);
+    if (!st) st = rt_rig_inflate(&rig, &e);
+    if (!st) st = rt_rig_static_load(&rig, 4000.0, 0, NULL, NULL, NULL, &e);
+    R->preload_s = rt_wall_seconds() - w0;
+    rt_fast_opts fo;
+    rt_fast_opts_default(&fo);
+    if (!st) st = rt_fast_basis_build(&rig, &fo, &B, &e);
+    R->basis_build_s = B.build_s, R->basis = B.m, R->active = B.nact;
+    /* poster: standing */
+    rt_fast_model F;
+    memset(&F, 0, sizeof F);
+    w0 = rt_wall_seconds();
+    if (!st) st = rt_fast_op_standing(&O, &B, &rig, &e);
+    R->poster.op_s = rt_wall_seconds() - w0;
+    if (!st) st = rt_fast_model_init(&F, &O, &rig.md, (const rt_road *)poster, 0.0, 1e-4, &e);
+    if (!st) st = fast_run(&F, poster_T, &R->poster, &e);
+    rt_fast_model_free(&F);
+    rt_fast_op_free(&O);
+    /* cleat: rolling at 10 m/s, from tau = 0.05 s (0.05 s before the shell's t = 0) for 0.15 s */
+    w0 = rt_wall_seconds();
+    if (!st) st = rt_rolling_init(&Rr, t, NULL, &e);
+    rt_rolling_opts ro = {10.0, 4000.0, 0, 0};
+    if (!st) st = rt_rolling_solve(&Rr, &ro, &e);
+    if (!st) st = rt_fast_op_rolling(&O, &B, &Rr, &e);
+    R->cleat.op_s = rt_wall_seconds() - w0;
+    if (!st) st = rt_fast_model_init(&F, &O, &Rr.rig.md, (const rt_road *)cleat, 0.0, 1e-4, &e);
+    if (!st) st = fast_run(&F, 0.15, &R->cleat, &e);
+    rt_fast_model_free(&F);
+    rt_fast_op_free(&O);
+    rt_rolling_free(&Rr);
+    rt_fast_basis_free(&B);
+    rt_rig_free(&rig);
+    rotyre_road_free(flat);
+    rotyre_tyre_free(t);
+    R->status = st;
+    snprintf(R->msg, sizeof R->msg, "%.500s", st ? e.msg : "");
+}
+
 int main(int argc, char **argv)
 {
     rt_malloc_policy_for_programs(); /* base/malloc_policy.h */
@@ -79,7 +176,7 @@ int main(int argc, char **argv)
     rotyre_roll_opts o = {0};
     o.speed = 10, o.load = 4000, o.x0 = 0.45, o.duration = 0.1, o.rate = 10000, o.free_rim = 1, o.settle = 0.05;
     run(&res[0], tyre, road, &o);
-    rotyre_road_free(road);
+    rotyre_road *cleat_road = road;
     /* poster: pink noise 5-500 Hz, peak 1 mm, flat road on the moving ground body */
     road = rotyre_road_new();
     const int n = (int)(poster_T * 10000) + 1;
@@ -103,8 +200,14 @@ int main(int argc, char **argv)
     memset(&o, 0, sizeof o);
     o.speed = 0, o.load = 4000, o.duration = poster_T, o.rate = 10000, o.free_rim = 1, o.settle = 0.0;
     run(&res[1], tyre, road, &o);
-    rotyre_road_free(road);
     const double mem = peak_mb();
+    fast_results fr;
+    fast_runs(&fr, tyre, road, cleat_road, poster_T);
+    rotyre_road_free(road);
+    rotyre_road_free(cleat_road);
+    const double shell_ws[2] = {res[0].st.simulated_s > 0 ? (res[0].st.wall_s - res[0].st.preload_wall_s) / res[0].st.simulated_s : 0.0,
+                                res[1].st.simulated_s > 0 ? (res[1].st.wall_s - res[1].st.preload_wall_s) / res[1].st.simulated_s : 0.0};
+    const fast_result *fe[2] = {&fr.cleat, &fr.poster};
     if (json) {
         printf("{");
         for (int i = 0; i < 2; ++i) {
@@ -127,7 +230,19 @@ int main(int argc, char **argv)
                    st->wall_setup_s, st->wall_solve_s, st->residual_calls, st->linear_solves,
                    floor_per_simulated_s(st), st->states);
         }
-        printf(", \"peak_memory_MB\": %.1f, \"target_wall_per_simulated_s\": 10}\n", mem);
+        printf(", \"peak_memory_MB\": %.1f, \"target_wall_per_simulated_s\": 10", mem);
+        printf(", \"fast\": {\"status\": %d, \"basis_build_s\": %.4g, \"preload_wall_s\": %.4g, \"basis_vectors\": %d, "
+               "\"active_elements\": %d", fr.status, fr.basis_build_s, fr.preload_s, fr.basis, fr.active);
+        for (int i = 0; i < 2; ++i) {
+            const fast_result *f = fe[i];
+            const double ws = f->simulated_s > 0 ? f->wall_s / f->simulated_s : 0.0;
+            printf(", \"%s\": {\"status\": %d, \"operating_point_s\": %.4g, \"wall_s\": %.4g, \"simulated_s\": %.4g, "
+                   "\"wall_per_simulated_s\": %.4g, \"steps\": %ld, \"newton_iters\": %ld, \"refreshes\": %ld, "
+                   "\"states\": %d, \"shell_over_fast\": %.4g}",
+                   i ? "poster" : "cleat", f->status, f->op_s, f->wall_s, f->simulated_s, ws, f->steps, f->iterations,
+                   f->refreshes, f->states, ws > 0 ? shell_ws[i] / ws : 0.0);
+        }
+        printf("}}\n");
     } else {
         printf("transient speed, one core (target <= 10 wall s per simulated s, goal <= 5)\n");
         printf("%-20s %8s %8s %10s %11s %7s %7s %9s %7s %7s %7s %7s %9s %6s %6s %6s %6s\n", "run", "status",
@@ -166,6 +281,22 @@ int main(int argc, char **argv)
                "step; floor w/sim: wall s per simulated s with one residual and one solve per step at this\n"
                "step count (docs/theory.md 9.5)\n",
                mem);
+    }
+    if (!json) {
+        printf("\nfast model (docs/theory.md 19), one core: basis %d vectors, %d active elements, built in %.1f s "
+               "(after a %.1f s preload)\n", fr.basis, fr.active, fr.basis_build_s, fr.preload_s);
+        printf("%-20s %8s %8s %10s %10s %8s %7s %9s %12s %10s\n", "run", "status", "sim [s]", "wall/sim", "shell w/s",
+               "ratio", "steps", "iter/step", "refreshes", "op. [s]");
+        for (int i = 0; i < 2; ++i) {
+            const fast_result *f = fe[i];
+            const double ws = f->simulated_s > 0 ? f->wall_s / f->simulated_s : 0.0;
+            printf("%-20s %8s %8.4f %10.2f %10.1f %8.1f %7ld %9.2f %12ld %10.1f\n", res[i].name, rotyre_status_name(f->status),
+                   f->simulated_s, ws, shell_ws[i], ws > 0 ? shell_ws[i] / ws : 0.0, f->steps,
+                   f->steps ? (double)f->iterations / f->steps : 0.0, f->refreshes, f->op_s);
+        }
+        if (fr.status) printf("  %s\n", fr.msg);
+        printf("op.: the operating point (rolling: the steady free rolling at 10 m/s and its projection); the fast\n"
+               "poster's rim is fixed, its cleat starts from the steady state (the shell's from 0.05 s of settling)\n");
     }
     return 0;
 }
