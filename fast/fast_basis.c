@@ -14,7 +14,7 @@
 void rt_fast_opts_default(rt_fast_opts *o)
 {
     o->active_gap = 0.012;
-    o->krylov_blocks = 2;
+    o->krylov_blocks = 4;
     o->shape_tol = 0.03;
 }
 
@@ -265,8 +265,10 @@ int rt_fast_basis_build(rt_rig *rig, const rt_fast_opts *o, rt_fast_basis *B, rt
     }
     lu.nested_dissection = 1;
     if (!st && rt_lu_factor(&lu, nx, Ax_t.p, Ax_t.i, Ax_t.x, e)) st = rt_err_prefix(e, ROTYRE_E_SOLVER, "fast basis: the loaded tangent");
-    /* static shapes: K^-1 F for a unit force along each world axis on each active element */
-    const int np = 3 * B->nact, mmax = np * (1 + o->krylov_blocks);
+    /* static shapes: K^-1 F for a unit force along each world axis on each active element, and
+     * for the three spindle-force rows as loads (the output's side: the bead and sidewall
+     * shapes through which the contact's loads reach the rim, theory §19.2) */
+    const int np = 3 * B->nact + 3, mmax = np * (1 + o->krylov_blocks);
     if (!st) {
         X = malloc((size_t)nx * np * sizeof *X);
         Q = malloc((size_t)nx * mmax * sizeof *Q);
@@ -286,6 +288,18 @@ int rt_fast_basis_build(rt_rig *rig, const rt_fast_opts *o, rt_fast_basis *B, rt
             if (rt_lu_solve(&lu, Ax_t.x, b, x, 0, e)) st = rt_err_prefix(e, ROTYRE_E_SOLVER, "fast basis: static shape");
             for (int k = 0; k < nx; ++k) x[k] *= sq[k];
         }
+    }
+    for (int comp = 0; !st && comp < 3; ++comp) {
+        /* d(spindle force comp)/dx: the rim nodes' force rows of the last Jacobian (the carcass's;
+         * the contact does not load the rim) */
+        memset(b, 0, (size_t)nx * sizeof *b);
+        for (int col = 0; col < nx; ++col)
+            for (int q = J.ext_ptr[col]; q < J.ext_ptr[col + 1]; ++q)
+                if (J.ext_rows[q] % 3 == comp) b[col] += J.ext_val[q];
+        for (int k = 0; k < nx; ++k) b[k] = -b[k] / (sq[k] * sq[k]);
+        double *x = &X[(size_t)nx * (3 * B->nact + comp)];
+        if (rt_lu_solve(&lu, Ax_t.x, b, x, 0, e)) st = rt_err_prefix(e, ROTYRE_E_SOLVER, "fast basis: output shape");
+        for (int k = 0; k < nx; ++k) x[k] *= sq[k];
     }
     int m = 0, first = 0;
     if (!st) {

@@ -12,7 +12,7 @@
 typedef struct rt_fast_opts {
     double active_gap;  /* tread elements whose tip is within this gap of the road at the build
                            state (penetration > -active_gap) carry the contact [m]; default 0.012 */
-    int krylov_blocks;  /* K^-1 M blocks after the static shapes; default 2 */
+    int krylov_blocks;  /* K^-1 M blocks after the static shapes; default 4 */
     double shape_tol;   /* of a block's shapes, each at unit M-norm, the directions whose Gram
                            eigenvalues are above shape_tol^2 are kept; default 0.03 */
 } rt_fast_opts;

@@ -7,3 +7,9 @@ rotyre_add_test(test_fast_standing SOURCES test_fast_standing.c LIBS rotyre_fast
 # shell's transient (bench/transient's event)
 rotyre_add_test(test_fast_rolling SOURCES test_fast_rolling.c LIBS rotyre_fast rotyre_linear rotyre_core rotyre_roads rotyre_base
                 ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/205_55R16.tir ${ROTYRE_SOURCE_DIR}/data/roads/cleat_4x200.rdf)
+# the standing poster (pink noise, 2 s): the peaks of H1 against the shell's H1 of the
+# validation run (docs/validation/compare-poster, make validation)
+rotyre_add_test(test_fast_poster SOURCES test_fast_poster.c ${ROTYRE_SOURCE_DIR}/cli/poster_signal.c
+                LIBS rotyre_fast rotyre_linear rotyre_core rotyre_roads rotyre_base
+                ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/205_55R16.tir ${ROTYRE_SOURCE_DIR}/docs/validation/compare-poster/v0/h1.csv)
+target_include_directories(test_fast_poster PRIVATE ${ROTYRE_SOURCE_DIR}/cli)
