@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "circ_diff.h"
 #include "jacobian.h"
 #include "sparse_lu.h"
 #include "wall_clock.h"
@@ -16,6 +17,7 @@ void rt_fast_opts_default(rt_fast_opts *o)
     o->active_gap = 0.012;
     o->krylov_blocks = 4;
     o->shape_tol = 0.03;
+    o->transport_shapes = 0;
 }
 
 void rt_fast_basis_free(rt_fast_basis *B)
@@ -268,7 +270,7 @@ int rt_fast_basis_build(rt_rig *rig, const rt_fast_opts *o, rt_fast_basis *B, rt
     /* static shapes: K^-1 F for a unit force along each world axis on each active element, and
      * for the three spindle-force rows as loads (the output's side: the bead and sidewall
      * shapes through which the contact's loads reach the rim, theory §19.2) */
-    const int np = 3 * B->nact + 3, mmax = np * (1 + o->krylov_blocks);
+    const int np = 3 * B->nact + 3, mmax = np * (2 + o->krylov_blocks);
     if (!st) {
         X = malloc((size_t)nx * np * sizeof *X);
         Q = malloc((size_t)nx * mmax * sizeof *Q);
@@ -321,6 +323,33 @@ int rt_fast_basis_build(rt_rig *rig, const rt_fast_opts *o, rt_fast_basis *B, rt
         first = m;
         const int kept = orthonormal_append(Q, nx, m, X, cnt, o->shape_tol);
         if (kept < 0) st = rt_err_set(e, ROTYRE_E_NOMEM, "fast basis: out of memory (Krylov block)");
+        else m += kept;
+    }
+    /* the transport's closure: d/dtheta of the static shapes along the grid's circumferential
+     * lines (CENTRAL4, as the Eulerian description's on the positions, theory §15.1), so that a
+     * rolling operating point's transport of the footprint's shapes stays in the basis */
+    if (!st && o->transport_shapes) {
+        const int ns = B->nstatic, nc = mesh->nc;
+        double w[5];
+        rt_cdiff_stencil(RT_CDIFF_CENTRAL4, 1, w);
+        const double hth = 2.0 * M_PI / nc;
+        for (int j = 0; j < ns; ++j) {
+            const double *q = &Q[(size_t)nx * j];
+            double *x = &X[(size_t)nx * j];
+            for (int f = 0; f < mesh->nfree; ++f) {
+                const int id = mesh->node_of_free[f], i = id % nc, jr = id / nc;
+                for (int c = 0; c < 3; ++c) {
+                    double d = 0.0;
+                    for (int k = -2; k <= 2; ++k) {
+                        const int fn = mesh->free_of_node[rt_node_id(mesh, i + k, jr)];
+                        if (fn >= 0 && w[k + 2] != 0.0) d += w[k + 2] * q[3 * fn + c] / sq[3 * fn + c];
+                    }
+                    x[3 * f + c] = d / hth * sq[3 * f + c];
+                }
+            }
+        }
+        const int kept = orthonormal_append(Q, nx, m, X, ns, o->shape_tol);
+        if (kept < 0) st = rt_err_set(e, ROTYRE_E_NOMEM, "fast basis: out of memory (transport shapes)");
         else m += kept;
     }
     /* reduced matrices, the basis unscaled, its rows at the active nodes, the spindle rows */

@@ -15,6 +15,8 @@ typedef struct rt_fast_opts {
     int krylov_blocks;  /* K^-1 M blocks after the static shapes; default 4 */
     double shape_tol;   /* of a block's shapes, each at unit M-norm, the directions whose Gram
                            eigenvalues are above shape_tol^2 are kept; default 0.03 */
+    int transport_shapes; /* 1: d/dtheta of the static shapes too (the transport's closure, for rolling
+                             manoeuvres: toe's Mz, theory §19.3; about 100 vectors more); default 0 */
 } rt_fast_opts;
 
 /** The defaults above. */

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "rotyre/rotyre.h"
+#include "vec3.h"
 
 /* Newton stops when no active node moves by more than this in an iteration [m] and no bristle
  * deflection changes by more than RT_FAST_BRISTLE_TOL */
@@ -22,7 +23,7 @@ void rt_fast_model_free(rt_fast_model *F)
     if (!F) return;
     free(F->q), free(F->q1), free(F->zb), free(F->tread), free(F->x), free(F->v), free(F->f), free(F->zb_new);
     free(F->zb_in), free(F->g), free(F->res), free(F->u), free(F->qi), free(F->lu1), free(F->lu2), free(F->piv1);
-    free(F->piv2), free(F->hints);
+    free(F->piv2), free(F->hints), free(F->qn), free(F->zn), free(F->ur);
     memset(F, 0, sizeof *F);
 }
 
@@ -48,15 +49,17 @@ int rt_fast_model_init(rt_fast_model *F, const rt_fast_op *O, const rt_model *md
     F->q = calloc((size_t)N, sizeof *F->q), F->q1 = calloc((size_t)N, sizeof *F->q1);
     F->qi = malloc((size_t)N * sizeof *F->qi), F->res = malloc((size_t)N * sizeof *F->res);
     F->g = malloc((size_t)m * sizeof *F->g), F->u = malloc(3 * (size_t)B->nnode * sizeof *F->u);
+    F->ur = malloc(3 * (size_t)B->nnode * sizeof *F->ur);
     F->zb = malloc(2 * (size_t)(na ? na : 1) * sizeof *F->zb), F->zb_new = malloc(2 * (size_t)(na ? na : 1) * sizeof *F->zb_new);
     F->zb_in = malloc(2 * (size_t)(na ? na : 1) * sizeof *F->zb_in);
+    F->qn = malloc((size_t)N * sizeof *F->qn), F->zn = malloc(2 * (size_t)(na ? na : 1) * sizeof *F->zn);
     F->tread = calloc((size_t)(na ? na : 1), sizeof *F->tread), F->hints = calloc((size_t)(na ? na : 1), sizeof *F->hints);
     F->x = malloc(3 * (size_t)nall * sizeof *F->x), F->v = malloc(3 * (size_t)nall * sizeof *F->v);
     F->f = calloc(3 * (size_t)nall, sizeof *F->f);
     F->lu1 = malloc((size_t)N * N * sizeof *F->lu1), F->lu2 = malloc((size_t)N * N * sizeof *F->lu2);
     F->piv1 = malloc((size_t)N * sizeof *F->piv1), F->piv2 = malloc((size_t)N * sizeof *F->piv2);
     if (!F->q || !F->q1 || !F->qi || !F->res || !F->g || !F->u || !F->zb || !F->zb_new || !F->zb_in || !F->tread ||
-        !F->hints || !F->x || !F->v || !F->f || !F->lu1 || !F->lu2 || !F->piv1 || !F->piv2) {
+        !F->hints || !F->x || !F->v || !F->f || !F->lu1 || !F->lu2 || !F->piv1 || !F->piv2 || !F->qn || !F->zn || !F->ur) {
         rt_fast_model_free(F);
         return rt_err_set(e, ROTYRE_E_NOMEM, "fast model: out of memory (%d states, %d elements)", N, na);
     }
@@ -68,7 +71,18 @@ int rt_fast_model_init(rt_fast_model *F, const rt_fast_op *O, const rt_model *md
         return rt_err_set(e, ROTYRE_E_SOLVER, "fast model: the iteration matrix is singular");
     }
     memcpy(F->spindle, O->out0, sizeof F->spindle);
+    rt_fast_model_set_carrier(F, NULL, NULL, NULL, NULL);
     return ROTYRE_OK;
+}
+
+void rt_fast_model_set_carrier(rt_fast_model *F, const double Q[9], const double d[3], const double v[3],
+                               const double w[3])
+{
+    static const double ident[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, zero[3] = {0, 0, 0};
+    memcpy(F->carrier_Q, Q ? Q : ident, sizeof F->carrier_Q);
+    memcpy(F->carrier_d, d ? d : zero, sizeof F->carrier_d);
+    memcpy(F->carrier_v, v ? v : zero, sizeof F->carrier_v);
+    memcpy(F->carrier_w, w ? w : zero, sizeof F->carrier_w);
 }
 
 /* The active elements' nodes at the reduced state q, their contact forces at time t (bristles
@@ -81,15 +95,28 @@ static int contact_eval(rt_fast_model *F, double t, const double *q, double hb, 
     const rt_model *md = F->md;
     const int m = B->m, nn = 3 * B->nnode;
     double *u = F->u;
-    cblas_dgemv(CblasColMajor, CblasNoTrans, nn, m, 1.0, B->phin, nn, q, 1, 0.0, u, 1);
-    for (int a = 0; a < B->nnode; ++a) {
-        const int id = B->node[a];
-        for (int k = 0; k < 3; ++k) F->x[3 * id + k] = O->x0[3 * id + k] + u[3 * a + k] + (k == 2 ? F->axle_shift : 0.0);
-    }
+    /* the slots in the carrier's frame (the operating point's world frame), then moved with the
+     * carrier: x = centre + d + Q r, v = v_d + w x Q r + Q v_c with r = x_c - centre */
+    const double *Q = F->carrier_Q;
+    double *r = F->ur;
+    cblas_dgemv(CblasColMajor, CblasNoTrans, nn, m, 1.0, B->phin, nn, q, 1, 0.0, r, 1);
     cblas_dgemv(CblasColMajor, CblasNoTrans, nn, m, 1.0, B->phin, nn, &q[m], 1, 0.0, u, 1);
+    if (O->tn) cblas_dgemv(CblasColMajor, CblasNoTrans, nn, m, 1.0, O->tn, nn, q, 1, 1.0, u, 1);
     for (int a = 0; a < B->nnode; ++a) {
         const int id = B->node[a];
-        for (int k = 0; k < 3; ++k) F->v[3 * id + k] = O->v0[3 * id + k] + u[3 * a + k], F->f[3 * id + k] = 0.0;
+        double rc[3], vc[3], rw[3], vw[3], wr[3];
+        for (int k = 0; k < 3; ++k) {
+            rc[k] = O->x0[3 * id + k] + r[3 * a + k] - O->centre[k];
+            vc[k] = O->v0[3 * id + k] + u[3 * a + k];
+        }
+        matv3(Q, rc, rw);
+        matv3(Q, vc, vw);
+        cross3(F->carrier_w, rw, wr);
+        for (int k = 0; k < 3; ++k) {
+            F->x[3 * id + k] = O->centre[k] + F->carrier_d[k] + rw[k];
+            F->v[3 * id + k] = F->carrier_v[k] + wr[k] + vw[k];
+            F->f[3 * id + k] = 0.0;
+        }
     }
     /* the road's own ground body, moving under the carrier at the operating point's road speed */
     rt_ground_state gs;
@@ -97,8 +124,13 @@ static int contact_eval(rt_fast_model *F, double t, const double *q, double hb, 
     for (int k = 0; k < 3; ++k) gs.pos[k] += O->road_vel[k] * t, gs.vel[k] += O->road_vel[k];
     const int st = tread_contact_step(&md->mesh, md->p, F->road, &gs, t, B->nact, B->act, F->x, F->v, zb_in, hb,
                                       F->hints, F->f, F->zb_new, F->tread, &F->contact);
-    for (int a = 0; a < B->nnode; ++a)
-        for (int k = 0; k < 3; ++k) u[3 * a + k] = F->f[3 * B->node[a] + k] - O->f0[3 * B->node[a] + k];
+    /* the forces back in the carrier's frame, less the operating point's */
+    for (int a = 0; a < B->nnode; ++a) {
+        const int id = B->node[a];
+        double fc[3];
+        mattv3(Q, &F->f[3 * id], fc);
+        for (int k = 0; k < 3; ++k) u[3 * a + k] = fc[k] - O->f0[3 * id + k];
+    }
     cblas_dgemv(CblasColMajor, CblasTrans, nn, m, 1.0, B->phin, nn, u, 1, 0.0, F->g, 1);
     return st;
 }
@@ -180,11 +212,7 @@ int rt_fast_model_step(rt_fast_model *F, rt_err *e)
     /* the known part of the BDF formula and the predictor */
     double *qb = F->qi;
     for (int k = 0; k < N; ++k) qb[k] = bdf2 ? (4.0 * F->q[k] - F->q1[k]) / 3.0 : F->q[k];
-    double *q = malloc((size_t)N * sizeof *q), *z = malloc((size_t)(n2 ? n2 : 1) * sizeof *z);
-    if (!q || !z) {
-        free(q), free(z);
-        return rt_err_set(e, ROTYRE_E_NOMEM, "fast model: out of memory");
-    }
+    double *q = F->qn, *z = F->zn;
     for (int k = 0; k < N; ++k) q[k] = bdf2 ? 2.0 * F->q[k] - F->q1[k] : F->q[k];
     memcpy(z, F->zb, (size_t)n2 * sizeof *z);
     int st = ROTYRE_OK, it;
@@ -239,7 +267,6 @@ int rt_fast_model_step(rt_fast_model *F, rt_err *e)
         F->steps++;
         spindle_eval(F);
     }
-    free(q), free(z);
     return st;
 }
 
@@ -258,7 +285,8 @@ int rt_fast_model_static(rt_fast_model *F, double dz, rt_err *e)
         if (LAPACKE_dgetrf(LAPACK_COL_MAJOR, m, m, K, m, piv) != 0)
             st = rt_err_set(e, ROTYRE_E_SOLVER, "fast model static: the static stiffness is singular");
     }
-    F->axle_shift = dz;
+    const double d[3] = {0.0, 0.0, dz};
+    rt_fast_model_set_carrier(F, NULL, d, NULL, NULL);
     memset(&F->q[m], 0, (size_t)(N - m) * sizeof *F->q);
     memcpy(F->zb, O->zb0, 2 * (size_t)B->nact * sizeof *F->zb);
     const int maxit = 200;

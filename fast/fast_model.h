@@ -24,13 +24,19 @@ typedef struct rt_fast_model {
     double *q, *q1;           /* reduced state at t and at t - h (N each) */
     double *zb;               /* bristle deflections, 2 per active element, at t */
     double spindle[6];        /* spindle force and moment, carrier axes, at t */
-    double axle_shift;        /* a static vertical offset of the axle from the operating point [m] */
+    /* the carrier's pose relative to the operating point's: a slot at x (operating point's world
+     * frame) is at centre + d + Q (x - centre), centre the operating point's wheel centre
+     * (rt_fast_model_set_carrier; at init Q = I, d = 0, at rest) */
+    double carrier_Q[9];      /* rotation, column-major */
+    double carrier_d[3];      /* displacement of the wheel centre [m] */
+    double carrier_v[3];      /* its velocity [m/s] */
+    double carrier_w[3];      /* the carrier's angular velocity, world [rad/s] */
     rt_contact_totals contact;
     rt_tread_state *tread;    /* per active element, at t */
     long steps, iterations, refreshes; /* refreshes: of the iteration matrix at a moved footprint */
     /* work */
     double *x, *v, *f;        /* all-node positions, velocities, contact forces */
-    double *zb_new, *zb_in, *g, *res, *u, *qi;
+    double *zb_new, *zb_in, *g, *res, *u, *ur, *qi, *qn, *zn;
     double *lu1, *lu2;        /* N x N LUs of the backward-Euler and BDF2 iteration matrices */
     lapack_int *piv1, *piv2;
     rt_road_hint *hints;
@@ -41,12 +47,22 @@ int rt_fast_model_init(rt_fast_model *F, const rt_fast_op *O, const rt_model *md
                        double h, rt_err *e);
 void rt_fast_model_free(rt_fast_model *F);
 
+/**
+ * The carrier's pose from now on, relative to the operating point's (see carrier_Q): the
+ * contact's kinematics follow it exactly; the carcass stays linear in the carrier's frame and
+ * the carrier's accelerations do not load it (a steady camber, toe or height). Q NULL: identity;
+ * d, v, w NULL: zero.
+ */
+void rt_fast_model_set_carrier(rt_fast_model *F, const double Q[9], const double d[3], const double v[3],
+                               const double w[3]);
+
 /** Advance by one step h. Returns ROTYRE_OK, the road's status, or ROTYRE_E_SOLVER. */
 int rt_fast_model_step(rt_fast_model *F, rt_err *e);
 
 /**
- * Static equilibrium of a standing operating point with the axle moved up by dz (bristles at
- * rest; the ground as at F->t). Sets the state (at rest) and the outputs.
+ * Static equilibrium of a standing operating point with the axle moved up by dz (the carrier
+ * otherwise at the operating point's pose; bristles at rest; the ground as at F->t). Sets the
+ * state (at rest) and the outputs.
  */
 int rt_fast_model_static(rt_fast_model *F, double dz, rt_err *e);
 

@@ -1,6 +1,7 @@
 /* The fast model's operating point: the reduced first-order carcass (docs/theory.md §19.3). */
 #include "fast_operator.h"
 
+#include <cblas.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -12,7 +13,7 @@ void rt_fast_op_free(rt_fast_op *O)
 {
     if (!O) return;
     free(O->A), free(O->Ac), free(O->x0), free(O->v0), free(O->f0), free(O->zb0), free(O->C);
-    free(O->tp), free(O->ti), free(O->tw), free(O->tc);
+    free(O->tp), free(O->ti), free(O->tw), free(O->tc), free(O->tn);
     memset(O, 0, sizeof *O);
 }
 
@@ -52,6 +53,7 @@ int rt_fast_op_standing(rt_fast_op *O, const rt_fast_basis *B, rt_rig *rig, rt_e
     for (int a = 0; a < B->nact; ++a)
         for (int q = 0; q < 2; ++q) O->zb0[2 * a + q] = rig->y[md->off_zb + 2 * B->act[a] + q];
     memcpy(O->out0, B->spindle0, sizeof O->out0);
+    memcpy(O->centre, rig->md.rim.c, sizeof O->centre);
     for (int j = 0; j < m; ++j)
         for (int r = 0; r < 6; ++r) O->C[6 * j + r] = B->sx[6 * j + r], O->C[6 * (m + j) + r] = B->sv[6 * j + r];
     return ROTYRE_OK;
@@ -200,6 +202,52 @@ static int bristle_transport(rt_fast_op *O, const rt_euler *E, const double *y)
     return 0;
 }
 
+/* O->tn: the positions' transport at the active nodes outside the basis. D Phi along the
+ * position lines (CENTRAL4), its M-projection on the basis taken off, at the active nodes' rows */
+static int position_transport(rt_fast_op *O, const rt_euler *E)
+{
+    const rt_fast_basis *B = O->B;
+    const rt_model *md = E->md;
+    const int nx = B->nx, m = B->m, nn = 3 * B->nnode;
+    double *DP = calloc((size_t)nx * m, sizeof *DP), *P = calloc((size_t)m * m, sizeof *P);
+    double *MP = malloc((size_t)nx * m * sizeof *MP), *in = malloc((size_t)md->mesh.nc * 2 * sizeof *in);
+    O->tn = malloc((size_t)nn * m * sizeof *O->tn);
+    if (!DP || !P || !MP || !in || !O->tn) {
+        free(DP), free(P), free(MP), free(in);
+        return -1;
+    }
+    double *out = &in[md->mesh.nc];
+    const int flow = E->omega0 >= 0 ? 1 : -1;
+    for (int l = 0; l < E->nline; ++l) {
+        const rt_euler_line *L = &E->lines[l];
+        const int s0 = E->off[L->start];
+        if (s0 < md->off_x || s0 >= md->off_x + nx || L->len > md->mesh.nc) continue;
+        for (int j = 0; j < m; ++j) {
+            const double *p = &B->phi[(size_t)nx * j];
+            for (int k = 0; k < L->len; ++k) in[k] = p[E->off[L->start + k] - md->off_x], out[k] = 0.0;
+            rt_cdiff_apply(L->kind, flow, L->len, L->h, in, 1, out, 1, 1.0);
+            for (int k = 0; k < L->len; ++k) DP[(size_t)nx * j + E->off[L->start + k] - md->off_x] = out[k];
+        }
+    }
+    /* P = Phi^T M D Phi */
+    for (int f = 0; f < md->mesh.nfree; ++f)
+        for (int q = 0; q < 3; ++q) {
+            const double w = md->mesh.mass[md->mesh.node_of_free[f]];
+            for (int j = 0; j < m; ++j) MP[(size_t)nx * j + 3 * f + q] = w * B->phi[(size_t)nx * j + 3 * f + q];
+        }
+    cblas_dgemm(CblasColMajor, CblasTrans, CblasNoTrans, m, m, nx, 1.0, MP, nx, DP, nx, 0.0, P, m);
+    /* tn = Omega0 (D Phi at the active rows - Phi_n P) */
+    for (int j = 0; j < m; ++j)
+        for (int a = 0; a < B->nnode; ++a) {
+            const int fi = md->mesh.free_of_node[B->node[a]];
+            for (int q = 0; q < 3; ++q)
+                O->tn[(size_t)nn * j + 3 * a + q] = fi >= 0 ? E->omega0 * DP[(size_t)nx * j + 3 * fi + q] : 0.0;
+        }
+    cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, nn, m, m, -E->omega0, B->phin, nn, P, m, 1.0, O->tn, nn);
+    free(DP), free(P), free(MP), free(in);
+    return 0;
+}
+
 int rt_fast_op_rolling(rt_fast_op *O, const rt_fast_basis *B, rt_rolling *R, rt_err *e)
 {
     rt_euler *E = &R->E;
@@ -242,6 +290,7 @@ int rt_fast_op_rolling(rt_fast_op *O, const rt_fast_basis *B, rt_rolling *R, rt_
             memcpy(O->x0, md->x, 3 * (size_t)B->nall * sizeof *O->x0);
             memcpy(O->v0, md->v, 3 * (size_t)B->nall * sizeof *O->v0);
             memcpy(O->f0, md->fc, 3 * (size_t)B->nall * sizeof *O->f0);
+            memcpy(O->centre, md->rim.c, sizeof O->centre);
             for (int a = 0; a < B->nact; ++a)
                 for (int q = 0; q < 2; ++q) O->zb0[2 * a + q] = R->y[md->off_zb + 2 * B->act[a] + q];
         }
@@ -251,7 +300,8 @@ int rt_fast_op_rolling(rt_fast_op *O, const rt_fast_basis *B, rt_rolling *R, rt_
         E->pin_rim = pin;
         free(F);
     }
-    if (!st && bristle_transport(O, E, R->y)) st = rt_err_set(e, ROTYRE_E_NOMEM, "fast operating point: out of memory");
+    if (!st && (bristle_transport(O, E, R->y) || position_transport(O, E)))
+        st = rt_err_set(e, ROTYRE_E_NOMEM, "fast operating point: out of memory");
     if (st) {
         rt_fast_op_free(O);
         return st;

@@ -25,8 +25,13 @@ typedef struct rt_fast_op {
     double *f0;           /* contact forces there, 3 per node */
     double *zb0;          /* bristle deflections there, 2 per active element */
     double out0[6];       /* spindle force and moment there, carrier axes */
+    double centre[3];     /* the wheel centre there, world [m] */
     double *C;            /* 6 x N: their derivatives by q */
     double omega0;        /* transport spin [rad/s] (0 standing) */
+    /* rolling: 3 nnode x m, the transport of the positions at the active nodes that the basis
+     * leaves out, Omega0 (D Phi - Phi Phi^T M D Phi) at their rows: the contact's material
+     * velocities are v0 + Phi_n zeta + tn eta (NULL standing; theory §19.3) */
+    double *tn;
     double speed;         /* road speed under the carrier [m/s] */
     double road_vel[3];   /* the road's motion under the carrier (world): -speed along the heading when
                              rolling, 0 standing; added to the road's own ground body (a poster's) */

@@ -13,3 +13,8 @@ rotyre_add_test(test_fast_poster SOURCES test_fast_poster.c ${ROTYRE_SOURCE_DIR}
                 LIBS rotyre_fast rotyre_linear rotyre_core rotyre_roads rotyre_base
                 ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/205_55R16.tir ${ROTYRE_SOURCE_DIR}/docs/validation/compare-poster/v0/h1.csv)
 target_include_directories(test_fast_poster PRIVATE ${ROTYRE_SOURCE_DIR}/cli)
+# camber 2 deg and toe 1 deg at 10 m/s against the shell's transient (validation: the shell runs
+# 0.3 s twice, about 7 min)
+rotyre_add_test(test_fast_slip SOURCES test_fast_slip.c LIBS rotyre_fast rotyre_linear rotyre_core rotyre_roads rotyre_base
+                ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/205_55R16.tir)
+set_tests_properties(test_fast_slip PROPERTIES LABELS validation)
