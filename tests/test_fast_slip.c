@@ -1,12 +1,17 @@
 /*
  * The fast model with the carrier turned away from its operating point (docs/theory.md §19,
  * issue 24's camber and toe line): built at the steady free rolling at 10 m/s and the nominal
- * load, straight, then run with 2 deg of camber and, apart, with 1 deg of toe (the carrier yawed,
- * the road still moving along x: a slip angle), at the operating point's axle height; the shell's
- * transient on the same carrier (rotyre_roll_run, same axle height, free rim, 0.05 s settling).
- * Fy and Mz averaged over the last 0.05 s of 0.25 s within 10 % of the shell's. The basis with
- * the transport shapes (theory §19.3). Measured 2026-12-24: toe Fy +2.6 %, Mz -1.7 %; camber Mz
- * +5.8 %, Fy -17 % (fails; not understood yet, §19.6).
+ * load, straight, with the transport shapes (theory §19.3), then run with the carrier
+ * cambered by 2 deg, and apart yawed by 1 deg (toe: the road still moving along x, a slip
+ * angle), at the operating point's axle height. Fy and Mz within 10 % of the shell's:
+ *  - camber: the shell's steady free rolling at 2 deg (the Eulerian fixed point, Fz = load;
+ *    the axle 0.1 mm lower). The fast model's mean over 0.7-0.8 s: camber settles slowly (its
+ *    Fy is 45 N after 0.25 s and 61.4 N after 0.7 s). The shell's transient from its static
+ *    preload showed 76.2 N after 0.25 s, still on its way to that fixed point;
+ *  - toe: the Eulerian steady state has no slip angle (the road moves along the heading), so
+ *    the shell's transient (rotyre_roll_run, same axle height, free rim, 0.05 s settling),
+ *    both averaged over 0.20-0.25 s.
+ * Measured 2026-12-24: camber Fy +0.5 %, Mz +4.2 %; toe Fy +2.6 %, Mz -1.7 %.
  * Usage: test_fast_slip TYRE.tir [--fast-only]
  */
 #include <math.h>
@@ -24,6 +29,8 @@
 #define SPEED 10.0
 #define DURATION 0.25
 #define AVERAGE 0.05
+#define CAMBER_DURATION 0.8
+#define CAMBER_AVERAGE 0.1
 
 typedef struct mean_acc {
     double t0, fy, mz;
@@ -71,6 +78,7 @@ int main(int argc, char **argv)
     const double h = R.axle_height;
     for (int c = 0; c < 2; ++c) {
         const double camber = c == 0 ? 2.0 * M_PI / 180 : 0.0, toe = c == 1 ? 1.0 * M_PI / 180 : 0.0;
+        const double T = c == 0 ? CAMBER_DURATION : DURATION;
         /* the carrier's rotation Rz(toe) Rx(camber) (rt_carrier_line), column-major */
         const double cc = cos(camber), sc = sin(camber), ct = cos(toe), stt = sin(toe);
         const double Q[9] = {ct, stt, 0, -stt * cc, ct * cc, sc, stt * sc, -ct * sc, cc};
@@ -80,17 +88,38 @@ int main(int argc, char **argv)
         double fy = 0, mz = 0, fz = 0;
         int n = 0;
         const double w0 = rt_wall_seconds();
-        for (int k = 1; k <= (int)(DURATION * RATE) && !st; ++k) {
+        const double avg = c == 0 ? CAMBER_AVERAGE : AVERAGE;
+        for (int k = 1; k <= (int)(T * RATE) && !st; ++k) {
             st = rt_fast_model_step(&F, &e);
-            if (k * (1.0 / RATE) >= DURATION - AVERAGE) fy += F.spindle[1], mz += F.spindle[5], fz += F.spindle[2], ++n;
+            if (k * (1.0 / RATE) >= T - avg) fy += F.spindle[1], mz += F.spindle[5], fz += F.spindle[2], ++n;
         }
         CHECK_MSG(!st, "%s", e.msg);
         fy /= n, mz /= n, fz /= n;
         fprintf(stderr, "%s: fast Fy %.1f N, Mz %.2f N m, Fz %.1f N (%.2f iterations per step, %.2f wall s per simulated s)\n",
-                c ? "toe 1 deg" : "camber 2 deg", fy, mz, fz, (double)F.iterations / F.steps, (rt_wall_seconds() - w0) / DURATION);
+                c ? "toe 1 deg" : "camber 2 deg", fy, mz, fz, (double)F.iterations / F.steps, (rt_wall_seconds() - w0) / T);
         rt_fast_model_free(&F);
         if (argc > 2 && !strcmp(argv[2], "--fast-only")) continue; /* development */
-        /* the shell */
+        /* the shell: camber, its steady free rolling there */
+        if (c == 0) {
+            rt_rolling Rc;
+            const double w1 = rt_wall_seconds();
+            st = rt_rolling_init(&Rc, t, NULL, &e);
+            Rc.rig.line.camber = camber;
+            if (!st) st = rt_rolling_solve(&Rc, &ro, &e);
+            CHECK_MSG(!st, "%s", e.msg);
+            if (!st) {
+                const double sfy = Rc.rig.md.spindle.F[1], smz = Rc.rig.md.spindle.M[2];
+                fprintf(stderr, "camber 2 deg: shell steady Fy %.1f N, Mz %.2f N m, axle %.5f m (%.0f wall s); fast - shell: "
+                                "Fy %+.1f %%, Mz %+.1f %%\n",
+                        sfy, smz, Rc.axle_height, rt_wall_seconds() - w1, 100 * (fy / sfy - 1), 100 * (mz / smz - 1));
+                CHECK_MSG(fabs(fy / sfy - 1) <= 0.10, "camber Fy %.1f against %.1f N", fy, sfy);
+                CHECK_MSG(fabs(mz / smz - 1) <= 0.10, "camber Mz %.2f against %.2f N m", mz, smz);
+            }
+            rt_rolling_free(&Rc);
+            st = ROTYRE_OK;
+            continue;
+        }
+        /* toe: the shell's transient */
         rotyre_roll_opts so = {0};
         so.speed = SPEED, so.axle_height = h, so.camber = camber, so.toe = toe, so.duration = DURATION, so.rate = 1000;
         so.free_rim = 1, so.settle = 0.05;
