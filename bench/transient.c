@@ -113,9 +113,7 @@ static void fast_runs(fast_results *R, const char *tyre_file, rotyre_road *poste
     int st = rotyre_tyre_load(t, tyre_file) < 0 ? ROTYRE_E_ARG : ROTYRE_OK;
     if (st) snprintf(e.msg, sizeof e.msg, "%.500s", rotyre_last_error(t));
     double w0 = rt_wall_seconds();
-    if (!st) st = rt_rig_init(&rig, t, (const rt_road *)flat, 1, &e);
-    if (!st) st = rt_rig_inflate(&rig, &e);
-    if (!st) st = rt_rig_static_load(&rig, 4000.0, 0, NULL, NULL, NULL, &e);
+    if (!st) st = rt_fast_rig_preload(&rig, t, (const rt_road *)flat, 4000.0, &e);
     R->preload_s = rt_wall_seconds() - w0;
     rt_fast_opts fo;
     rt_fast_opts_default(&fo);

@@ -198,6 +198,16 @@ static int active_set(rt_fast_basis *B, const rt_model *md, double gap)
     return 0;
 }
 
+int rt_fast_rig_preload(rt_rig *rig, rotyre_tyre *t, const rt_road *road, double load, rt_err *e)
+{
+    int st = rt_rig_init(rig, t, road, 1, e);
+    if (st) return st;
+    st = rt_rig_inflate(rig, e);
+    if (!st) st = rt_rig_static_load(rig, load, 0, NULL, NULL, NULL, e);
+    if (st) rt_rig_free(rig);
+    return st;
+}
+
 int rt_fast_basis_build(rt_rig *rig, const rt_fast_opts *o, rt_fast_basis *B, rt_err *e)
 {
     const double wall0 = rt_wall_seconds();

@@ -46,6 +46,12 @@ typedef struct rt_fast_basis {
 } rt_fast_basis;
 
 /**
+ * The rig a basis is built on: the tyre t on road (inner friction on, as in the transient),
+ * inflated and statically loaded to `load` [N]. On failure the rig is freed.
+ */
+int rt_fast_rig_preload(rt_rig *rig, rotyre_tyre *t, const rt_road *road, double load, rt_err *e);
+
+/**
  * Build the basis at the rig's current static equilibrium (rig->y; axle fixed, rim not
  * rotating). The rig's model is used for evaluations and left at that state. Returns
  * ROTYRE_OK, or a status with the reason in e.

@@ -67,9 +67,7 @@ int main(int argc, char **argv)
     if (!z) return 1;
     rt_err e = {{0}};
     rt_rig rig;
-    int st = rt_rig_init(&rig, t, (const rt_road *)road, 1, &e);
-    if (!st) st = rt_rig_inflate(&rig, &e);
-    if (!st) st = rt_rig_static_load(&rig, 4000.0, 0, NULL, NULL, NULL, &e);
+    int st = rt_fast_rig_preload(&rig, t, (const rt_road *)road, 4000.0, &e);
     rt_fast_opts o;
     rt_fast_opts_default(&o);
     rt_fast_basis B;

@@ -56,9 +56,7 @@ int main(int argc, char **argv)
     rt_err e = {{0}};
     rotyre_road *flat = rotyre_road_new();
     rt_rig rig;
-    int st = rt_rig_init(&rig, t, (const rt_road *)flat, 1, &e);
-    if (!st) st = rt_rig_inflate(&rig, &e);
-    if (!st) st = rt_rig_static_load(&rig, load, 0, NULL, NULL, NULL, &e);
+    int st = rt_fast_rig_preload(&rig, t, (const rt_road *)flat, load, &e);
     rt_fast_opts o;
     rt_fast_opts_default(&o);
     o.transport_shapes = 1; /* the transport's closure: toe's Mz needs it (theory §19.3) */

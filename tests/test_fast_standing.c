@@ -54,9 +54,7 @@ int main(int argc, char **argv)
     rotyre_road *road = rotyre_road_new();
     rt_err e = {{0}};
     rt_rig rig;
-    int st = rt_rig_init(&rig, t, (const rt_road *)road, 1, &e);
-    if (!st) st = rt_rig_inflate(&rig, &e);
-    if (!st) st = rt_rig_static_load(&rig, t->p.nominal_load, 0, NULL, NULL, NULL, &e);
+    int st = rt_fast_rig_preload(&rig, t, (const rt_road *)road, t->p.nominal_load, &e);
     CHECK_MSG(!st, "%s", e.msg);
     if (st) return 1;
     rt_model *md = &rig.md;
