@@ -131,13 +131,21 @@ static void describe_json(const rotyre_tyre *t, rt_buf *b)
     rt_buf_printf(b, "{\n  \"source\": ");
     rt_buf_json_string(b, p->source);
     rt_buf_printf(b, ",\n  \"model\": \"%s\",\n  \"road_source\": \"%s\",\n  \"units\": \"SI (m, N, kg, s, rad, Pa)\",\n",
-                  p->model == RT_MODEL_SHELL ? "SHELL" : "LINEAR", p->road_source == RT_ROAD_SOURCE_HOST ? "HOST" : "FILE");
+                  p->model == RT_MODEL_SHELL ? "SHELL" : p->model == RT_MODEL_FAST ? "FAST" : "LINEAR",
+                  p->road_source == RT_ROAD_SOURCE_HOST ? "HOST" : "FILE");
     rt_buf_printf(b, "  \"linear_model_file\": ");
     rt_buf_json_string(b, p->linear_model_file);
     rt_buf_printf(b, ",\n  \"linear_load_N\": ");
     rt_buf_json_number(b, p->linear_load > 0 ? p->linear_load : p->nominal_load);
     rt_buf_printf(b, ",\n  \"linear_speed_mps\": ");
     rt_buf_json_number(b, p->linear_speed);
+    rt_buf_printf(b, ",\n  \"fast_load_N\": ");
+    rt_buf_json_number(b, p->fast_load > 0 ? p->fast_load : p->nominal_load);
+    rt_buf_printf(b, ",\n  \"fast_speed_mps\": ");
+    rt_buf_json_number(b, p->fast_speed);
+    rt_buf_printf(b, ",\n  \"fast_time_step_s\": ");
+    rt_buf_json_number(b, p->fast_time_step);
+    rt_buf_printf(b, ",\n  \"fast_transport_shapes\": %d", p->fast_transport_shapes);
     rt_buf_printf(b, ",\n  \"linear_time_step_s\": ");
     rt_buf_json_number(b, p->linear_time_step);
     rt_buf_printf(b, ",\n  \"linear_integrator\": \"%s\"", p->linear_modal ? "MODAL" : "IMPLICIT");
@@ -258,7 +266,9 @@ static void describe_text(const rotyre_tyre *t, rt_buf *b)
     const rt_tyre_params *p = &t->p;
     const rt_tyre_derived *d = &t->d;
     rt_buf_printf(b, "tyre property file  %s\nmodel               %s\n\n", p->source,
-                  p->model == RT_MODEL_SHELL ? "SHELL (nonlinear structural shell)" : "LINEAR (linearised model)");
+                  p->model == RT_MODEL_SHELL  ? "SHELL (nonlinear structural shell)"
+                  : p->model == RT_MODEL_FAST ? "FAST (reduced shell, nonlinear contact)"
+                                              : "LINEAR (linearised model)");
     rt_buf_printf(b, "%-28s %14s  %s\n", "parameter", "value", "unit");
 #define ROW(name, v, unit) rt_buf_printf(b, "%-28s %14.6g  %s\n", name, (double)(v), unit)
     ROW("unloaded radius", p->unloaded_radius, "m");

@@ -16,7 +16,7 @@ const char *const RT_ZONE_NAMES[RT_NZONES] = {"BEAD", "SIDEWALL", "SHOULDER", "C
 static const char *const KNOWN_BLOCKS[] = {"MODEL", "DIMENSION", "OPERATING_CONDITIONS", "VERTICAL",
                                            "CROSS_SECTION", "RUBBER", "PLIES", "ZONES", "TREAD",
                                            "FRICTION", "DAMPING", "RIM", "DISCRETISATION", "SOLVER",
-                                           "LINEARISATION", "CAVITY", NULL};
+                                           "LINEARISATION", "CAVITY", "FAST", NULL};
 
 #define REQ 1
 #define OPT 0
@@ -95,6 +95,9 @@ static const real_key REAL_KEYS[] = {
     {"LINEARISATION", "LOAD", RT_FORCE, OPT, 0.0, 0.0, 2e5, F(linear_load)},
     {"LINEARISATION", "SPEED", RT_VELOCITY, OPT, -1.0, -1.0, 200.0, F(linear_speed)},
     {"LINEARISATION", "TIME_STEP", RT_TIME, OPT, 1e-4, 1e-6, 1e-2, F(linear_time_step)},
+    {"FAST", "LOAD", RT_FORCE, OPT, 0.0, 0.0, 2e5, F(fast_load)},
+    {"FAST", "SPEED", RT_VELOCITY, OPT, -1.0, -1.0, 200.0, F(fast_speed)},
+    {"FAST", "TIME_STEP", RT_TIME, OPT, 1e-4, 1e-6, 1e-3, F(fast_time_step)},
 };
 
 typedef struct int_key {
@@ -119,6 +122,7 @@ static const int_key INT_KEYS[] = {
     {"LINEARISATION", "PATCH_NX", OPT, 21, 2, 1000, F(patch_nx)},
     {"LINEARISATION", "PATCH_NY", OPT, 5, 1, 200, F(patch_ny)},
     {"LINEARISATION", "GRID_PHASES", OPT, 1, 1, 64, F(grid_phases)},
+    {"FAST", "TRANSPORT_SHAPES", OPT, 0, 0, 1, F(fast_transport_shapes)},
 };
 
 typedef struct ply_key {
@@ -225,8 +229,9 @@ static int read_model(rt_teim *t, rt_tyre_params *p, rt_err *e)
     if (st) return st;
     if (!strcasecmp(s, "SHELL") || !strcasecmp(s, "NONLINEAR")) p->model = RT_MODEL_SHELL;
     else if (!strcasecmp(s, "LINEAR")) p->model = RT_MODEL_LINEAR;
+    else if (!strcasecmp(s, "FAST")) p->model = RT_MODEL_FAST;
     else
-        return rt_err_set(e, ROTYRE_E_INPUT, "%s:%d: MODEL: '%s' is not SHELL or LINEAR", t->path,
+        return rt_err_set(e, ROTYRE_E_INPUT, "%s:%d: MODEL: '%s' is not SHELL, LINEAR or FAST", t->path,
                           key_line(t, "MODEL", NULL, "MODEL"), s);
     st = rt_teim_string(t, "MODEL", NULL, "ROAD_SOURCE", OPT, "FILE", s, sizeof s, e);
     if (st) return st;

@@ -43,7 +43,7 @@ typedef struct rt_zone_rubber {
     double outer_thickness;       /* outside the plies [m] */
 } rt_zone_rubber;
 
-typedef enum rt_model_kind { RT_MODEL_SHELL = 0, RT_MODEL_LINEAR = 1 } rt_model_kind;
+typedef enum rt_model_kind { RT_MODEL_SHELL = 0, RT_MODEL_LINEAR = 1, RT_MODEL_FAST = 2 } rt_model_kind;
 
 /* Where an STI host's tyre gets its road: the file in CHRDST or the host's ROAD routine. */
 typedef enum rt_road_source { RT_ROAD_SOURCE_FILE = 0, RT_ROAD_SOURCE_HOST = 1 } rt_road_source;
@@ -160,6 +160,12 @@ typedef struct rt_tyre_params {
     double linear_speed;          /* SPEED: its speed [m/s] (< 0: the host's at the start) */
     double linear_time_step;      /* TIME_STEP: the linear integrator's internal step [s] */
     int linear_modal;             /* INTEGRATOR: 'IMPLICIT' (0, the default) or 'MODAL' (1) */
+
+    /* [FAST]: the fast tyre's operating point and build (docs/theory.md §19) */
+    double fast_load;             /* LOAD [N] (0: FNOMIN) */
+    double fast_speed;            /* SPEED [m/s] (< 0: the host's at the start; 0: standing) */
+    double fast_time_step;        /* TIME_STEP: its fixed step [s] */
+    int fast_transport_shapes;    /* TRANSPORT_SHAPES: 1 adds the transport's closure (§19.3) */
 } rt_tyre_params;
 
 /**

@@ -24,7 +24,7 @@ void rt_fast_basis_free(rt_fast_basis *B)
 {
     if (!B) return;
     free(B->phi), free(B->kr), free(B->cr), free(B->kc), free(B->cc), free(B->x0), free(B->f0);
-    free(B->sx), free(B->sv), free(B->act), free(B->node), free(B->phin);
+    free(B->sx), free(B->sv), free(B->act), free(B->node), free(B->phin), free(B->pin);
     memset(B, 0, sizeof *B);
 }
 
@@ -175,6 +175,24 @@ static int spindle_rows(rt_model *md, const double *y0, const double *phi, int n
     return 0;
 }
 
+/* The carrier's rigid motion k (0-2: translation along x, y, z; 3-5: rotation about them
+ * through c) at the free node positions x (all-node layout), scaled by sqrt(M): r (nx) */
+static void rigid_motion(const rt_mesh *mesh, const double *x, const double c[3], const double *sq, int k, double *r)
+{
+    for (int f = 0; f < mesh->nfree; ++f) {
+        const double *p = &x[3 * mesh->node_of_free[f]];
+        const double d[3] = {p[0] - c[0], p[1] - c[1], p[2] - c[2]};
+        double u[3] = {0, 0, 0};
+        if (k < 3) {
+            u[k] = 1.0;
+        } else { /* e_k x d */
+            const int a = k - 3, b = (a + 1) % 3, cc = (a + 2) % 3;
+            u[b] = -d[cc], u[cc] = d[b];
+        }
+        for (int q = 0; q < 3; ++q) r[3 * f + q] = u[q] * sq[3 * f + q];
+    }
+}
+
 /* the active elements and the nodes of their cells */
 static int active_set(rt_fast_basis *B, const rt_model *md, double gap)
 {
@@ -271,16 +289,19 @@ int rt_fast_basis_build(rt_rig *rig, const rt_fast_opts *o, rt_fast_basis *B, rt
     if (!st) {
         memcpy(B->x0, md->x, 3 * (size_t)mesh->nall * sizeof *B->x0);
         memcpy(B->f0, md->fc, 3 * (size_t)mesh->nall * sizeof *B->f0);
+        memcpy(B->centre, md->rim.c, sizeof B->centre);
         memcpy(B->spindle0, md->spindle.F, 3 * sizeof(double));
         memcpy(&B->spindle0[3], md->spindle.M, 3 * sizeof(double));
         if (B->nact == 0) st = rt_err_set(e, ROTYRE_E_ARG, "fast basis: no tread element near the road at the build state");
     }
     lu.nested_dissection = 1;
     if (!st && rt_lu_factor(&lu, nx, Ax_t.p, Ax_t.i, Ax_t.x, e)) st = rt_err_prefix(e, ROTYRE_E_SOLVER, "fast basis: the loaded tangent");
-    /* static shapes: K^-1 F for a unit force along each world axis on each active element, and
-     * for the three spindle-force rows as loads (the output's side: the bead and sidewall
-     * shapes through which the contact's loads reach the rim, theory §19.2) */
-    const int np = 3 * B->nact + 3, mmax = np * (2 + o->krylov_blocks);
+    /* static shapes: K^-1 F for a unit force along each world axis on each active element, for
+     * the three spindle-force rows as loads (the output's side: the bead and sidewall shapes
+     * through which the contact's loads reach the rim, theory §19.2), and K^-1 M r of the
+     * carrier's six rigid accelerations (the carcass's quasi-static answer to a host's wheel
+     * motion, §19.4) */
+    const int np = 3 * B->nact + 3 + 6, mmax = np * (2 + o->krylov_blocks);
     if (!st) {
         X = malloc((size_t)nx * np * sizeof *X);
         Q = malloc((size_t)nx * mmax * sizeof *Q);
@@ -312,6 +333,14 @@ int rt_fast_basis_build(rt_rig *rig, const rt_fast_opts *o, rt_fast_basis *B, rt
         double *x = &X[(size_t)nx * (3 * B->nact + comp)];
         if (rt_lu_solve(&lu, Ax_t.x, b, x, 0, e)) st = rt_err_prefix(e, ROTYRE_E_SOLVER, "fast basis: output shape");
         for (int k = 0; k < nx; ++k) x[k] *= sq[k];
+    }
+    for (int k = 0; !st && k < 6; ++k) {
+        /* scaled: K~ x~ = sqrt(M) r, i.e. -A x = r with x = x~ / sqrt(M) */
+        rigid_motion(mesh, B->x0, B->centre, sq, k, b);
+        for (int q = 0; q < nx; ++q) b[q] = -b[q] / sq[q];
+        double *x = &X[(size_t)nx * (3 * B->nact + 3 + k)];
+        if (rt_lu_solve(&lu, Ax_t.x, b, x, 0, e)) st = rt_err_prefix(e, ROTYRE_E_SOLVER, "fast basis: inertia shape");
+        for (int q = 0; q < nx; ++q) x[q] *= sq[q];
     }
     int m = 0, first = 0;
     if (!st) {
@@ -371,7 +400,8 @@ int rt_fast_basis_build(rt_rig *rig, const rt_fast_opts *o, rt_fast_basis *B, rt
         B->phi = malloc((size_t)nx * m * sizeof *B->phi);
         B->phin = malloc((size_t)3 * B->nnode * m * sizeof *B->phin);
         B->sx = malloc((size_t)6 * m * sizeof *B->sx), B->sv = malloc((size_t)6 * m * sizeof *B->sv);
-        if (!B->kr || !B->cr || !B->kc || !B->cc || !B->phi || !B->phin || !B->sx || !B->sv)
+        B->pin = malloc((size_t)6 * m * sizeof *B->pin);
+        if (!B->kr || !B->cr || !B->kc || !B->cc || !B->phi || !B->phin || !B->sx || !B->sv || !B->pin)
             st = rt_err_set(e, ROTYRE_E_NOMEM, "fast basis: out of memory (%d vectors)", m);
     }
     if (!st) {
@@ -381,6 +411,11 @@ int rt_fast_basis_build(rt_rig *rig, const rt_fast_opts *o, rt_fast_basis *B, rt
         if (reduce_matrix(&Ax_s, sq, Q, m, B->kr) || reduce_matrix(&Av_s, sq, Q, m, B->cr) ||
             reduce_matrix(&Ax_t, sq, Q, m, B->kc) || reduce_matrix(&Av_t, sq, Q, m, B->cc))
             st = rt_err_set(e, ROTYRE_E_NOMEM, "fast basis: out of memory (reduced matrices)");
+    }
+    for (int k = 0; !st && k < 6; ++k) {
+        /* Phi^T M r = Q~^T (sqrt(M) r) */
+        rigid_motion(mesh, B->x0, B->centre, sq, k, b);
+        cblas_dgemv(CblasColMajor, CblasTrans, nx, m, 1.0, Q, nx, b, 1, 0.0, &B->pin[(size_t)m * k], 1);
     }
     if (!st) {
         for (int j = 0; j < m; ++j)

@@ -42,6 +42,11 @@ typedef struct rt_fast_basis {
     double axle_height; /* of the build state [m] */
     double load;        /* its vertical load [N] */
     int nstatic;        /* basis vectors from the static shapes (the rest are Krylov) */
+    double centre[3];   /* the wheel centre of the build state [m] */
+    double *pin;        /* m x 6, column-major: Phi^T M r_k of the carrier's rigid motions, the
+                           translations along x, y, z and the rotations about them through the
+                           wheel centre (the carrier's accelerations load the carcass by
+                           -pin [a; alpha], theory §19.4) */
     double build_s;     /* wall seconds of the build */
 } rt_fast_basis;
 

@@ -23,16 +23,26 @@ void rt_fast_model_free(rt_fast_model *F)
     if (!F) return;
     free(F->q), free(F->q1), free(F->zb), free(F->tread), free(F->x), free(F->v), free(F->f), free(F->zb_new);
     free(F->zb_in), free(F->g), free(F->res), free(F->u), free(F->qi), free(F->lu1), free(F->lu2), free(F->piv1);
-    free(F->piv2), free(F->hints), free(F->qn), free(F->zn), free(F->ur);
+    free(F->piv2), free(F->hints), free(F->qn), free(F->zn), free(F->ur), free(F->gl);
     memset(F, 0, sizeof *F);
 }
 
-/* out = LU of I - c (A + Ac) */
-static int iteration_matrix(const rt_fast_op *O, double c, double *out, lapack_int *piv)
+/* a prescribed spin: its row of the iteration matrix out (N x N, before the factorisation) the identity's */
+static void spin_row(const rt_fast_model *F, double *out)
 {
+    const int N = F->O->N, s = 2 * F->O->m;
+    if (!F->spin_prescribed || F->O->nr < 1) return;
+    for (int k = 0; k < N; ++k) out[(size_t)N * k + s] = k == s ? 1.0 : 0.0;
+}
+
+/* out = LU of I - c (A + Ac) */
+static int iteration_matrix(const rt_fast_model *F, double c, double *out, lapack_int *piv)
+{
+    const rt_fast_op *O = F->O;
     const int N = O->N;
     for (size_t k = 0; k < (size_t)N * N; ++k) out[k] = -c * (O->A[k] + O->Ac[k]);
     for (int k = 0; k < N; ++k) out[(size_t)N * k + k] += 1.0;
+    spin_row(F, out);
     return LAPACKE_dgetrf(LAPACK_COL_MAJOR, N, N, out, N, piv) == 0 ? 0 : -1;
 }
 
@@ -48,6 +58,7 @@ int rt_fast_model_init(rt_fast_model *F, const rt_fast_op *O, const rt_model *md
     const int N = O->N, m = B->m, na = B->nact, nall = B->nall;
     F->q = calloc((size_t)N, sizeof *F->q), F->q1 = calloc((size_t)N, sizeof *F->q1);
     F->qi = malloc((size_t)N * sizeof *F->qi), F->res = malloc((size_t)N * sizeof *F->res);
+    F->gl = malloc((size_t)m * sizeof *F->gl);
     F->g = malloc((size_t)m * sizeof *F->g), F->u = malloc(3 * (size_t)B->nnode * sizeof *F->u);
     F->ur = malloc(3 * (size_t)B->nnode * sizeof *F->ur);
     F->zb = malloc(2 * (size_t)(na ? na : 1) * sizeof *F->zb), F->zb_new = malloc(2 * (size_t)(na ? na : 1) * sizeof *F->zb_new);
@@ -59,14 +70,15 @@ int rt_fast_model_init(rt_fast_model *F, const rt_fast_op *O, const rt_model *md
     F->lu1 = malloc((size_t)N * N * sizeof *F->lu1), F->lu2 = malloc((size_t)N * N * sizeof *F->lu2);
     F->piv1 = malloc((size_t)N * sizeof *F->piv1), F->piv2 = malloc((size_t)N * sizeof *F->piv2);
     if (!F->q || !F->q1 || !F->qi || !F->res || !F->g || !F->u || !F->zb || !F->zb_new || !F->zb_in || !F->tread ||
-        !F->hints || !F->x || !F->v || !F->f || !F->lu1 || !F->lu2 || !F->piv1 || !F->piv2 || !F->qn || !F->zn || !F->ur) {
+        !F->hints || !F->x || !F->v || !F->f || !F->lu1 || !F->lu2 || !F->piv1 || !F->piv2 || !F->qn || !F->zn || !F->ur || !F->gl) {
         rt_fast_model_free(F);
         return rt_err_set(e, ROTYRE_E_NOMEM, "fast model: out of memory (%d states, %d elements)", N, na);
     }
     memcpy(F->x, O->x0, 3 * (size_t)nall * sizeof *F->x);
     memcpy(F->v, O->v0, 3 * (size_t)nall * sizeof *F->v);
     memcpy(F->zb, O->zb0, 2 * (size_t)na * sizeof *F->zb);
-    if (iteration_matrix(O, h, F->lu1, F->piv1) || iteration_matrix(O, 2.0 * h / 3.0, F->lu2, F->piv2)) {
+    memcpy(F->road_vel, O->road_vel, sizeof F->road_vel);
+    if (iteration_matrix(F, h, F->lu1, F->piv1) || iteration_matrix(F, 2.0 * h / 3.0, F->lu2, F->piv2)) {
         rt_fast_model_free(F);
         return rt_err_set(e, ROTYRE_E_SOLVER, "fast model: the iteration matrix is singular");
     }
@@ -83,6 +95,78 @@ void rt_fast_model_set_carrier(rt_fast_model *F, const double Q[9], const double
     memcpy(F->carrier_d, d ? d : zero, sizeof F->carrier_d);
     memcpy(F->carrier_v, v ? v : zero, sizeof F->carrier_v);
     memcpy(F->carrier_w, w ? w : zero, sizeof F->carrier_w);
+}
+
+void rt_fast_model_set_carrier_accel(rt_fast_model *F, const double a[3], const double alpha[3])
+{
+    static const double zero[3] = {0, 0, 0};
+    memcpy(F->carrier_a, a ? a : zero, sizeof F->carrier_a);
+    memcpy(F->carrier_alpha, alpha ? alpha : zero, sizeof F->carrier_alpha);
+}
+
+int rt_fast_model_prescribe_spin(rt_fast_model *F, int on, rt_err *e)
+{
+    if (on && F->O->nr < 1) return rt_err_set(e, ROTYRE_E_ARG, "fast model: a standing operating point has no spin");
+    if (!!on == F->spin_prescribed) return ROTYRE_OK;
+    F->spin_prescribed = !!on;
+    if (iteration_matrix(F, F->h, F->lu1, F->piv1) || iteration_matrix(F, 2.0 * F->h / 3.0, F->lu2, F->piv2))
+        return rt_err_set(e, ROTYRE_E_SOLVER, "fast model: the iteration matrix is singular");
+    F->lu_gen = ++F->lu_next;
+    return ROTYRE_OK;
+}
+
+void rt_fast_snap_free(rt_fast_snap *S)
+{
+    if (!S) return;
+    free(S->q), free(S->q1), free(S->zb), free(S->lu1), free(S->lu2), free(S->piv1), free(S->piv2);
+    memset(S, 0, sizeof *S);
+}
+
+int rt_fast_snap_init(rt_fast_snap *S, const rt_fast_model *F)
+{
+    memset(S, 0, sizeof *S);
+    const size_t N = (size_t)F->O->N, n2 = 2 * (size_t)(F->B->nact ? F->B->nact : 1);
+    S->q = malloc(N * sizeof *S->q), S->q1 = malloc(N * sizeof *S->q1), S->zb = malloc(n2 * sizeof *S->zb);
+    S->lu1 = malloc(N * N * sizeof *S->lu1), S->lu2 = malloc(N * N * sizeof *S->lu2);
+    S->piv1 = malloc(N * sizeof *S->piv1), S->piv2 = malloc(N * sizeof *S->piv2);
+    S->lu_gen = -1;
+    if (!S->q || !S->q1 || !S->zb || !S->lu1 || !S->lu2 || !S->piv1 || !S->piv2) {
+        rt_fast_snap_free(S);
+        return -1;
+    }
+    return 0;
+}
+
+/* the factorisations from (a, ap) into (b, bp) */
+static void copy_lus(size_t N, const double *a1, const double *a2, const lapack_int *ap1, const lapack_int *ap2,
+                     double *b1, double *b2, lapack_int *bp1, lapack_int *bp2)
+{
+    memcpy(b1, a1, N * N * sizeof *b1), memcpy(b2, a2, N * N * sizeof *b2);
+    memcpy(bp1, ap1, N * sizeof *bp1), memcpy(bp2, ap2, N * sizeof *bp2);
+}
+
+void rt_fast_model_save(const rt_fast_model *F, rt_fast_snap *S)
+{
+    const size_t N = (size_t)F->O->N, n2 = 2 * (size_t)F->B->nact;
+    S->t = F->t, S->steps = F->steps, S->contact = F->contact;
+    memcpy(S->q, F->q, N * sizeof *S->q), memcpy(S->q1, F->q1, N * sizeof *S->q1);
+    memcpy(S->zb, F->zb, n2 * sizeof *S->zb), memcpy(S->spindle, F->spindle, sizeof S->spindle);
+    if (S->lu_gen != F->lu_gen) {
+        copy_lus(N, F->lu1, F->lu2, F->piv1, F->piv2, S->lu1, S->lu2, S->piv1, S->piv2);
+        S->lu_gen = F->lu_gen;
+    }
+}
+
+void rt_fast_model_restore(rt_fast_model *F, const rt_fast_snap *S)
+{
+    const size_t N = (size_t)F->O->N, n2 = 2 * (size_t)F->B->nact;
+    F->t = S->t, F->steps = S->steps, F->contact = S->contact;
+    memcpy(F->q, S->q, N * sizeof *F->q), memcpy(F->q1, S->q1, N * sizeof *F->q1);
+    memcpy(F->zb, S->zb, n2 * sizeof *F->zb), memcpy(F->spindle, S->spindle, sizeof F->spindle);
+    if (S->lu_gen != F->lu_gen && S->lu_gen >= 0) {
+        copy_lus(N, S->lu1, S->lu2, S->piv1, S->piv2, F->lu1, F->lu2, F->piv1, F->piv2);
+        F->lu_gen = S->lu_gen;
+    }
 }
 
 /* The active elements' nodes at the reduced state q, their contact forces at time t (bristles
@@ -120,8 +204,9 @@ static int contact_eval(rt_fast_model *F, double t, const double *q, double hb, 
     }
     /* the road's own ground body, moving under the carrier at the operating point's road speed */
     rt_ground_state gs;
-    rt_ground_state_at(rt_road_ground_const(F->road), t, &gs);
-    for (int k = 0; k < 3; ++k) gs.pos[k] += O->road_vel[k] * t, gs.vel[k] += O->road_vel[k];
+    if (F->ground) gs = *F->ground;
+    else rt_ground_state_at(rt_road_ground_const(F->road), t, &gs);
+    for (int k = 0; k < 3; ++k) gs.pos[k] += F->road_vel[k] * t, gs.vel[k] += F->road_vel[k];
     const int st = tread_contact_step(&md->mesh, md->p, F->road, &gs, t, B->nact, B->act, F->x, F->v, zb_in, hb,
                                       F->hints, F->f, F->zb_new, F->tread, &F->contact);
     /* the forces back in the carrier's frame, less the operating point's */
@@ -184,7 +269,9 @@ static int refresh_iteration_matrix(rt_fast_model *F, double t, const double *q,
         for (int i = 0; i < m; ++i) lu[(size_t)N * j + m + i] -= c * (gp[i] - F->g[i]) / (2.0 * dq);
     }
     for (int k = 0; k < N; ++k) lu[(size_t)N * k + k] += 1.0;
+    spin_row(F, lu);
     if (!st && LAPACKE_dgetrf(LAPACK_COL_MAJOR, N, N, lu, N, piv) != 0) st = -1;
+    F->lu_gen = ++F->lu_next; /* the other matrix is unchanged, but one generation holds both */
     free(qp), free(gp);
     return st ? -1 : 0;
 }
@@ -214,6 +301,14 @@ int rt_fast_model_step(rt_fast_model *F, rt_err *e)
     for (int k = 0; k < N; ++k) qb[k] = bdf2 ? (4.0 * F->q[k] - F->q1[k]) / 3.0 : F->q[k];
     double *q = F->qn, *z = F->zn;
     for (int k = 0; k < N; ++k) q[k] = bdf2 ? 2.0 * F->q[k] - F->q1[k] : F->q[k];
+    const int spin = F->spin_prescribed && O->nr > 0 ? 2 * m : -1;
+    if (spin >= 0) q[spin] = F->spin_dev;
+    /* the carrier's accelerations in its own axes, as loads -pin [a; alpha] on the carcass */
+    double acc[6];
+    mattv3(F->carrier_Q, F->carrier_a, acc), mattv3(F->carrier_Q, F->carrier_alpha, &acc[3]);
+    int any_acc = 0;
+    for (int k = 0; k < 6; ++k) any_acc |= acc[k] != 0.0;
+    if (any_acc) cblas_dgemv(CblasColMajor, CblasNoTrans, m, 6, -1.0, F->B->pin, m, acc, 1, 0.0, F->gl, 1);
     memcpy(z, F->zb, (size_t)n2 * sizeof *z);
     int st = ROTYRE_OK, it;
     double *lu = bdf2 ? F->lu2 : F->lu1, relax = 1.0, amot_prev = 1e300, contraction = 0.0;
@@ -238,7 +333,10 @@ int rt_fast_model_step(rt_fast_model *F, rt_err *e)
         /* residual q - qb - c (A q + G g) */
         for (int k = 0; k < N; ++k) F->res[k] = q[k] - qb[k];
         for (int k = 0; k < m; ++k) F->res[m + k] -= c * F->g[k];
+        if (any_acc)
+            for (int k = 0; k < m; ++k) F->res[m + k] -= c * F->gl[k];
         cblas_dgemv(CblasColMajor, CblasNoTrans, N, N, -c, O->A, N, q, 1, 1.0, F->res, 1);
+        if (spin >= 0) F->res[spin] = q[spin] - F->spin_dev;
         LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', N, 1, lu, N, piv, F->res, N);
         /* an iteration that does not contract (a tip on an edge of the road, where the gap's
          * normal jumps) is relaxed, more the longer it lasts: the iterates close in on the edge */
@@ -272,6 +370,13 @@ int rt_fast_model_step(rt_fast_model *F, rt_err *e)
 
 int rt_fast_model_static(rt_fast_model *F, double dz, rt_err *e)
 {
+    const double d[3] = {0.0, 0.0, dz};
+    rt_fast_model_set_carrier(F, NULL, d, NULL, NULL);
+    return rt_fast_model_rest(F, e);
+}
+
+int rt_fast_model_rest(rt_fast_model *F, rt_err *e)
+{
     const rt_fast_basis *B = F->B;
     const rt_fast_op *O = F->O;
     if (O->nr != 0 || O->omega0 != 0.0) return rt_err_set(e, ROTYRE_E_ARG, "fast model static: a standing operating point only");
@@ -285,8 +390,6 @@ int rt_fast_model_static(rt_fast_model *F, double dz, rt_err *e)
         if (LAPACKE_dgetrf(LAPACK_COL_MAJOR, m, m, K, m, piv) != 0)
             st = rt_err_set(e, ROTYRE_E_SOLVER, "fast model static: the static stiffness is singular");
     }
-    const double d[3] = {0.0, 0.0, dz};
-    rt_fast_model_set_carrier(F, NULL, d, NULL, NULL);
     memset(&F->q[m], 0, (size_t)(N - m) * sizeof *F->q);
     memcpy(F->zb, O->zb0, 2 * (size_t)B->nact * sizeof *F->zb);
     const int maxit = 200;
@@ -313,6 +416,14 @@ int rt_fast_model_static(rt_fast_model *F, double dz, rt_err *e)
     }
     free(K), free(res), free(piv);
     return st;
+}
+
+int rt_fast_model_evaluate(rt_fast_model *F, rt_err *e)
+{
+    const int rs = contact_eval(F, F->t, F->q, 0.0, F->zb);
+    if (rs != ROTYRE_OK) return rt_err_set(e, rs, "fast model at t = %.6g s: the road could not be evaluated", F->t);
+    spindle_eval(F);
+    return ROTYRE_OK;
 }
 
 void rt_fast_model_footprint(const rt_fast_model *F, double *len, double *wid)

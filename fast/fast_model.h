@@ -31,12 +31,20 @@ typedef struct rt_fast_model {
     double carrier_d[3];      /* displacement of the wheel centre [m] */
     double carrier_v[3];      /* its velocity [m/s] */
     double carrier_w[3];      /* the carrier's angular velocity, world [rad/s] */
+    double carrier_a[3];      /* its accelerations, world: the wheel centre's [m/s^2] and the */
+    double carrier_alpha[3];  /* angular one [rad/s^2]; they load the carcass (-pin, theory §19.4) */
+    double road_vel[3];       /* the road's motion under the carrier, world [m/s] (the operating
+                                 point's at init; 0 when a host moves the carrier over the road) */
+    const rt_ground_state *ground; /* the ground body at the next step's time (NULL: the road's own) */
+    int spin_prescribed;      /* rolling: the rim's spin is given (a driven rim): spin_dev below */
+    double spin_dev;          /* that spin beyond the operating point's [rad/s] */
+    long lu_gen, lu_next;     /* which factorisation lu1/lu2 hold (snapshots copy them when it differs) */
     rt_contact_totals contact;
     rt_tread_state *tread;    /* per active element, at t */
     long steps, iterations, refreshes; /* refreshes: of the iteration matrix at a moved footprint */
     /* work */
     double *x, *v, *f;        /* all-node positions, velocities, contact forces */
-    double *zb_new, *zb_in, *g, *res, *u, *ur, *qi, *qn, *zn;
+    double *zb_new, *zb_in, *g, *gl, *res, *u, *ur, *qi, *qn, *zn;
     double *lu1, *lu2;        /* N x N LUs of the backward-Euler and BDF2 iteration matrices */
     lapack_int *piv1, *piv2;
     rt_road_hint *hints;
@@ -56,6 +64,35 @@ void rt_fast_model_free(rt_fast_model *F);
 void rt_fast_model_set_carrier(rt_fast_model *F, const double Q[9], const double d[3], const double v[3],
                                const double w[3]);
 
+/** The carrier's accelerations (world; NULL: zero) from now on. */
+void rt_fast_model_set_carrier_accel(rt_fast_model *F, const double a[3], const double alpha[3]);
+
+/**
+ * A rolling operating point's rim spin given (on: a driven rim, F->spin_dev its deviation from
+ * the operating point's, set before each step) or a state with the rim's inertia (off, the
+ * default). Refactors the iteration matrices. Returns ROTYRE_OK or ROTYRE_E_SOLVER.
+ */
+int rt_fast_model_prescribe_spin(rt_fast_model *F, int on, rt_err *e);
+
+/** A copy of the model's state (the stepper's accepted and pending points). */
+typedef struct rt_fast_snap {
+    double t;
+    long steps;
+    double *q, *q1, *zb;
+    double spindle[6];
+    rt_contact_totals contact;
+    double *lu1, *lu2;
+    lapack_int *piv1, *piv2;
+    long lu_gen;              /* -1: no factorisation copied yet */
+} rt_fast_snap;
+
+int rt_fast_snap_init(rt_fast_snap *S, const rt_fast_model *F);
+void rt_fast_snap_free(rt_fast_snap *S);
+/** S = the model's state (the factorisations copied only when they differ). */
+void rt_fast_model_save(const rt_fast_model *F, rt_fast_snap *S);
+/** The model's state = S. */
+void rt_fast_model_restore(rt_fast_model *F, const rt_fast_snap *S);
+
 /** Advance by one step h. Returns ROTYRE_OK, the road's status, or ROTYRE_E_SOLVER. */
 int rt_fast_model_step(rt_fast_model *F, rt_err *e);
 
@@ -65,6 +102,15 @@ int rt_fast_model_step(rt_fast_model *F, rt_err *e);
  * state (at rest) and the outputs.
  */
 int rt_fast_model_static(rt_fast_model *F, double dz, rt_err *e);
+
+/**
+ * Static equilibrium of a standing operating point with the carrier at its pose (bristles at
+ * rest; the ground as at F->t). Sets the state (at rest) and the outputs.
+ */
+int rt_fast_model_rest(rt_fast_model *F, rt_err *e);
+
+/** The contact and outputs of the current state (nothing stepped); the road's status. */
+int rt_fast_model_evaluate(rt_fast_model *F, rt_err *e);
 
 /** Footprint length and width [m] of the last evaluation (as rotyre_static_run measures them). */
 void rt_fast_model_footprint(const rt_fast_model *F, double *len, double *wid);

@@ -18,3 +18,8 @@ target_include_directories(test_fast_poster PRIVATE ${ROTYRE_SOURCE_DIR}/cli)
 rotyre_add_test(test_fast_slip SOURCES test_fast_slip.c LIBS rotyre_fast rotyre_linear rotyre_core rotyre_roads rotyre_base
                 ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/205_55R16.tir)
 set_tests_properties(test_fast_slip PROPERTIES LABELS validation)
+# the public fast tyre and its stepper: the cache, the host's calls (rejected steps,
+# differencing, off-grid times), two threads, rolling over the cleat with the road standing, the
+# carrier's acceleration
+rotyre_add_test(test_fast_stepper SOURCES test_fast_stepper.c LIBS rotyre_fast rotyre_linear rotyre_core rotyre_roads rotyre_base Threads::Threads
+                ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/205_55R16.tir ${ROTYRE_SOURCE_DIR}/data/roads/cleat_4x200.rdf)

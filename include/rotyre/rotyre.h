@@ -641,6 +641,76 @@ double rotyre_linear_stepper_time(const rotyre_linear_stepper *s);
 /** Ground-body state at the time of the next advance (poster rigs; as rotyre_sim_set_ground). */
 int rotyre_linear_stepper_set_ground(rotyre_linear_stepper *s, const rotyre_ground_state *g);
 
+/* ---- the fast tyre (docs/theory.md §19): the shell reduced about an operating point --- */
+
+/**
+ * The fast tyre: the carcass of the shell linear about a loaded operating point (standing, or
+ * the steady free rolling at one speed) and reduced to a few hundred vectors, the tread and
+ * contact of the shell kept nonlinear on the elements near the road, stepped at a fixed step
+ * with one factorisation. Built from the tyre once (about half a minute on the shipped mesh),
+ * or read from a cache file keyed on the property file's contents and the build's options.
+ * Where it must not be used: docs/theory.md §19.6.
+ */
+typedef struct rotyre_fast rotyre_fast;
+
+typedef struct rotyre_fast_opts {
+    double load;          /**< operating point's load [N]; 0: [FAST] LOAD, else FNOMIN */
+    double speed;         /**< its speed [m/s]: 0 standing (poster rigs), > 0 steady free rolling; < 0: [FAST] SPEED
+                               (whose own < 0 is an error here: the STI plugin fills it from the host) */
+    int transport_shapes; /**< 1: the transport's closure in the basis (rolling manoeuvres, §19.3); -1: [FAST] */
+    const char *cache_dir;/**< directory of the cache file (read if it matches, written after a build); NULL: none */
+} rotyre_fast_opts;
+
+/** The defaults: load 0, speed -1, transport_shapes -1, no cache. */
+void rotyre_fast_opts_default(rotyre_fast_opts *o);
+
+typedef struct rotyre_fast_info {
+    int basis_vectors;    /**< carcass vectors */
+    int active_elements;  /**< tread elements with the nonlinear contact */
+    int states;           /**< reduced states (positions, velocities, the free rim's spin) */
+    double load, speed;   /**< operating point [N], [m/s] */
+    double axle_height;   /**< its wheel-centre height [m] */
+    double build_s;       /**< wall seconds of the basis and operating point (of the build the cache holds) */
+    double load_s;        /**< wall seconds this handle took to get them (the build, or the cache read) */
+    int from_cache;       /**< 1: read from the cache file */
+} rotyre_fast_info;
+
+rotyre_fast *rotyre_fast_new(void);
+void rotyre_fast_free(rotyre_fast *f);
+/** Build (or read from the cache) the fast tyre of tyre; tyre must outlive f. Warnings: a cache not written. */
+int rotyre_fast_build(rotyre_fast *f, rotyre_tyre *tyre, const rotyre_fast_opts *opts);
+int rotyre_fast_get_info(const rotyre_fast *f, rotyre_fast_info *info);
+/** The cache file of the last build ("" without a cache directory). */
+const char *rotyre_fast_cache_file(const rotyre_fast *f);
+
+/**
+ * The fast tyre driven call by call like rotyre_sim (start, advance, evaluate, accept). The
+ * host's carrier moves the tyre's contact exactly; the carcass is linear in the carrier's frame
+ * (pitch taken out when rolling) and its accelerations load it. Integrated on a fixed grid of
+ * [FAST] TIME_STEP whatever the host's steps (the outputs between grid points interpolated, as
+ * the linear stepper's). Evaluate (differencing calls) recomputes the current step with the rim
+ * at k and changes nothing; several steppers may run at once on one rotyre_fast (read only).
+ */
+typedef struct rotyre_fast_stepper rotyre_fast_stepper;
+
+rotyre_fast_stepper *rotyre_fast_stepper_new(void);
+void rotyre_fast_stepper_free(rotyre_fast_stepper *s);
+/**
+ * Start at t0 with the rim at k0 on road (NULL: flat). A standing model starts in static
+ * equilibrium at k0's pose; a rolling one at its steady state carried to k0 (ROTYRE_WARNING when
+ * the host's speed or height is far from the model's). free_rim: the rim's spin is a state with
+ * the rim's inertia (rolling models only), else the host's spin drives it.
+ */
+int rotyre_fast_stepper_start(rotyre_fast_stepper *s, const rotyre_fast *f, const rotyre_road *road, double t0,
+                              const rotyre_wheel_state *k0, int free_rim, rotyre_wheel_output *out);
+int rotyre_fast_stepper_advance(rotyre_fast_stepper *s, double t, const rotyre_wheel_state *k, rotyre_wheel_output *out);
+int rotyre_fast_stepper_evaluate(rotyre_fast_stepper *s, const rotyre_wheel_state *k, rotyre_wheel_output *out);
+int rotyre_fast_stepper_accept(rotyre_fast_stepper *s);
+double rotyre_fast_stepper_time(const rotyre_fast_stepper *s);
+int rotyre_fast_stepper_set_ground(rotyre_fast_stepper *s, const rotyre_ground_state *g);
+/** Steps, Newton iterations (newton_iters), refreshes of the iteration matrix (jacobian_evals), wall time. */
+int rotyre_fast_stepper_stats(const rotyre_fast_stepper *s, rotyre_run_stats *stats);
+
 #ifdef __cplusplus
 }
 #endif
