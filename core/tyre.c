@@ -146,6 +146,8 @@ static void describe_json(const rotyre_tyre *t, rt_buf *b)
     rt_buf_printf(b, ",\n  \"fast_time_step_s\": ");
     rt_buf_json_number(b, p->fast_time_step);
     rt_buf_printf(b, ",\n  \"fast_transport_shapes\": %d", p->fast_transport_shapes);
+    rt_buf_printf(b, ",\n  \"fast_cache_dir\": ");
+    rt_buf_json_string(b, p->fast_cache_dir);
     rt_buf_printf(b, ",\n  \"linear_time_step_s\": ");
     rt_buf_json_number(b, p->linear_time_step);
     rt_buf_printf(b, ",\n  \"linear_integrator\": \"%s\"", p->linear_modal ? "MODAL" : "IMPLICIT");

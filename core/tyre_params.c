@@ -255,6 +255,10 @@ static int read_model(rt_teim *t, rt_tyre_params *p, rt_err *e)
             return rt_err_set(e, ROTYRE_E_INPUT, "%s:%d: MODEL_FILE: path too long", t->path,
                               key_line(t, "LINEARISATION", NULL, "MODEL_FILE"));
     }
+    /* the fast tyre's cache directory: as given (a host's working directory by default, where
+     * its outputs go); '' writes no cache */
+    st = rt_teim_string(t, "FAST", NULL, "CACHE_DIR", OPT, ".", p->fast_cache_dir, sizeof p->fast_cache_dir, e);
+    if (st) return st;
     st = rt_teim_string(t, "LINEARISATION", NULL, "INTEGRATOR", OPT, "IMPLICIT", s, sizeof s, e);
     if (st) return st;
     if (!strcasecmp(s, "IMPLICIT")) p->linear_modal = 0;

@@ -154,7 +154,7 @@ int rotyre_fast_build(rotyre_fast *f, rotyre_tyre *t, const rotyre_fast_opts *op
     }
     rotyre_fast_info *in = &f->info;
     in->basis_vectors = f->B.m, in->active_elements = f->B.nact, in->states = f->O.N;
-    in->load = f->B.load, in->speed = f->O.speed, in->axle_height = f->B.axle_height;
+    in->load = f->B.load, in->speed = f->O.speed, in->axle_height = f->O.centre[2], in->omega0 = f->O.omega0;
     in->build_s = f->B.build_s;
     in->load_s = rt_wall_seconds() - w0;
     in->from_cache = from_cache;

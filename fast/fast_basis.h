@@ -25,7 +25,8 @@ void rt_fast_opts_default(rt_fast_opts *o);
 typedef struct rt_fast_basis {
     int nx;             /* structural positions of the shell, 3 per free node */
     int m;              /* basis vectors */
-    double *phi;        /* nx x m, column-major, M-orthonormal (Phi^T M Phi = I) */
+    double *phi;        /* nx x m, column-major, M-orthonormal (Phi^T M Phi = I); NULL when read
+                           from a cache (fast_cache.h: only phin below is stepped with) */
     double *kr, *cr;    /* m x m, column-major: -Phi^T M dA/dx Phi, -Phi^T M dA/dv Phi of the
                            carcass (shell and pressure, no contact) at the build state */
     double *kc, *cc;    /* the same of the contact at the build state (the iteration matrix) */

@@ -80,7 +80,9 @@ int rt_fast_cache_save(const char *path, uint64_t key, const rt_fast_basis *B, c
     const double bscal[4] = {B->axle_height, B->load, B->build_s, O->omega0};
     int bad = fwrite(MAGIC, 1, sizeof MAGIC, f) != sizeof MAGIC;
     bad |= put(f, "FORM", &format, 1, sizeof format) | put(f, "KEY ", &key, 1, sizeof key) | put(f, "DIMS", &d, 1, sizeof d);
-    bad |= put(f, "PHI ", B->phi, (int64_t)B->nx * B->m, 8) | put(f, "KR  ", B->kr, mm, 8) | put(f, "CR  ", B->cr, mm, 8);
+    /* the basis itself is not kept: the model needs its rows at the active nodes only (and
+     * building another operating point needs the build) */
+    bad |= put(f, "PHI ", NULL, 0, 8) | put(f, "KR  ", B->kr, mm, 8) | put(f, "CR  ", B->cr, mm, 8);
     bad |= put(f, "KC  ", B->kc, mm, 8) | put(f, "CC  ", B->cc, mm, 8) | put(f, "BX0 ", B->x0, nall3, 8);
     bad |= put(f, "BF0 ", B->f0, nall3, 8) | put(f, "SP0 ", B->spindle0, 6, 8) | put(f, "SX  ", B->sx, 6 * (int64_t)B->m, 8);
     bad |= put(f, "SV  ", B->sv, 6 * (int64_t)B->m, 8) | put(f, "ACT ", B->act, B->nact, sizeof(int));
@@ -131,7 +133,7 @@ int rt_fast_cache_load(const char *path, uint64_t key, rt_fast_basis *B, rt_fast
     B->nx = d.nx, B->m = d.m, B->nall = d.nall, B->nact = d.nact, B->nnode = d.nnode, B->nstatic = d.nstatic;
 #define GET(tag, ptr, n, size) \
     if (!st) ptr = get(f, tag, n, size, &st)
-    GET("PHI ", B->phi, (int64_t)d.nx * d.m, 8);
+    GET("PHI ", B->phi, 0, 8);
     GET("KR  ", B->kr, mm, 8);
     GET("CR  ", B->cr, mm, 8);
     GET("KC  ", B->kc, mm, 8);

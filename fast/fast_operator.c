@@ -252,6 +252,7 @@ int rt_fast_op_rolling(rt_fast_op *O, const rt_fast_basis *B, rt_rolling *R, rt_
 {
     rt_euler *E = &R->E;
     rt_model *md = E->md;
+    if (!B->phi) return rt_err_set(e, ROTYRE_E_ARG, "fast operating point: the basis was read from a cache without its vectors");
     if (!E->free_rim || md->spin != RT_SPIN_FREE)
         return rt_err_set(e, ROTYRE_E_ARG, "fast operating point: rolling needs the free rim of rt_rolling");
     if (md->mesh.nall != B->nall || 3 * md->mesh.nfree != B->nx)

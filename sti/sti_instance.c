@@ -311,10 +311,10 @@ static void do_init(sti_instance *inst, const sti_call *c, sti_result *r)
                 sw, road_digit);
         return;
     }
-    if (model_digit > 2) {
+    if (model_digit > 3) {
         set_msg(r, ROTYRE_STI_FATAL,
                 "ISWTCH = %d: tens digit %d selects no model (0 = [MODEL] MODEL of the property file, 1 = SHELL, "
-                "2 = LINEAR)",
+                "2 = LINEAR, 3 = FAST)",
                 sw, model_digit);
         return;
     }
@@ -344,6 +344,7 @@ static void do_init(sti_instance *inst, const sti_call *c, sti_result *r)
         goto fail;
     }
     const int linear = model_digit == 2 || (model_digit == 0 && json_string_is(json, "model", "LINEAR"));
+    const int fast = model_digit == 3 || (model_digit == 0 && json_string_is(json, "model", "FAST"));
     char lin_file[STI_PATH_MAX];
     if (json_string(json, "linear_model_file", lin_file, sizeof lin_file)) {
         set_msg(r, ROTYRE_STI_FATAL, "property file %s: [LINEARISATION] MODEL_FILE is too long", c->tir);
@@ -388,7 +389,7 @@ static void do_init(sti_instance *inst, const sti_call *c, sti_result *r)
         }
     }
     /* all read: replace the instance's model (a failed init above leaves it as it was) */
-    if (sti_engine_replace(inst, linear, lin)) {
+    if (sti_engine_replace(inst, fast ? STI_MODE_FAST : linear ? STI_MODE_LINEAR : STI_MODE_SHELL, lin)) {
         set_msg(r, ROTYRE_STI_FATAL, "out of memory");
         goto fail;
     }
@@ -403,6 +404,9 @@ static void do_init(sti_instance *inst, const sti_call *c, sti_result *r)
     inst->lin_speed = json_number(json, "linear_speed_mps", -1.0);
     inst->lin_step = json_number(json, "linear_time_step_s", 0.0);
     inst->lin_modal = json_string_is(json, "linear_integrator", "MODAL");
+    inst->fast_load = json_number(json, "fast_load_N", 0.0);
+    inst->fast_speed = json_number(json, "fast_speed_mps", -1.0);
+    if (json_string(json, "fast_cache_dir", inst->fast_cache_dir, sizeof inst->fast_cache_dir)) inst->fast_cache_dir[0] = 0;
     inst->loaded = 1;
     snprintf(inst->tir_path, sizeof inst->tir_path, "%s", c->tir);
     snprintf(inst->road_path, sizeof inst->road_path, "%s", is_flat(c->road) && !host_road ? "" : c->road);
@@ -414,7 +418,10 @@ static void do_init(sti_instance *inst, const sti_call *c, sti_result *r)
     inst->ground_set = inst->ground_dirty = 0;
     const char *mesh = strstr(json, "\"mesh\":");
     const int nc = mesh ? (int)json_number(mesh, "nc", 0) : 0, nl = mesh ? (int)json_number(mesh, "nl", 0) : 0;
-    if (linear)
+    if (fast)
+        snprintf(inst->model_desc, sizeof inst->model_desc, "rotyre %s FAST tyre (the %d x %d shell reduced), rim %s",
+                 rotyre_version(), nc, nl, inst->free_rim ? "free (own inertia)" : "driven by the host");
+    else if (linear)
         snprintf(inst->model_desc, sizeof inst->model_desc, "rotyre %s LINEAR model of the %d x %d shell tyre, rim %s",
                  rotyre_version(), nc, nl, inst->free_rim ? "free (own inertia)" : "driven by the host");
     else

@@ -31,8 +31,13 @@ typedef struct sti_instance {
     int loaded;                 /* init (JOBFLG 2) succeeded */
     rotyre_tyre *tyre;
     rotyre_road *road;
-    rotyre_sim *sim;            /* the SHELL model's simulation (NULL in linear mode) */
+    rotyre_sim *sim;            /* the SHELL model's simulation (NULL in the other modes) */
     int linear;                 /* linear mode: ISWTCH tens digit 2, or [MODEL] MODEL = 'LINEAR' */
+    int fast;                   /* fast mode: ISWTCH tens digit 3, or [MODEL] MODEL = 'FAST' */
+    rotyre_fast *fm;            /* the fast tyre: built (or read from its cache) at the first start */
+    rotyre_fast_stepper *fstep; /* its stepping (NULL in the other modes) */
+    double fast_load, fast_speed; /* [FAST] LOAD [N], SPEED [m/s] (< 0: the host's) */
+    char fast_cache_dir[STI_PATH_MAX]; /* [FAST] CACHE_DIR ("": none) */
     rotyre_linear *lin;         /* the linear model: MODEL_FILE, or linearised at the first start */
     rotyre_linear_stepper *lstep; /* its stepping (NULL in SHELL mode) */
     char lin_file[STI_PATH_MAX]; /* [LINEARISATION] MODEL_FILE ("" = linearise) */
@@ -121,17 +126,20 @@ int sti_host_road_height(void *user, double t, double x, double y, double *z, do
  */
 int sti_host_road_event(sti_instance *inst, int jflag, double t, double x, double y, char *why, size_t why_size);
 
-/* ---- the tyre behind an instance: the SHELL simulation or the linear stepper (sti_engine.c) ---- */
+/* ---- the tyre behind an instance: the SHELL simulation, the linear or the fast stepper (sti_engine.c) ---- */
 
-/** A fresh simulation of the instance's mode (the linear model itself is kept); -1: out of memory,
- * and the instance keeps its simulation. */
+/** The instance's modes (sti_instance.linear, .fast) */
+enum { STI_MODE_SHELL = 0, STI_MODE_LINEAR = 1, STI_MODE_FAST = 2 };
+
+/** A fresh simulation of the instance's mode (the linear or fast model itself is kept); -1: out
+ * of memory, and the instance keeps its simulation. */
 int sti_engine_renew(sti_instance *inst);
 /**
- * The new model of a successful init: a fresh simulation of the mode `linear` and the linear
- * model `lin` (NULL: none yet; the instance takes it) replace the instance's engine. -1: out
- * of memory, nothing changed (the caller still owns lin).
+ * The new model of a successful init: a fresh simulation of `mode` (STI_MODE_*) and the linear
+ * model `lin` (NULL: none yet; the instance takes it) replace the instance's engine (a fast tyre
+ * is built at the next start). -1: out of memory, nothing changed (the caller still owns lin).
  */
-int sti_engine_replace(sti_instance *inst, int linear, rotyre_linear *lin);
+int sti_engine_replace(sti_instance *inst, int mode, rotyre_linear *lin);
 /**
  * Linear mode with [LINEARISATION] MODEL_FILE: read it and check its rim against ISWTCH (at
  * init, so that a bad file is fatal there, before the live model is touched). *out is the new
@@ -140,7 +148,8 @@ int sti_engine_replace(sti_instance *inst, int linear, rotyre_linear *lin);
 int sti_engine_read_model(const char *lin_file, int free_rim, rotyre_linear **out, char *why, size_t why_size);
 /** Free the simulation, the stepper and the linear model. */
 void sti_engine_free(sti_instance *inst);
-/** rotyre_sim_start or, in linear mode, the linear model (read or linearised once) and its start. */
+/** rotyre_sim_start or, in linear mode, the linear model (read or linearised once) and its start;
+ * in fast mode the fast tyre (built or read from its cache once) and its start. */
 int sti_engine_start(sti_instance *inst, double t, const rotyre_wheel_state *k, rotyre_wheel_output *out);
 int sti_engine_advance(sti_instance *inst, double t, const rotyre_wheel_state *k, rotyre_wheel_output *out);
 int sti_engine_evaluate(sti_instance *inst, const rotyre_wheel_state *k, rotyre_wheel_output *out);

@@ -66,3 +66,12 @@ rotyre_sti_stress(test_sti_stress_random random)
 rotyre_sti_stress(test_sti_stress_iso_full iso 40 20)
 rotyre_sti_stress(test_sti_stress_modal_full modal 40 20)
 set_tests_properties(test_sti_stress_iso_full test_sti_stress_modal_full PROPERTIES LABELS stress TIMEOUT 43200)
+# fast mode (ISWTCH 0x0 with MODEL = 'FAST', or tens digit 3): against the library's fast
+# stepper bit for bit, with differencing calls, rejected steps and two tyres
+rotyre_add_test(test_sti_fast SOURCES test_sti_fast.c sti_host_abi.c
+                LIBS rotyre_fast rotyre_linear rotyre_core rotyre_roads rotyre_base ${CMAKE_DL_LIBS}
+                ARGS $<TARGET_FILE:rotyre_sti> ${ROTYRE_SOURCE_DIR} ${STI_TMP})
+add_dependencies(test_sti_fast rotyre_sti)
+if(ROTYRE_STI_LEN_AFTER_EACH)
+  target_compile_definitions(test_sti_fast PRIVATE ROTYRE_STI_LEN_AFTER_EACH)
+endif()

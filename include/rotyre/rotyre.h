@@ -670,6 +670,7 @@ typedef struct rotyre_fast_info {
     int states;           /**< reduced states (positions, velocities, the free rim's spin) */
     double load, speed;   /**< operating point [N], [m/s] */
     double axle_height;   /**< its wheel-centre height [m] */
+    double omega0;        /**< its rim spin [rad/s] (0 standing) */
     double build_s;       /**< wall seconds of the basis and operating point (of the build the cache holds) */
     double load_s;        /**< wall seconds this handle took to get them (the build, or the cache read) */
     int from_cache;       /**< 1: read from the cache file */
