@@ -20,6 +20,8 @@ typedef struct roll_args {
     double cleat_h, cleat_len, cleat_bevel, cleat_start;
     signal_opts sig;
     const char *signal_name;
+    int model;              /* -1: the property file's [MODEL] MODEL; 0 shell, 1 fast */
+    const char *fast_cache; /* the fast tyre's cache directory (default: the output folder) */
 } roll_args;
 
 static void help(roll_kind k, FILE *f)
@@ -34,7 +36,11 @@ static void help(roll_kind k, FILE *f)
         "  --rim free|driven   rim rotation free (inertia from [RIM] IYY) or driven at --spin\n"
         "  --spin RAD/S    driven spin (default: speed / effective radius)\n"
         "  --settle S      time to reach steady rolling before t = 0 (not written)\n"
-        "  --out DIR       output folder: summary.json, timeseries.csv, forces.png\n";
+        "  --out DIR       output folder: summary.json, timeseries.csv, forces.png\n"
+        "  --model shell|fast  the structural shell, or the fast tyre (the shell reduced about the\n"
+        "                  preload and speed, built once and cached: docs/theory.md §19); default:\n"
+        "                  [MODEL] MODEL of the property file (FAST: fast, otherwise the shell)\n"
+        "  --fast-cache DIR    where the fast tyre's cache file is kept (default: the --out folder)\n";
     if (k == JOB_ROLL)
         fprintf(f, "usage: rotyre roll [--road FILE] [--speed M/S] [options]\n\nRoll over any road file "
                    "(.rdf, .crg, .rgd; default flat) at a constant speed with the axle\nheld at the preloaded height.\n%s"
@@ -73,6 +79,7 @@ static int parse(roll_kind k, int argc, char **argv, roll_args *a)
     a->o.settle = k == JOB_POSTER ? 0.05 : 0.1;
     a->cleat_h = 0.004, a->cleat_len = 0.2, a->cleat_bevel = 0.004, a->cleat_start = 0.5;
     a->sig = (signal_opts){SIG_PINK, 1e-3, 50, 5, 500, 4e-3, 10000, 1.0, 1};
+    a->model = -1, a->fast_cache = NULL;
     for (int i = 1; i < argc; ++i) {
         const char *v;
         int r;
@@ -100,6 +107,21 @@ static int parse(roll_kind k, int argc, char **argv, roll_args *a)
         if (k == JOB_ROLL && (r = cli_opt(argc, argv, &i, "--road", &v))) {
             if (r < 0) return 2;
             a->road = v;
+            continue;
+        }
+        if ((r = cli_opt(argc, argv, &i, "--model", &v))) {
+            if (r < 0) return 2;
+            if (!strcmp(v, "shell")) a->model = 0;
+            else if (!strcmp(v, "fast")) a->model = 1;
+            else {
+                fprintf(stderr, "rotyre %s: --model: '%s' is not shell or fast\n", job, v);
+                return 2;
+            }
+            continue;
+        }
+        if ((r = cli_opt(argc, argv, &i, "--fast-cache", &v))) {
+            if (r < 0) return 2;
+            a->fast_cache = v;
             continue;
         }
         if ((r = cli_opt(argc, argv, &i, "--rim", &v))) {
@@ -219,12 +241,13 @@ static int load_inputs(roll_kind k, roll_args *a, rotyre_tyre *t, rotyre_road *r
 }
 
 static int write_summary(roll_kind k, const char *job, const roll_args *a, const cli_result *res, const cli_series *ser,
-                         const rotyre_run_stats *stats)
+                         const rotyre_run_stats *stats, const rotyre_fast_info *fi)
 {
     cli_file js;
     if (cli_summary_open(&js, job, a->out, res)) return -1;
     cli_json_str(&js, "tyre", a->tyre, 0);
     cli_json_str(&js, "road", a->road ? a->road : "flat", 0);
+    cli_json_str(&js, "model", a->model == 1 ? "fast" : "shell", 0);
     cli_json_num(&js, "speed_m_per_s", a->o.speed, 0);
     cli_json_num(&js, "preload_N", a->o.load, 0);
     cli_json_num(&js, "samples", (double)ser->n, 0);
@@ -244,8 +267,21 @@ static int write_summary(roll_kind k, const char *job, const roll_args *a, const
         cli_json_num(&js, "Fz_spectrum_peak_Hz", cli_series_peak(ser, 0, 50.0, 150.0), 0);
         cli_json_num(&js, "spin_spectrum_peak_Hz", cli_series_peak(ser, 1, 10.0, 70.0), 0);
     }
+    if (fi) {
+        cli_json_num(&js, "fast_basis_vectors", fi->basis_vectors, 0);
+        cli_json_num(&js, "fast_active_elements", fi->active_elements, 0);
+        cli_json_num(&js, "fast_basis_build_s", fi->build_s, 0);
+        cli_json_num(&js, "fast_from_cache", fi->from_cache, 0);
+    }
     cli_json_stats(&js, stats, 1);
     return cli_summary_close(&js, a->out);
+}
+
+/* [MODEL] MODEL = 'FAST' in the tyre's property file */
+static int tyre_says_fast(const rotyre_tyre *t)
+{
+    char buf[8192]; /* the head of the description: the source path, then the model */
+    return rotyre_tyre_describe_json(t, buf, sizeof buf) > 0 && strstr(buf, "\"model\": \"FAST\"") != NULL;
 }
 
 static int run(roll_kind k, int argc, char **argv)
@@ -267,13 +303,34 @@ static int run(roll_kind k, int argc, char **argv)
     rotyre_run_stats stats;
     memset(&stats, 0, sizeof stats);
     char road_path[4200] = "";
+    rotyre_fast *fast = NULL;
+    rotyre_fast_info fi;
+    int have_fi = 0;
     if (!t || !road) cli_result_fail(&res, ROTYRE_E_NOMEM, "out of memory");
     else if (!load_inputs(k, &a, t, road, road_path, sizeof road_path, &res) &&
              !cli_series_open(&ser, job, a.out, a.o.duration)) {
         ser.t_avg = 0.5 * a.o.duration;
         ser.keep = k == JOB_POSTER; /* the spectra need the whole record */
-        const int st = rotyre_roll_run(t, road, &a.o, cli_series_sample, &ser, &stats);
-        cli_result_status(&res, st, rotyre_last_error(t));
+        if (a.model < 0) a.model = tyre_says_fast(t);
+        if (a.model == 1) {
+            fast = rotyre_fast_new();
+            rotyre_fast_opts fo;
+            rotyre_fast_opts_default(&fo);
+            fo.load = a.o.load, fo.speed = a.o.speed, fo.cache_dir = a.fast_cache ? a.fast_cache : a.out;
+            int st = fast ? rotyre_fast_build(fast, t, &fo) : ROTYRE_E_NOMEM;
+            if (st == ROTYRE_WARNING) fprintf(stderr, "rotyre %s: %s\n", job, rotyre_warnings(fast));
+            if (st >= 0 && rotyre_fast_get_info(fast, &fi) >= 0) {
+                have_fi = 1;
+                fprintf(stderr, "fast tyre: %d vectors, %d tread elements in contact's reach, %s in %.1f s (%s)\n",
+                        fi.basis_vectors, fi.active_elements, fi.from_cache ? "read from the cache" : "built",
+                        fi.load_s, rotyre_fast_cache_file(fast));
+                st = rotyre_fast_roll_run(fast, road, &a.o, cli_series_sample, &ser, &stats);
+            }
+            cli_result_status(&res, st, fast ? rotyre_last_error(fast) : "out of memory");
+        } else {
+            const int st = rotyre_roll_run(t, road, &a.o, cli_series_sample, &ser, &stats);
+            cli_result_status(&res, st, rotyre_last_error(t));
+        }
         cli_series_finish(&ser, &res);
         cli_gnuplot(&res, job, a.out, "forces.gp",
                     "set terminal pngcairo size 900,700\nset output 'forces.png'\nset datafile separator ','\n"
@@ -288,7 +345,7 @@ static int run(roll_kind k, int argc, char **argv)
         res.printed = 1;
     }
     cli_result_report(&res, job);
-    const int summary_failed = write_summary(k, job, &a, &res, &ser, &stats);
+    const int summary_failed = write_summary(k, job, &a, &res, &ser, &stats, have_fi ? &fi : NULL);
     cli_series_free(&ser);
     if (cli_result_failed(&res)) {
         if (ser.n) fprintf(stderr, "(the %ld samples computed are in %s/timeseries.csv)\n", ser.n, a.out);
@@ -297,6 +354,7 @@ static int run(roll_kind k, int argc, char **argv)
                stats.steps, stats.wall_s, stats.simulated_s,
                stats.simulated_s > 0 ? stats.wall_s / stats.simulated_s : 0, a.out);
     }
+    rotyre_fast_free(fast);
     rotyre_road_free(road);
     rotyre_tyre_free(t);
     return summary_failed && !cli_result_failed(&res) ? 1 : cli_result_exit(&res);

@@ -23,3 +23,9 @@ set_tests_properties(test_fast_slip PROPERTIES LABELS validation)
 # carrier's acceleration
 rotyre_add_test(test_fast_stepper SOURCES test_fast_stepper.c LIBS rotyre_fast rotyre_linear rotyre_core rotyre_roads rotyre_base Threads::Threads
                 ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/205_55R16.tir ${ROTYRE_SOURCE_DIR}/data/roads/cleat_4x200.rdf)
+# rotyre cleat | poster --model fast: the cache in the output folder, MODEL = 'FAST', refusals
+set(FAST_TMP ${CMAKE_CURRENT_BINARY_DIR}/fast-tmp)
+file(MAKE_DIRECTORY ${FAST_TMP})
+rotyre_add_test(test_cli_fast SOURCES test_cli_fast.c
+                ARGS $<TARGET_FILE:rotyre> ${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir ${FAST_TMP})
+add_dependencies(test_cli_fast rotyre)

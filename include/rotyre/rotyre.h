@@ -712,6 +712,17 @@ int rotyre_fast_stepper_set_ground(rotyre_fast_stepper *s, const rotyre_ground_s
 /** Steps, Newton iterations (newton_iters), refreshes of the iteration matrix (jacobian_evals), wall time. */
 int rotyre_fast_stepper_stats(const rotyre_fast_stepper *s, rotyre_run_stats *stats);
 
+/**
+ * rotyre_roll_run on the fast tyre f (the rig jobs' --model fast): the wheel centre from x0 at
+ * opts->speed (the speed f was built at: a standing f for 0), at opts->axle_height or f's own,
+ * camber and toe, the rim free or driven at opts->spin (0: f's free-rolling spin), settling from
+ * -settle; the road's own ground body moves the ground (a poster). rim_impulse and
+ * contact_points are not in the fast tyre (ROTYRE_E_UNSUPPORTED); opts->load must be f's load
+ * (within 0.5 %): the fast tyre is linear about it.
+ */
+int rotyre_fast_roll_run(const rotyre_fast *f, rotyre_road *road, const rotyre_roll_opts *opts, rotyre_sample_fn fn,
+                         void *user, rotyre_run_stats *stats);
+
 #ifdef __cplusplus
 }
 #endif
