@@ -37,6 +37,8 @@ typedef struct poster_args {
     double grid_phases; /* rolling linear models: a bank of this many grid phases (0: the file's) */
     double jobs;        /* worker processes over the speeds */
     unsigned seed_n;    /* --seed, checked */
+    const char *model, *fast_cache; /* the nonlinear reference (--model shell|fast) and the fast tyre's cache */
+    const char *fast_dir;           /* NULL: the shell */
 } poster_args;
 
 static void help_poster(FILE *f)
@@ -65,6 +67,9 @@ static void help_poster(FILE *f)
             "--linear-tyre FILE: the linear model from this tyre (e.g. the shipped mesh) while the nonlinear\n"
             "run stays on --tyre (e.g. its coarse mesh), each at its own steady state's axle height: not the\n"
             "same tyre, so the peaks differ by what the meshes differ by.\n"
+            "--model shell|fast: the nonlinear reference, the shell (default) or the fast tyre (the shell\n"
+            "reduced about each speed's operating point, docs/theory.md §19; cached in --fast-cache DIR,\n"
+            "default the output folder).\n"
             "Simulated time per speed: --settle (0.3 s)\n"
             "+ --duration (2 s); the nonlinear run dominates the cost. --jobs N: the speeds on N worker\n"
             "processes (default the available cores, at most one per speed); the same files for any N.\n");
@@ -104,12 +109,24 @@ static int take_failure(const cli_result *r, char *msg, size_t msg_size)
 }
 
 
+/* --model shell|fast: the nonlinear reference; fast: its cache directory (--fast-cache, else the
+ * job's output folder), shell: NULL. *bad on an unknown model (the message printed) */
+static const char *fast_dir_of(const char *job, const char *model, const char *fast_cache, const char *out, int *bad)
+{
+    *bad = 0;
+    if (!model || !strcmp(model, "shell")) return NULL;
+    if (!strcmp(model, "fast")) return fast_cache ? fast_cache : out;
+    fprintf(stderr, "rotyre %s: --model: '%s' is not shell or fast\n", job, model);
+    *bad = 1;
+    return NULL;
+}
+
 /* the nonlinear transient at the linear model's operating point: free rim, axle at the steady
    state's height, from x = 0 after `settle`; samples into rec (and DIR/timeseries.csv).
    0, or a failure (negative, CLI_INTERRUPTED) with its message */
 static int nonlinear_run(rotyre_tyre *t, rotyre_road *road, double speed, double load, double axle_height,
                          double duration, double rate, double settle, const char *dir, poster_record *rec, double *wall,
-                         char *msg, size_t msg_size)
+                         const char *fast_dir, char *msg, size_t msg_size)
 {
     if (cli_mkdir_p(dir)) {
         snprintf(msg, msg_size, "cannot create %s: %s", dir, strerror(errno));
@@ -125,11 +142,24 @@ static int nonlinear_run(rotyre_tyre *t, rotyre_road *road, double speed, double
     ro.free_rim = 1, ro.settle = settle;
     rotyre_run_stats rs;
     const double t0 = rt_wall_seconds();
-    const int st = rotyre_roll_run(t, road, &ro, record_sample, rec, &rs);
-    *wall = rt_wall_seconds() - t0;
+    int st;
     cli_result r;
     cli_result_init(&r);
-    if (st < 0) cli_result_fail(&r, st, "nonlinear run: %s", rotyre_last_error(t));
+    if (fast_dir) {
+        /* the fast tyre at this load and speed (built once, cached in fast_dir; theory §19) */
+        rotyre_fast *f = rotyre_fast_new();
+        rotyre_fast_opts fo;
+        rotyre_fast_opts_default(&fo);
+        fo.load = load, fo.speed = speed, fo.cache_dir = fast_dir;
+        st = f ? rotyre_fast_build(f, t, &fo) : ROTYRE_E_NOMEM;
+        if (st >= 0) st = rotyre_fast_roll_run(f, road, &ro, record_sample, rec, &rs);
+        if (st < 0) cli_result_fail(&r, st, "nonlinear run (fast tyre): %s", f ? rotyre_last_error(f) : "out of memory");
+        rotyre_fast_free(f);
+    } else {
+        st = rotyre_roll_run(t, road, &ro, record_sample, rec, &rs);
+        if (st < 0) cli_result_fail(&r, st, "nonlinear run: %s", rotyre_last_error(t));
+    }
+    *wall = rt_wall_seconds() - t0;
     cli_series_finish(&rec->ser, &r);
     cli_series_free(&rec->ser);
     return take_failure(&r, msg, msg_size);
@@ -295,7 +325,7 @@ static int compare_speed(rotyre_tyre *t, rotyre_tyre *lt, const poster_args *a, 
     if ((st = nonlinear_axle_height(t, lt, a->load, v, info.axle_height, &res->axle_height_nl, res->message,
                                     sizeof res->message)) != 0 ||
         (st = nonlinear_run(t, road, v, a->load, res->axle_height_nl, a->duration, a->rate, a->settle, dir, &rec,
-                            &res->wall_nonlinear_s, res->message, sizeof res->message)) != 0)
+                            &res->wall_nonlinear_s, a->fast_dir, res->message, sizeof res->message)) != 0)
         goto done;
     /* the record's samples are the signal's, k / rate from t = 0 */
     const long n = rec.n < nz ? rec.n : nz;
@@ -468,6 +498,7 @@ static int poster_summary(const poster_args *a, const cli_result *r, const char 
     if (cli_summary_open(&sf, "compare poster", a->out, r)) return -1;
     cli_json_str(&sf, "tyre", a->tyre, 0);
     cli_json_str(&sf, "linear_tyre", a->linear_tyre ? a->linear_tyre : a->tyre, 0);
+    cli_json_str(&sf, "nonlinear_model", a->fast_dir ? "fast" : "shell", 0);
     cli_json_num(&sf, "load_N", a->load, 0);
     cli_json_num(&sf, "peak_m", a->peak, 0);
     cli_json_num(&sf, "duration_s", a->duration, 0);
@@ -607,10 +638,13 @@ static int compare_poster(int argc, char **argv)
         {"--seed", CLI_NUM, &a.seed},      {"--settle", CLI_NUM, &a.settle},     {"--block", CLI_NUM, &a.block},
         {"--overlap", CLI_NUM, &a.overlap}, {"--fmax", CLI_NUM, &a.fmax},        {"--prominence", CLI_NUM, &a.prominence},
         {"--grid-phases", CLI_NUM, &a.grid_phases}, {"--jobs", CLI_NUM, &a.jobs},
-        {"--linear-tyre", CLI_STR, &a.linear_tyre},
+        {"--linear-tyre", CLI_STR, &a.linear_tyre}, {"--model", CLI_STR, &a.model}, {"--fast-cache", CLI_STR, &a.fast_cache},
     };
     const int pr = cli_parse("compare poster", argc, argv, defs, (int)(sizeof defs / sizeof defs[0]), help_poster);
     if (pr) return pr == 1 ? 0 : 2;
+    int bad;
+    a.fast_dir = fast_dir_of("compare poster", a.model, a.fast_cache, a.out, &bad);
+    if (bad) return 2;
     double speeds[MAX_SPEEDS];
     const int ns = parse_speeds("compare poster", a.speeds, speeds, MAX_SPEEDS);
     if (ns < 0) return 2;
@@ -684,6 +718,8 @@ typedef struct road_args {
     double load, duration, rate, amplitude, wavelength, start, settle;
     double grid_phases; /* the linear model: a bank of this many grid phases (0: the file's) */
     double jobs;        /* worker processes over the speeds */
+    const char *model, *fast_cache; /* the nonlinear reference (--model shell|fast) and the fast tyre's cache */
+    const char *fast_dir;           /* NULL: the shell */
 } road_args;
 
 static void help_road(FILE *f)
@@ -704,7 +740,8 @@ static void help_road(FILE *f)
             "default the property file's GRID_PHASES). --jobs N: the speeds on N worker processes (default\n"
             "the available cores, at most one per speed); the same files for any N.\n"
             "--linear-tyre FILE: the linear model (and its patch) from this tyre, the nonlinear roll on\n"
-            "--tyre, each at its own steady state's axle height (as compare poster).\n");
+            "--tyre, each at its own steady state's axle height (as compare poster).\n"
+            "--model shell|fast, --fast-cache DIR: the nonlinear reference (as compare poster).\n");
 }
 
 /* least-squares a cos(w t) + b sin(w t) + c over samples [k0, k1): amplitude and phase of a cos + b sin */
@@ -788,7 +825,7 @@ static int compare_road_speed(rotyre_tyre *t, rotyre_tyre *lt, rotyre_road *road
     if ((st = nonlinear_axle_height(t, lt, a->load, v, info.axle_height, &res->axle_height_nl, res->message,
                                     sizeof res->message)) != 0 ||
         (st = nonlinear_run(t, road, v, a->load, res->axle_height_nl, a->duration, a->rate, a->settle, dir, &rec,
-                            &res->wall_nl, res->message, sizeof res->message)) != 0)
+                            &res->wall_nl, a->fast_dir, res->message, sizeof res->message)) != 0)
         goto done;
     /* the linear model on the patch heights under the same path */
     t0 = rt_wall_seconds();
@@ -908,6 +945,7 @@ static int road_summary(const road_args *a, int sine, const cli_result *r, const
     if (cli_summary_open(&sf, "compare road", a->out, r)) return -1;
     cli_json_str(&sf, "tyre", a->tyre, 0);
     cli_json_str(&sf, "linear_tyre", a->linear_tyre ? a->linear_tyre : a->tyre, 0);
+    cli_json_str(&sf, "nonlinear_model", a->fast_dir ? "fast" : "shell", 0);
     cli_json_str(&sf, "road", a->road, 0);
     cli_json_num(&sf, "load_N", a->load, 0);
     if (sine) cli_json_num(&sf, "amplitude_m", a->amplitude, 0), cli_json_num(&sf, "wavelength_m", a->wavelength, 0);
@@ -977,10 +1015,13 @@ static int compare_road(int argc, char **argv)
         {"--rate", CLI_NUM, &a.rate},         {"--amplitude", CLI_NUM, &a.amplitude},
         {"--wavelength", CLI_NUM, &a.wavelength}, {"--start", CLI_NUM, &a.start}, {"--settle", CLI_NUM, &a.settle},
         {"--grid-phases", CLI_NUM, &a.grid_phases}, {"--jobs", CLI_NUM, &a.jobs},
-        {"--linear-tyre", CLI_STR, &a.linear_tyre},
+        {"--linear-tyre", CLI_STR, &a.linear_tyre}, {"--model", CLI_STR, &a.model}, {"--fast-cache", CLI_STR, &a.fast_cache},
     };
     const int pr = cli_parse("compare road", argc, argv, defs, (int)(sizeof defs / sizeof defs[0]), help_road);
     if (pr) return pr == 1 ? 0 : 2;
+    int bad;
+    a.fast_dir = fast_dir_of("compare road", a.model, a.fast_cache, a.out, &bad);
+    if (bad) return 2;
     double speeds[MAX_SPEEDS];
     const int ns = parse_speeds("compare road", a.speeds, speeds, MAX_SPEEDS);
     if (ns < 0) return 2;
@@ -1070,7 +1111,8 @@ static void help_cleat(FILE *f)
             "--grid-phases K: the linear model as the mean over K grid phases (docs/theory.md §18.3;\n"
             "default the property file's GRID_PHASES).\n"
             "--linear-tyre FILE: the linear model (and its patch) from this tyre, the nonlinear roll on\n"
-            "--tyre, each at its own steady state's axle height (as compare poster).\n");
+            "--tyre, each at its own steady state's axle height (as compare poster).\n"
+            "--model shell|fast, --fast-cache DIR: the nonlinear reference (as compare poster).\n");
 }
 
 /* the mean of y over [0, k0): a nonlinear run's steady level before the event */
@@ -1098,15 +1140,20 @@ static int compare_cleat(int argc, char **argv)
     double load = NAN, speed = 10, h = 0.004, len = 0.2, bevel = 0.004, start = 0.5, rate = 10000, settle = 0.1;
     double phases = 0; /* the linear model's grid phases (0: the property file's) */
     int split = 0;
+    const char *model = NULL, *fast_cache = NULL;
     const cli_optdef defs[] = {
         {"--tyre", CLI_STR, &tyre},   {"--golden", CLI_STR, &golden}, {"--out", CLI_STR, &out},
         {"--load", CLI_NUM, &load},   {"--speed", CLI_NUM, &speed},   {"--height", CLI_NUM, &h},
         {"--length", CLI_NUM, &len},  {"--bevel", CLI_NUM, &bevel},   {"--start", CLI_NUM, &start},
         {"--rate", CLI_NUM, &rate},   {"--settle", CLI_NUM, &settle}, {"--split", CLI_FLAG, &split},
         {"--grid-phases", CLI_NUM, &phases}, {"--linear-tyre", CLI_STR, &linear_tyre},
+        {"--model", CLI_STR, &model}, {"--fast-cache", CLI_STR, &fast_cache},
     };
     const int pr = cli_parse("compare cleat", argc, argv, defs, (int)(sizeof defs / sizeof defs[0]), help_cleat);
     if (pr) return pr == 1 ? 0 : 2;
+    int bad;
+    const char *fast_dir = fast_dir_of("compare cleat", model, fast_cache, out, &bad);
+    if (bad) return 2;
     if (!(speed > 0) || !(len > 0) || !(start > 0.2) || !isfinite(h) || !cli_grid_phases_ok(phases)) {
         fprintf(stderr, "rotyre compare cleat: need --speed, --length > 0, --start > 0.2 m, --grid-phases 0 to 64\n");
         return 2;
@@ -1179,13 +1226,13 @@ static int compare_cleat(int argc, char **argv)
     rotyre_linear_get_info(lin, &info);
     double w_nl = 0, h_nl = info.axle_height;
     if ((st = nonlinear_axle_height(t, lt, load, speed, info.axle_height, &h_nl, msg, sizeof msg)) != 0 ||
-        (st = nonlinear_run(t, raw, speed, load, h_nl, duration, rate, settle, out, &rec, &w_nl, msg, sizeof msg)) != 0)
+        (st = nonlinear_run(t, raw, speed, load, h_nl, duration, rate, settle, out, &rec, &w_nl, fast_dir, msg, sizeof msg)) != 0)
         goto done;
     double w_nl_env = 0;
     if (split) {
         char sdir[4300];
         snprintf(sdir, sizeof sdir, "%s/nonlinear-enveloped", out);
-        if ((st = nonlinear_run(t, env, speed, load, h_nl, duration, rate, settle, sdir, &rec_env, &w_nl_env,
+        if ((st = nonlinear_run(t, env, speed, load, h_nl, duration, rate, settle, sdir, &rec_env, &w_nl_env, fast_dir,
                                 msg, sizeof msg)) != 0)
             goto done;
     }
@@ -1269,6 +1316,7 @@ static int compare_cleat(int argc, char **argv)
     if (js.opened) {
         cli_json_str(&js, "tyre", tyre, 0);
         cli_json_str(&js, "linear_tyre", linear_tyre ? linear_tyre : tyre, 0);
+        cli_json_str(&js, "nonlinear_model", fast_dir ? "fast" : "shell", 0);
         cli_json_str(&js, "golden", golden, 0);
         cli_json_num(&js, "speed_mps", speed, 0), cli_json_num(&js, "load_N", load, 0);
         cli_json_num(&js, "axle_height_m", info.axle_height, 0);

@@ -3,11 +3,11 @@
  * static, steady rolling at 20 m/s, modes, Campbell, the linear model's G, and the linear
  * model against the nonlinear tyre on the poster, a sine road and the cleat. Two worker
  * processes (2 cores). The linear route (static, steady, modes, Campbell, the linear model and
- * its transfer functions) runs on the tyre's own mesh (seconds each since issue 22), and so does
- * the linear side of every comparison (compare --linear-tyre); only the comparisons' nonlinear
- * transient references run on the default tyre's coarse mesh (data/tyres/test_coarse.tir, the
- * same tyre on 24 x 13 nodes), since the shipped transient runs about 600 x slower than real
- * time (issue 24). `make validation` runs the whole chain on the shipped mesh.
+ * its transfer functions) runs on the tyre's own mesh (seconds each since issue 22), and so do
+ * the comparisons: their nonlinear transient references are the fast tyre of the same mesh
+ * (compare --model fast; docs/theory.md §19, issue 24), since the shell's transient there runs
+ * about 600 x slower than real time. --coarse FILE puts the shell on that tyre instead (the
+ * linear side stays on --tyre); `make validation` runs the shell on the shipped mesh itself.
  */
 #include <ctype.h>
 #include <math.h>
@@ -33,10 +33,13 @@ static void help(FILE *f)
                "The whole chain on the default tyre (or --tyre) into DIR (default out/demo), with report.md:\n"
                "on --tyre the static load, steady rolling at 20 m/s, the modes there, a Campbell table (0,\n"
                "20 m/s), the linear model and its transfer functions; then the linear model of --tyre\n"
-               "against the nonlinear tyre on the coarse mesh of the same tyre (--coarse; give the tyre itself\n"
-               "for the full mesh on both sides, as make validation does) on a pink-noise poster (standing),\n"
-               "over a 1 mm sine road and over the 4 x 200 mm cleat at 10 m/s (raw and enveloped road).\n"
-               "With two meshes the comparisons also show what the meshes differ by. --jobs N (default the\n"
+               "against the nonlinear tyre on a pink-noise poster (standing), over a 1 mm sine road and over\n"
+               "the 4 x 200 mm cleat at 10 m/s (raw and enveloped road). The nonlinear reference is the fast\n"
+               "tyre of --tyre (the shell reduced about each operating point, docs/theory.md §19; cached in\n"
+               "DIR/fast-cache), or with --coarse FILE the shell on that tyre (e.g. data/tyres/test_coarse.tir,\n"
+               "the same tyre on 24 x 13 nodes; give the tyre itself for the shell on its own mesh, as make\n"
+               "validation does). With two meshes the comparisons also show what the meshes differ by.\n"
+               "--jobs N (default the\n"
                "available cores): 1 runs the steps one after the other in this process (also --serial), 2 or\n"
                "more run them as two chains of about equal length on two worker processes, whose output goes\n"
                "to DIR/demo_a.log and DIR/demo_b.log. A few minutes on 2 cores.\n"
@@ -59,18 +62,30 @@ typedef struct step {
     const char *argv[MAXARG];
 } step;
 
-/* a step's argument list with {T} the tyre, {C} the coarse tyre and {O} the out folder filled in */
+/* a step's argument list with {T} the tyre and {O} the out folder filled in, and {N} the
+   comparisons' nonlinear reference: the fast tyre on the tyre's mesh (coarse NULL; its cache in
+   {O}/fast-cache), else the shell on the coarse tyre with the linear model from the tyre */
 static int expand_args(const step *s, const char *tyre, const char *coarse, const char *out, char buf[][4400],
                        char **argv)
 {
     int argc = 0;
-    for (; argc < MAXARG && s->argv[argc]; ++argc) {
-        const char *a = s->argv[argc];
+    for (int k = 0; argc < MAXARG - 6 && s->argv[k]; ++k) {
+        const char *a = s->argv[k];
+        if (!strcmp(a, "{N}")) {
+            const char *fast[6] = {"--tyre", tyre, "--model", "fast", "--fast-cache", NULL};
+            const char *shell[4] = {"--tyre", coarse, "--linear-tyre", tyre};
+            const int n = coarse ? 4 : 6;
+            for (int q = 0; q < n; ++q) {
+                if (!coarse && q == 5) snprintf(buf[argc], 4400, "%s/fast-cache", out);
+                else snprintf(buf[argc], 4400, "%s", coarse ? shell[q] : fast[q]);
+                argv[argc] = buf[argc], ++argc;
+            }
+            continue;
+        }
         if (!strcmp(a, "{T}")) snprintf(buf[argc], 4400, "%s", tyre);
-        else if (!strcmp(a, "{C}")) snprintf(buf[argc], 4400, "%s", coarse);
         else if (!strncmp(a, "{O}", 3)) snprintf(buf[argc], 4400, "%s%s", out, a + 3);
         else snprintf(buf[argc], 4400, "%s", a);
-        argv[argc] = buf[argc];
+        argv[argc] = buf[argc], ++argc;
     }
     argv[argc] = NULL;
     return argc;
@@ -117,7 +132,7 @@ static int step_done(int argc, char **argv, const char *product, const char *tyr
     char path[4500];
     snprintf(path, sizeof path, "%s/summary.json", dir);
     const double t = mtime(path);
-    if (!(t >= mtime(tyre) && t >= mtime(coarse))) return 0;
+    if (!(t >= mtime(tyre) && t >= mtime(coarse ? coarse : tyre))) return 0;
     if (product && !have(dir, product)) return 0;
     char *js = slurp(dir, "summary.json");
     size_t n = js ? strlen(js) : 0;
@@ -163,13 +178,13 @@ static const step CHAIN_A[] = {
     {"Campbell table", job_campbell, BOTH, NULL,
      {"campbell", "--tyre", "{T}", "--load", "4000", "--speeds", "0,20", "--out", "{O}/campbell", NULL}},
     {"road at 10 m/s: nonlinear roll against the linear patch model", job_compare, BOTH, NULL,
-     {"compare", "road", "--tyre", "{C}", "--linear-tyre", "{T}", "--speeds", "10", "--duration", "0.3", "--out", "{O}/compare-road", NULL}},
+     {"compare", "road", "{N}", "--speeds", "10", "--duration", "0.3", "--out", "{O}/compare-road", NULL}},
     {"cleat: nonlinear against linear, raw and enveloped", job_compare, DEMO_ONLY, NULL,
-     {"compare", "cleat", "--tyre", "{C}", "--linear-tyre", "{T}", "--out", "{O}/compare-cleat", NULL}},
+     {"compare", "cleat", "{N}", "--out", "{O}/compare-cleat", NULL}},
     {"road at 20 m/s: nonlinear roll against the linear patch model", job_compare, VALIDATION_ONLY, NULL,
-     {"compare", "road", "--tyre", "{C}", "--linear-tyre", "{T}", "--speeds", "20", "--duration", "0.3", "--out", "{O}/compare-road-20", NULL}},
+     {"compare", "road", "{N}", "--speeds", "20", "--duration", "0.3", "--out", "{O}/compare-road-20", NULL}},
     {"poster at 20 m/s: nonlinear H1 against linear G", job_compare, VALIDATION_ONLY, NULL,
-     {"compare", "poster", "--tyre", "{C}", "--linear-tyre", "{T}", "--speeds", "20", "--duration", "2", "--grid-phases", "4", "--out",
+     {"compare", "poster", "{N}", "--speeds", "20", "--duration", "2", "--grid-phases", "4", "--out",
       "{O}/compare-poster-20", NULL}},
 };
 static const step CHAIN_B[] = {
@@ -179,9 +194,9 @@ static const step CHAIN_B[] = {
      {"tf", "--model", "{O}/linear/model.mat", "--inputs", "ground_z,patch_10_2", "--outputs", "Fx,Fz", "--fmin", "1",
       "--fmax", "250", "--nf", "250", "--method", "modal", "--out", "{O}/tf", NULL}},
     {"poster standing: nonlinear H1 against linear G", job_compare, BOTH, NULL,
-     {"compare", "poster", "--tyre", "{C}", "--linear-tyre", "{T}", "--speeds", "0", "--duration", "2", "--out", "{O}/compare-poster", NULL}},
+     {"compare", "poster", "{N}", "--speeds", "0", "--duration", "2", "--out", "{O}/compare-poster", NULL}},
     {"cleat: nonlinear against linear, raw and enveloped, with the split of the enveloped error", job_compare,
-     VALIDATION_ONLY, NULL, {"compare", "cleat", "--tyre", "{C}", "--linear-tyre", "{T}", "--split", "--out", "{O}/compare-cleat", NULL}},
+     VALIDATION_ONLY, NULL, {"compare", "cleat", "{N}", "--split", "--out", "{O}/compare-cleat", NULL}},
 };
 
 typedef struct chain_opts {
@@ -356,20 +371,30 @@ static void acceptance_table(cli_file *r, const char *out)
 static int write_report(const chain_opts *o, const char *report, double wall)
 {
     const char *out = o->out, *tyre = o->tyre, *coarse = o->coarse;
-    const char *mesh = strcmp(tyre, coarse) ? "linear on the tyre's mesh, nonlinear on the coarse mesh" : "the tyre's own mesh";
+    const char *mesh = !coarse               ? "the tyre's own mesh, nonlinear: the fast tyre"
+                       : strcmp(tyre, coarse) ? "linear on the tyre's mesh, nonlinear on the coarse mesh"
+                                              : "the tyre's own mesh, nonlinear: the shell";
     char path[4400];
     snprintf(path, sizeof path, "%s/report.md", out);
     if (report) snprintf(path, sizeof path, "%s", report);
     cli_file report_file, *r = &report_file;
     if (cli_file_open(r, "demo", NULL, path)) return -1;
+    char nl[4800];
+    if (!coarse)
+        snprintf(nl, sizeof nl, "the comparisons' nonlinear transient references are the fast tyre of `%s` (the shell's "
+                 "carcass reduced about each comparison's operating point, its tread and contact nonlinear: "
+                 "`docs/theory.md` §19; held against the shell in `tests/test_fast_*`: static stiffness and footprint, "
+                 "the standing poster's peaks, the cleat at 10 m/s, camber and toe; the shell's own comparisons on this "
+                 "mesh are `make validation`'s, `docs/validation.md`)", tyre);
+    else
+        snprintf(nl, sizeof nl, "the comparisons' nonlinear transient references are the shell on `%s`%s", coarse,
+                 strcmp(tyre, coarse) ? " (two meshes of the same tyre, so the comparisons also show what the meshes "
+                                        "differ by)" : "");
     cli_file_printf(r, "# rotyre %s: the default tyre end to end\n\nTyre `%s` for the linear route (static load, steady "
                "rolling, modes, Campbell, the linear model and its transfer functions) and for the linear side of every "
-               "comparison; the comparisons' nonlinear transient references on `%s`%s. rotyre %s, %.0f s wall on %s "
+               "comparison; %s. rotyre %s, %.0f s wall on %s "
                "(`rotyre demo%s%s`)%s. Method: `docs/theory.md`.\n",
-            o->validation ? "validation" : "demo", tyre, coarse,
-            strcmp(tyre, coarse) ? " (the shipped mesh's transient runs about 600 x slower than real time; two meshes of "
-                                   "the same tyre, so the comparisons also show what the meshes differ by)"
-                                 : "",
+            o->validation ? "validation" : "demo", tyre, nl,
             rotyre_version(), wall,
             o->serial ? "one process" : "two worker processes", o->validation ? " --validation" : "",
             o->resume ? " --resume" : "", o->resume ? ", not counting the steps kept from earlier runs" : "");
@@ -415,18 +440,14 @@ static int write_report(const chain_opts *o, const char *report, double wall)
     if (o->validation) poster_section(r, out, "compare-poster-20", "at 20 m/s", mesh);
     road_section(r, out, "compare-road", mesh);
     if (o->validation) road_section(r, out, "compare-road-20", mesh);
-    cleat_section(r, out, mesh, strcmp(tyre, coarse) != 0);
+    cleat_section(r, out, mesh, coarse && strcmp(tyre, coarse) != 0);
     return cli_file_close(r);
 }
 
 int job_demo(int argc, char **argv)
 {
     const char *tyre = cli_default_tyre(), *out = "out/demo", *report = NULL;
-    static char coarse_default[4400];
-    snprintf(coarse_default, sizeof coarse_default, "%s", cli_default_tyre());
-    char *slash = strrchr(coarse_default, '/');
-    if (slash) snprintf(slash + 1, sizeof coarse_default - (size_t)(slash + 1 - coarse_default), "test_coarse.tir");
-    const char *coarse = coarse_default;
+    const char *coarse = NULL; /* the comparisons' nonlinear shell tyre; NULL: the fast tyre of --tyre */
     int serial = 0, validation = 0, resume = 0;
     double jobs = cli_available_cores();
     const cli_optdef defs[] = {

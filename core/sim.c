@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "rig.h"
+#include "host_state.h"
 #include "rot3.h"
 #include "rotyre/rotyre.h"
 #include "rt_object.h"
@@ -138,24 +139,7 @@ static void collect(const rotyre_sim *sim, double t, rotyre_wheel_output *o)
     memcpy(o->Fw, md->spindle.Fw, sizeof o->Fw);
     memcpy(o->Mw, md->spindle.Mw, sizeof o->Mw);
     o->spin = md->rim.phid, o->rim_angle = md->rim.phi;
-    const rt_contact_totals *c = &md->contact;
-    o->contact_elements = c->in_contact;
-    o->normal_force = c->fn_sum;
-    if (c->fn_sum > 0) {
-        double nn = 0, d2 = 0;
-        for (int k = 0; k < 3; ++k) {
-            o->contact_point[k] = c->fn_point[k] / c->fn_sum;
-            nn += c->fn_normal[k] * c->fn_normal[k];
-        }
-        for (int k = 0; k < 3; ++k) {
-            o->road_normal[k] = c->fn_normal[k] / sqrt(nn);
-            d2 += (o->contact_point[k] - md->rim.c[k]) * (o->contact_point[k] - md->rim.c[k]);
-        }
-        o->loaded_radius = sqrt(d2);
-    } else {
-        for (int k = 0; k < 3; ++k) o->contact_point[k] = o->road_normal[k] = NAN;
-        o->loaded_radius = NAN;
-    }
+    rt_wheel_output_contact(&md->contact, md->rim.c, o);
 }
 
 rotyre_sim *rotyre_sim_new(void)

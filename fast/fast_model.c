@@ -21,7 +21,7 @@
 void rt_fast_model_free(rt_fast_model *F)
 {
     if (!F) return;
-    free(F->q), free(F->q1), free(F->zb), free(F->tread), free(F->x), free(F->v), free(F->f), free(F->zb_new);
+    free(F->q), free(F->q1), free(F->q2), free(F->zb), free(F->tread), free(F->x), free(F->v), free(F->f), free(F->zb_new);
     free(F->zb_in), free(F->g), free(F->res), free(F->u), free(F->qi), free(F->lu1), free(F->lu2), free(F->piv1);
     free(F->piv2), free(F->hints), free(F->qn), free(F->zn), free(F->ur), free(F->gl);
     memset(F, 0, sizeof *F);
@@ -57,6 +57,7 @@ int rt_fast_model_init(rt_fast_model *F, const rt_fast_op *O, const rt_model *md
     F->O = O, F->B = B, F->md = md, F->road = road, F->h = h, F->t = t0;
     const int N = O->N, m = B->m, na = B->nact, nall = B->nall;
     F->q = calloc((size_t)N, sizeof *F->q), F->q1 = calloc((size_t)N, sizeof *F->q1);
+    F->q2 = calloc((size_t)N, sizeof *F->q2);
     F->qi = malloc((size_t)N * sizeof *F->qi), F->res = malloc((size_t)N * sizeof *F->res);
     F->gl = malloc((size_t)m * sizeof *F->gl);
     F->g = malloc((size_t)m * sizeof *F->g), F->u = malloc(3 * (size_t)B->nnode * sizeof *F->u);
@@ -69,7 +70,7 @@ int rt_fast_model_init(rt_fast_model *F, const rt_fast_op *O, const rt_model *md
     F->f = calloc(3 * (size_t)nall, sizeof *F->f);
     F->lu1 = malloc((size_t)N * N * sizeof *F->lu1), F->lu2 = malloc((size_t)N * N * sizeof *F->lu2);
     F->piv1 = malloc((size_t)N * sizeof *F->piv1), F->piv2 = malloc((size_t)N * sizeof *F->piv2);
-    if (!F->q || !F->q1 || !F->qi || !F->res || !F->g || !F->u || !F->zb || !F->zb_new || !F->zb_in || !F->tread ||
+    if (!F->q || !F->q1 || !F->q2 || !F->qi || !F->res || !F->g || !F->u || !F->zb || !F->zb_new || !F->zb_in || !F->tread ||
         !F->hints || !F->x || !F->v || !F->f || !F->lu1 || !F->lu2 || !F->piv1 || !F->piv2 || !F->qn || !F->zn || !F->ur || !F->gl) {
         rt_fast_model_free(F);
         return rt_err_set(e, ROTYRE_E_NOMEM, "fast model: out of memory (%d states, %d elements)", N, na);
@@ -118,7 +119,7 @@ int rt_fast_model_prescribe_spin(rt_fast_model *F, int on, rt_err *e)
 void rt_fast_snap_free(rt_fast_snap *S)
 {
     if (!S) return;
-    free(S->q), free(S->q1), free(S->zb), free(S->lu1), free(S->lu2), free(S->piv1), free(S->piv2);
+    free(S->q), free(S->q1), free(S->q2), free(S->zb), free(S->lu1), free(S->lu2), free(S->piv1), free(S->piv2);
     memset(S, 0, sizeof *S);
 }
 
@@ -126,11 +127,11 @@ int rt_fast_snap_init(rt_fast_snap *S, const rt_fast_model *F)
 {
     memset(S, 0, sizeof *S);
     const size_t N = (size_t)F->O->N, n2 = 2 * (size_t)(F->B->nact ? F->B->nact : 1);
-    S->q = malloc(N * sizeof *S->q), S->q1 = malloc(N * sizeof *S->q1), S->zb = malloc(n2 * sizeof *S->zb);
+    S->q = malloc(N * sizeof *S->q), S->q1 = malloc(N * sizeof *S->q1), S->q2 = malloc(N * sizeof *S->q2), S->zb = malloc(n2 * sizeof *S->zb);
     S->lu1 = malloc(N * N * sizeof *S->lu1), S->lu2 = malloc(N * N * sizeof *S->lu2);
     S->piv1 = malloc(N * sizeof *S->piv1), S->piv2 = malloc(N * sizeof *S->piv2);
     S->lu_gen = -1;
-    if (!S->q || !S->q1 || !S->zb || !S->lu1 || !S->lu2 || !S->piv1 || !S->piv2) {
+    if (!S->q || !S->q1 || !S->q2 || !S->zb || !S->lu1 || !S->lu2 || !S->piv1 || !S->piv2) {
         rt_fast_snap_free(S);
         return -1;
     }
@@ -149,7 +150,7 @@ void rt_fast_model_save(const rt_fast_model *F, rt_fast_snap *S)
 {
     const size_t N = (size_t)F->O->N, n2 = 2 * (size_t)F->B->nact;
     S->t = F->t, S->steps = F->steps, S->contact = F->contact;
-    memcpy(S->q, F->q, N * sizeof *S->q), memcpy(S->q1, F->q1, N * sizeof *S->q1);
+    memcpy(S->q, F->q, N * sizeof *S->q), memcpy(S->q1, F->q1, N * sizeof *S->q1), memcpy(S->q2, F->q2, N * sizeof *S->q2);
     memcpy(S->zb, F->zb, n2 * sizeof *S->zb), memcpy(S->spindle, F->spindle, sizeof S->spindle);
     if (S->lu_gen != F->lu_gen) {
         copy_lus(N, F->lu1, F->lu2, F->piv1, F->piv2, S->lu1, S->lu2, S->piv1, S->piv2);
@@ -161,7 +162,7 @@ void rt_fast_model_restore(rt_fast_model *F, const rt_fast_snap *S)
 {
     const size_t N = (size_t)F->O->N, n2 = 2 * (size_t)F->B->nact;
     F->t = S->t, F->steps = S->steps, F->contact = S->contact;
-    memcpy(F->q, S->q, N * sizeof *F->q), memcpy(F->q1, S->q1, N * sizeof *F->q1);
+    memcpy(F->q, S->q, N * sizeof *F->q), memcpy(F->q1, S->q1, N * sizeof *F->q1), memcpy(F->q2, S->q2, N * sizeof *F->q2);
     memcpy(F->zb, S->zb, n2 * sizeof *F->zb), memcpy(F->spindle, S->spindle, sizeof F->spindle);
     if (S->lu_gen != F->lu_gen && S->lu_gen >= 0) {
         copy_lus(N, S->lu1, S->lu2, S->piv1, S->piv2, F->lu1, F->lu2, F->piv1, F->piv2);
@@ -300,7 +301,11 @@ int rt_fast_model_step(rt_fast_model *F, rt_err *e)
     double *qb = F->qi;
     for (int k = 0; k < N; ++k) qb[k] = bdf2 ? (4.0 * F->q[k] - F->q1[k]) / 3.0 : F->q[k];
     double *q = F->qn, *z = F->zn;
-    for (int k = 0; k < N; ++k) q[k] = bdf2 ? 2.0 * F->q[k] - F->q1[k] : F->q[k];
+    /* the predictor: the last three states' parabola (the last two's line after one step) */
+    if (F->steps > 1)
+        for (int k = 0; k < N; ++k) q[k] = 3.0 * (F->q[k] - F->q1[k]) + F->q2[k];
+    else
+        for (int k = 0; k < N; ++k) q[k] = bdf2 ? 2.0 * F->q[k] - F->q1[k] : F->q[k];
     const int spin = F->spin_prescribed && O->nr > 0 ? 2 * m : -1;
     if (spin >= 0) q[spin] = F->spin_dev;
     /* the carrier's accelerations in its own axes, as loads -pin [a; alpha] on the carcass */
@@ -311,7 +316,7 @@ int rt_fast_model_step(rt_fast_model *F, rt_err *e)
     if (any_acc) cblas_dgemv(CblasColMajor, CblasNoTrans, m, 6, -1.0, F->B->pin, m, acc, 1, 0.0, F->gl, 1);
     memcpy(z, F->zb, (size_t)n2 * sizeof *z);
     int st = ROTYRE_OK, it;
-    double *lu = bdf2 ? F->lu2 : F->lu1, relax = 1.0, amot_prev = 1e300, contraction = 0.0;
+    double *lu = bdf2 ? F->lu2 : F->lu1, relax = 1.0, amot_prev = 1e300, contraction = 0.0, dz_prev = 1e300;
     int refreshed = 0;
     lapack_int *piv = bdf2 ? F->piv2 : F->piv1;
     for (it = 0; it < RT_FAST_NEWTON_MAX; ++it) {
@@ -337,7 +342,7 @@ int rt_fast_model_step(rt_fast_model *F, rt_err *e)
             for (int k = 0; k < m; ++k) F->res[m + k] -= c * F->gl[k];
         cblas_dgemv(CblasColMajor, CblasNoTrans, N, N, -c, O->A, N, q, 1, 1.0, F->res, 1);
         if (spin >= 0) F->res[spin] = q[spin] - F->spin_dev;
-        LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', N, 1, lu, N, piv, F->res, N);
+        LAPACKE_dgetrs_work(LAPACK_COL_MAJOR, 'N', N, 1, lu, N, piv, F->res, N);
         /* an iteration that does not contract (a tip on an edge of the road, where the gap's
          * normal jumps) is relaxed, more the longer it lasts: the iterates close in on the edge */
         const double amot = active_motion(F, F->res);
@@ -353,11 +358,19 @@ int rt_fast_model_step(rt_fast_model *F, rt_err *e)
         }
         F->iterations++;
         if (relax * amot < RT_FAST_NEWTON_TOL && dzmax < RT_FAST_BRISTLE_TOL) break;
+        /* converging linearly at rate rho: what is left after this update is about rho / (1 - rho)
+         * of it; below the tolerances the iterate is taken without one more evaluation */
+        const double rho_x = contraction, rho_z = dzmax / dz_prev;
+        dz_prev = dzmax;
+        if (it > 0 && relax == 1.0 && rho_x < 0.5 && rho_z < 0.5 && rho_x / (1 - rho_x) * amot < RT_FAST_NEWTON_TOL &&
+            rho_z / (1 - rho_z) * dzmax < RT_FAST_BRISTLE_TOL)
+            break;
     }
     if (!st && it == RT_FAST_NEWTON_MAX)
         st = rt_err_set(e, ROTYRE_E_SOLVER, "fast model at t = %.6g s: Newton did not converge in %d iterations", t1,
                         RT_FAST_NEWTON_MAX);
     if (!st) {
+        memcpy(F->q2, F->q1, (size_t)N * sizeof *F->q);
         memcpy(F->q1, F->q, (size_t)N * sizeof *F->q);
         memcpy(F->q, q, (size_t)N * sizeof *F->q);
         memcpy(F->zb, z, (size_t)n2 * sizeof *F->zb);
@@ -403,7 +416,7 @@ int rt_fast_model_rest(rt_fast_model *F, rt_err *e)
         /* kr eta - g = 0 by the operating point's tangent (modified Newton) */
         for (int k = 0; k < m; ++k) res[k] = -F->g[k];
         cblas_dgemv(CblasColMajor, CblasNoTrans, m, m, 1.0, B->kr, m, F->q, 1, 1.0, res, 1);
-        LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', m, 1, K, m, piv, res, m);
+        LAPACKE_dgetrs_work(LAPACK_COL_MAJOR, 'N', m, 1, K, m, piv, res, m);
         for (int k = 0; k < m; ++k) F->q[k] -= res[k];
         if (active_motion(F, res) < RT_FAST_NEWTON_TOL) break;
     }
@@ -411,6 +424,7 @@ int rt_fast_model_rest(rt_fast_model *F, rt_err *e)
     if (!st) {
         contact_eval(F, F->t, F->q, 0.0, F->zb);
         memcpy(F->q1, F->q, (size_t)N * sizeof *F->q);
+        memcpy(F->q2, F->q, (size_t)N * sizeof *F->q);
         F->steps = 0; /* the next step starts BDF afresh from this rest */
         spindle_eval(F);
     }

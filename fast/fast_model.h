@@ -21,7 +21,7 @@ typedef struct rt_fast_model {
     const rt_road *road;      /* the road the tyre runs on (not owned) */
     double h;                 /* step [s] */
     double t;
-    double *q, *q1;           /* reduced state at t and at t - h (N each) */
+    double *q, *q1, *q2;      /* reduced state at t, t - h and t - 2 h (N each) */
     double *zb;               /* bristle deflections, 2 per active element, at t */
     double spindle[6];        /* spindle force and moment, carrier axes, at t */
     /* the carrier's pose relative to the operating point's: a slot at x (operating point's world
@@ -78,7 +78,7 @@ int rt_fast_model_prescribe_spin(rt_fast_model *F, int on, rt_err *e);
 typedef struct rt_fast_snap {
     double t;
     long steps;
-    double *q, *q1, *zb;
+    double *q, *q1, *q2, *zb;
     double spindle[6];
     rt_contact_totals contact;
     double *lu1, *lu2;

@@ -14,6 +14,7 @@
 
 #include "fast_handle.h"
 #include "fast_model.h"
+#include "host_state.h"
 #include "road.h"
 #include "rot3.h"
 #include "vec3.h"
@@ -84,19 +85,6 @@ void rotyre_fast_stepper_free(rotyre_fast_stepper *s)
     free(s);
 }
 
-static int check_wheel(rt_err *e, const rotyre_wheel_state *k, double t)
-{
-    if (!k) return rt_err_set(e, ROTYRE_E_ARG, "no rim state");
-    if (!isfinite(t)) return rt_err_set(e, ROTYRE_E_ARG, "time %g", t);
-    const double *a[4] = {k->c, k->v, k->w, k->R};
-    const int n[4] = {3, 3, 3, 9};
-    for (int q = 0; q < 4; ++q)
-        for (int i = 0; i < n[q]; ++i)
-            if (!isfinite(a[q][i])) return rt_err_set(e, ROTYRE_E_ARG, "t = %.9g s: the rim state is not finite", t);
-    if (!isfinite(k->rim_angle) || !isfinite(k->spin))
-        return rt_err_set(e, ROTYRE_E_ARG, "t = %.9g s: rim angle or spin not finite", t);
-    return ROTYRE_OK;
-}
 
 /* the ground at time t: between the accepted one and the one given for the next advance
  * (cubic Hermite in position, rotation along its logarithm), or the road's own */
@@ -202,21 +190,7 @@ static void wheel_output(const rotyre_fast_stepper *s, double t, const rotyre_wh
     } else {
         out->spin = k->spin, out->rim_angle = k->rim_angle;
     }
-    const rt_contact_totals *c = &o->contact;
-    out->contact_elements = c->in_contact;
-    out->normal_force = c->fn_sum;
-    if (c->fn_sum > 0) {
-        double nn = 0, d2 = 0;
-        for (int i = 0; i < 3; ++i) out->contact_point[i] = c->fn_point[i] / c->fn_sum, nn += c->fn_normal[i] * c->fn_normal[i];
-        for (int i = 0; i < 3; ++i) {
-            out->road_normal[i] = c->fn_normal[i] / sqrt(nn);
-            d2 += (out->contact_point[i] - k->c[i]) * (out->contact_point[i] - k->c[i]);
-        }
-        out->loaded_radius = sqrt(d2);
-    } else {
-        for (int i = 0; i < 3; ++i) out->contact_point[i] = out->road_normal[i] = NAN;
-        out->loaded_radius = NAN;
-    }
+    rt_wheel_output_contact(&o->contact, k->c, out);
 }
 
 static double grid_time(const rotyre_fast_stepper *s, long n) { return s->t0 + (double)n * s->h; }
@@ -279,7 +253,7 @@ int rotyre_fast_stepper_start(rotyre_fast_stepper *s, const rotyre_fast *f, cons
     rt_buf_clear(&s->obj.warnings);
     reset(s);
     if (!f || !f->have) return rt_err_set(e, ROTYRE_E_ARG, "rotyre_fast_stepper_start: no fast tyre");
-    int st = check_wheel(e, k0, t0);
+    int st = rt_wheel_state_check(e, k0, t0);
     if (st) return rt_err_prefix(e, st, "rotyre_fast_stepper_start");
     s->fm = f, s->rolling = f->O.nr > 0, s->free_rim = !!free_rim;
     if (s->free_rim && !s->rolling)
@@ -353,7 +327,7 @@ int rotyre_fast_stepper_advance(rotyre_fast_stepper *s, double t, const rotyre_w
     int st = started(s, "rotyre_fast_stepper_advance");
     if (st) return st;
     rt_err *e = &s->obj.err;
-    if ((st = check_wheel(e, k, t))) return rt_err_prefix(e, st, "rotyre_fast_stepper_advance");
+    if ((st = rt_wheel_state_check(e, k, t))) return rt_err_prefix(e, st, "rotyre_fast_stepper_advance");
     if (t < s->ha.t)
         return rt_err_set(e, ROTYRE_E_ARG, "rotyre_fast_stepper_advance: t = %.9g s is before the accepted time %.9g s", t,
                           s->ha.t);
@@ -375,7 +349,7 @@ int rotyre_fast_stepper_evaluate(rotyre_fast_stepper *s, const rotyre_wheel_stat
     if (st) return st;
     rt_err *e = &s->obj.err;
     const double t = s->pending ? s->hp.t : s->ha.t;
-    if ((st = check_wheel(e, k, t))) return rt_err_prefix(e, st, "rotyre_fast_stepper_evaluate");
+    if ((st = rt_wheel_state_check(e, k, t))) return rt_err_prefix(e, st, "rotyre_fast_stepper_evaluate");
     if (!out) return ROTYRE_E_ARG;
     host_sample b;
     sample_of(s, t, k, &b);
@@ -407,17 +381,10 @@ double rotyre_fast_stepper_time(const rotyre_fast_stepper *s)
 int rotyre_fast_stepper_set_ground(rotyre_fast_stepper *s, const rotyre_ground_state *g)
 {
     if (!s || !g) return ROTYRE_E_ARG;
-    const double *a[4] = {g->pos, g->R, g->vel, g->omega};
-    const int n[4] = {3, 9, 3, 3};
-    for (int q = 0; q < 4; ++q)
-        for (int i = 0; i < n[q]; ++i)
-            if (!isfinite(a[q][i])) return rt_err_set(&s->obj.err, ROTYRE_E_ARG, "rotyre_fast_stepper_set_ground: not finite");
-    memcpy(s->gnext.pos, g->pos, sizeof s->gnext.pos);
-    memcpy(s->gnext.R, g->R, sizeof s->gnext.R);
-    memcpy(s->gnext.vel, g->vel, sizeof s->gnext.vel);
-    memcpy(s->gnext.omega, g->omega, sizeof s->gnext.omega);
-    if (!s->started) s->ground_given = 1, s->ga = s->gnext;
-    else s->ground_given = 1;
+    const int st = rt_ground_state_take(&s->obj.err, "rotyre_fast_stepper_set_ground", g, &s->gnext);
+    if (st) return st;
+    if (!s->started) s->ga = s->gnext; /* the start's ground */
+    s->ground_given = 1;
     return ROTYRE_OK;
 }
 

@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "host_state.h"
 #include "lin_stepper.h"
 #include "linear_handle.h"
 #include "road.h"
@@ -67,19 +68,6 @@ void rotyre_linear_stepper_free(rotyre_linear_stepper *s)
     free(s);
 }
 
-static int check_wheel(rt_err *e, const rotyre_wheel_state *k, double t)
-{
-    if (!k) return rt_err_set(e, ROTYRE_E_ARG, "no rim state");
-    if (!isfinite(t)) return rt_err_set(e, ROTYRE_E_ARG, "time %g", t);
-    const double *a[4] = {k->c, k->v, k->w, k->R};
-    const int n[4] = {3, 3, 3, 9};
-    for (int q = 0; q < 4; ++q)
-        for (int i = 0; i < n[q]; ++i)
-            if (!isfinite(a[q][i])) return rt_err_set(e, ROTYRE_E_ARG, "t = %.9g s: the rim state is not finite", t);
-    if (!isfinite(k->rim_angle) || !isfinite(k->spin))
-        return rt_err_set(e, ROTYRE_E_ARG, "t = %.9g s: rim angle or spin not finite", t);
-    return ROTYRE_OK;
-}
 
 /* the ground at the start: given, else the road's own at t0, else the world */
 static void ground_at_start(const rotyre_linear_stepper *s, double t0, rt_ground_state *g)
@@ -359,7 +347,7 @@ int rotyre_linear_stepper_start(rotyre_linear_stepper *s, rotyre_linear *m, cons
     rt_buf_clear(&s->obj.warnings);
     reset(s);
     if (!m || !m->have) return rt_err_set(e, ROTYRE_E_ARG, "rotyre_linear_stepper_start: no linear model");
-    int st = check_wheel(e, k0, t0);
+    int st = rt_wheel_state_check(e, k0, t0);
     if (st) return rt_err_prefix(e, st, "rotyre_linear_stepper_start");
     rotyre_linsim_opts o = {ROTYRE_TF_EXACT, DEFAULT_STEP, 0, 0};
     if (opts) o = *opts;
@@ -458,7 +446,7 @@ int rotyre_linear_stepper_advance(rotyre_linear_stepper *s, double t, const roty
     int st = started(s, "rotyre_linear_stepper_advance");
     if (st) return st;
     rt_err *e = &s->obj.err;
-    if ((st = check_wheel(e, k, t))) return rt_err_prefix(e, st, "rotyre_linear_stepper_advance");
+    if ((st = rt_wheel_state_check(e, k, t))) return rt_err_prefix(e, st, "rotyre_linear_stepper_advance");
     const double ta = rt_lin_stepper_time(&s->ls);
     if (t < ta)
         return rt_err_set(e, ROTYRE_E_ARG, "rotyre_linear_stepper_advance: t = %.9g s is before the accepted time %.9g s",
@@ -485,7 +473,7 @@ int rotyre_linear_stepper_evaluate(rotyre_linear_stepper *s, const rotyre_wheel_
     if (st) return st;
     rt_err *e = &s->obj.err;
     const double t = rt_lin_stepper_current_time(&s->ls);
-    if ((st = check_wheel(e, k, t))) return rt_err_prefix(e, st, "rotyre_linear_stepper_evaluate");
+    if ((st = rt_wheel_state_check(e, k, t))) return rt_err_prefix(e, st, "rotyre_linear_stepper_evaluate");
     if (!out) return ROTYRE_E_ARG;
     const lin_track *cur = s->ls.pending ? &s->pend : &s->acc;
     lin_track tr = *cur;
@@ -523,15 +511,8 @@ double rotyre_linear_stepper_time(const rotyre_linear_stepper *s)
 int rotyre_linear_stepper_set_ground(rotyre_linear_stepper *s, const rotyre_ground_state *g)
 {
     if (!s || !g) return ROTYRE_E_ARG;
-    const double *a[4] = {g->pos, g->R, g->vel, g->omega};
-    const int n[4] = {3, 9, 3, 3};
-    for (int q = 0; q < 4; ++q)
-        for (int i = 0; i < n[q]; ++i)
-            if (!isfinite(a[q][i])) return rt_err_set(&s->obj.err, ROTYRE_E_ARG, "rotyre_linear_stepper_set_ground: not finite");
-    memcpy(s->gnext.pos, g->pos, sizeof s->gnext.pos);
-    memcpy(s->gnext.R, g->R, sizeof s->gnext.R);
-    memcpy(s->gnext.vel, g->vel, sizeof s->gnext.vel);
-    memcpy(s->gnext.omega, g->omega, sizeof s->gnext.omega);
+    const int st = rt_ground_state_take(&s->obj.err, "rotyre_linear_stepper_set_ground", g, &s->gnext);
+    if (st) return st;
     if (!s->started) s->ground_given = 1;
     return ROTYRE_OK;
 }

@@ -29,3 +29,7 @@ file(MAKE_DIRECTORY ${FAST_TMP})
 rotyre_add_test(test_cli_fast SOURCES test_cli_fast.c
                 ARGS $<TARGET_FILE:rotyre> ${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir ${FAST_TMP})
 add_dependencies(test_cli_fast rotyre)
+# rolling resistance at 20 m/s against the shell's transient (validation: the shell's 0.25 s)
+rotyre_add_test(test_fast_rrc SOURCES test_fast_rrc.c LIBS rotyre_fast rotyre_linear rotyre_core rotyre_roads rotyre_base
+                ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/205_55R16.tir)
+set_tests_properties(test_fast_rrc PROPERTIES LABELS validation TIMEOUT 1800)

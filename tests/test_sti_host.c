@@ -443,8 +443,8 @@ static void test_errors(host *H)
     CHECK(strstr(r.tyrmod, "HEIGHT") != NULL);
     call(H, ROTYRE_STI_INIT, 1, 1, 0.0, NULL, linear_tir, "flat", &r); /* linear mode: the model file is read at init */
     EXPECT(r, ROTYRE_STI_FATAL, "no_such_model.mat");
-    call(H, ROTYRE_STI_INIT, 1, 31, 0.0, NULL, tir_a, "flat", &r);
-    EXPECT(r, ROTYRE_STI_FATAL, "ISWTCH = 31");
+    call(H, ROTYRE_STI_INIT, 1, 41, 0.0, NULL, tir_a, "flat", &r); /* tens digit 3 is the fast tyre */
+    EXPECT(r, ROTYRE_STI_FATAL, "ISWTCH = 41");
     call(H, ROTYRE_STI_INIT, 1, -1, 0.0, NULL, tir_a, "flat", &r);
     EXPECT(r, ROTYRE_STI_FATAL, "mirrored");
     call(H, ROTYRE_STI_NORMAL, 1, 1, 0.0, NULL, NULL, NULL, &r);
