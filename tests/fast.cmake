@@ -33,3 +33,7 @@ add_dependencies(test_cli_fast rotyre)
 rotyre_add_test(test_fast_rrc SOURCES test_fast_rrc.c LIBS rotyre_fast rotyre_linear rotyre_core rotyre_roads rotyre_base
                 ARGS ${ROTYRE_SOURCE_DIR}/data/tyres/205_55R16.tir)
 set_tests_properties(test_fast_rrc PROPERTIES LABELS validation TIMEOUT 1800)
+# the same on the coarse test tyre (seconds: what the sanitizer builds run)
+add_test(NAME test_fast_stepper_coarse COMMAND test_fast_stepper ${ROTYRE_SOURCE_DIR}/data/tyres/test_coarse.tir
+         ${ROTYRE_SOURCE_DIR}/data/roads/cleat_4x200.rdf WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(test_fast_stepper_coarse PROPERTIES ENVIRONMENT "${ROTYRE_TEST_ENV}")

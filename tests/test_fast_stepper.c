@@ -16,7 +16,7 @@
  *  (6) the carrier's acceleration: the wheel centre shaken vertically (0.5 mm at 15 Hz) on the
  *      standing tyre against the road shaken the other way: the difference of Fz is the inertia
  *      of the carcass the basis carries, within 15 % of -m a with m the tyre's free mass.
- * Usage: test_fast_stepper TYRE.tir CLEAT.rdf
+ * Usage: test_fast_stepper TYRE.tir CLEAT.rdf (the shipped tyre in CI, the coarse one for the sanitizers)
  */
 #include <lapacke.h>
 #include <math.h>
