@@ -18,12 +18,32 @@
  * iteration still takes off less than 70 % of the motion */
 #define RT_FAST_REFRESH_AFTER 6
 
+static void iter_free(rt_fast_iter *im)
+{
+    free(im->lu), free(im->piv), free(im->kg), free(im->x);
+    memset(im, 0, sizeof *im);
+}
+
+static int iter_alloc(rt_fast_iter *im, int N, int m)
+{
+    im->lu = malloc((size_t)N * N * sizeof *im->lu), im->piv = malloc((size_t)N * sizeof *im->piv);
+    im->kg = malloc((size_t)m * N * sizeof *im->kg), im->x = malloc((size_t)N * m * sizeof *im->x);
+    return im->lu && im->piv && im->kg && im->x ? 0 : -1;
+}
+
+static void iter_copy(rt_fast_iter *dst, const rt_fast_iter *src, int N, int m)
+{
+    memcpy(dst->lu, src->lu, (size_t)N * N * sizeof *dst->lu), memcpy(dst->piv, src->piv, (size_t)N * sizeof *dst->piv);
+    memcpy(dst->kg, src->kg, (size_t)m * N * sizeof *dst->kg), memcpy(dst->x, src->x, (size_t)N * m * sizeof *dst->x);
+}
+
 void rt_fast_model_free(rt_fast_model *F)
 {
     if (!F) return;
     free(F->q), free(F->q1), free(F->q2), free(F->zb), free(F->tread), free(F->x), free(F->v), free(F->f), free(F->zb_new);
-    free(F->zb_in), free(F->g), free(F->res), free(F->u), free(F->qi), free(F->lu1), free(F->lu2), free(F->piv1);
-    free(F->piv2), free(F->hints), free(F->qn), free(F->zn), free(F->ur), free(F->gl);
+    free(F->zb_in), free(F->g), free(F->res), free(F->u), free(F->qi), free(F->gp), free(F->dq);
+    iter_free(&F->iter[0]), iter_free(&F->iter[1]);
+    free(F->hints), free(F->qn), free(F->zn), free(F->ur), free(F->gl);
     memset(F, 0, sizeof *F);
 }
 
@@ -35,15 +55,32 @@ static void spin_row(const rt_fast_model *F, double *out)
     for (int k = 0; k < N; ++k) out[(size_t)N * k + s] = k == s ? 1.0 : 0.0;
 }
 
-/* out = LU of I - c (A + Ac) */
-static int iteration_matrix(const rt_fast_model *F, double c, double *out, lapack_int *piv)
+/* im: M = I - c (A + G kg) from im->kg, its LU and X = M^-1 G; 0, or -1 when M is singular */
+static int iteration_factor(const rt_fast_model *F, double c, rt_fast_iter *im)
 {
     const rt_fast_op *O = F->O;
-    const int N = O->N;
-    for (size_t k = 0; k < (size_t)N * N; ++k) out[k] = -c * (O->A[k] + O->Ac[k]);
+    const int N = O->N, m = O->m;
+    double *out = im->lu;
+    for (size_t k = 0; k < (size_t)N * N; ++k) out[k] = -c * O->A[k];
+    for (int j = 0; j < N; ++j)
+        for (int i = 0; i < m; ++i) out[(size_t)N * j + m + i] -= c * im->kg[(size_t)m * j + i];
     for (int k = 0; k < N; ++k) out[(size_t)N * k + k] += 1.0;
     spin_row(F, out);
-    return LAPACKE_dgetrf(LAPACK_COL_MAJOR, N, N, out, N, piv) == 0 ? 0 : -1;
+    if (LAPACKE_dgetrf_work(LAPACK_COL_MAJOR, N, N, out, N, im->piv) != 0) return -1;
+    memset(im->x, 0, (size_t)N * m * sizeof *im->x);
+    for (int j = 0; j < m; ++j) im->x[(size_t)N * j + m + j] = 1.0;
+    return LAPACKE_dgetrs_work(LAPACK_COL_MAJOR, 'N', N, m, out, N, im->piv, im->x, N) == 0 ? 0 : -1;
+}
+
+/* im for the step coefficient c with the operating point's contact tangent (the zeta rows of Ac:
+ * the contact loads the velocities only) */
+static int iteration_matrix(const rt_fast_model *F, double c, rt_fast_iter *im)
+{
+    const rt_fast_op *O = F->O;
+    const int N = O->N, m = O->m;
+    for (int j = 0; j < N; ++j)
+        for (int i = 0; i < m; ++i) im->kg[(size_t)m * j + i] = O->Ac[(size_t)N * j + m + i];
+    return iteration_factor(F, c, im);
 }
 
 int rt_fast_model_init(rt_fast_model *F, const rt_fast_op *O, const rt_model *md, const rt_road *road, double t0,
@@ -68,10 +105,10 @@ int rt_fast_model_init(rt_fast_model *F, const rt_fast_op *O, const rt_model *md
     F->tread = calloc((size_t)(na ? na : 1), sizeof *F->tread), F->hints = calloc((size_t)(na ? na : 1), sizeof *F->hints);
     F->x = malloc(3 * (size_t)nall * sizeof *F->x), F->v = malloc(3 * (size_t)nall * sizeof *F->v);
     F->f = calloc(3 * (size_t)nall, sizeof *F->f);
-    F->lu1 = malloc((size_t)N * N * sizeof *F->lu1), F->lu2 = malloc((size_t)N * N * sizeof *F->lu2);
-    F->piv1 = malloc((size_t)N * sizeof *F->piv1), F->piv2 = malloc((size_t)N * sizeof *F->piv2);
+    F->gp = malloc((size_t)m * sizeof *F->gp), F->dq = malloc((size_t)N * sizeof *F->dq);
+    const int iter_bad = iter_alloc(&F->iter[0], N, m) | iter_alloc(&F->iter[1], N, m);
     if (!F->q || !F->q1 || !F->q2 || !F->qi || !F->res || !F->g || !F->u || !F->zb || !F->zb_new || !F->zb_in || !F->tread ||
-        !F->hints || !F->x || !F->v || !F->f || !F->lu1 || !F->lu2 || !F->piv1 || !F->piv2 || !F->qn || !F->zn || !F->ur || !F->gl) {
+        !F->hints || !F->x || !F->v || !F->f || iter_bad || !F->gp || !F->dq || !F->qn || !F->zn || !F->ur || !F->gl) {
         rt_fast_model_free(F);
         return rt_err_set(e, ROTYRE_E_NOMEM, "fast model: out of memory (%d states, %d elements)", N, na);
     }
@@ -79,7 +116,7 @@ int rt_fast_model_init(rt_fast_model *F, const rt_fast_op *O, const rt_model *md
     memcpy(F->v, O->v0, 3 * (size_t)nall * sizeof *F->v);
     memcpy(F->zb, O->zb0, 2 * (size_t)na * sizeof *F->zb);
     memcpy(F->road_vel, O->road_vel, sizeof F->road_vel);
-    if (iteration_matrix(F, h, F->lu1, F->piv1) || iteration_matrix(F, 2.0 * h / 3.0, F->lu2, F->piv2)) {
+    if (iteration_matrix(F, h, &F->iter[0]) || iteration_matrix(F, 2.0 * h / 3.0, &F->iter[1])) {
         rt_fast_model_free(F);
         return rt_err_set(e, ROTYRE_E_SOLVER, "fast model: the iteration matrix is singular");
     }
@@ -110,7 +147,8 @@ int rt_fast_model_prescribe_spin(rt_fast_model *F, int on, rt_err *e)
     if (on && F->O->nr < 1) return rt_err_set(e, ROTYRE_E_ARG, "fast model: a standing operating point has no spin");
     if (!!on == F->spin_prescribed) return ROTYRE_OK;
     F->spin_prescribed = !!on;
-    if (iteration_matrix(F, F->h, F->lu1, F->piv1) || iteration_matrix(F, 2.0 * F->h / 3.0, F->lu2, F->piv2))
+    /* the spin's row changes; the contact tangents stay */
+    if (iteration_factor(F, F->h, &F->iter[0]) || iteration_factor(F, 2.0 * F->h / 3.0, &F->iter[1]))
         return rt_err_set(e, ROTYRE_E_SOLVER, "fast model: the iteration matrix is singular");
     F->lu_gen = ++F->lu_next;
     return ROTYRE_OK;
@@ -119,7 +157,8 @@ int rt_fast_model_prescribe_spin(rt_fast_model *F, int on, rt_err *e)
 void rt_fast_snap_free(rt_fast_snap *S)
 {
     if (!S) return;
-    free(S->q), free(S->q1), free(S->q2), free(S->zb), free(S->lu1), free(S->lu2), free(S->piv1), free(S->piv2);
+    free(S->q), free(S->q1), free(S->q2), free(S->zb);
+    iter_free(&S->iter[0]), iter_free(&S->iter[1]);
     memset(S, 0, sizeof *S);
 }
 
@@ -128,22 +167,13 @@ int rt_fast_snap_init(rt_fast_snap *S, const rt_fast_model *F)
     memset(S, 0, sizeof *S);
     const size_t N = (size_t)F->O->N, n2 = 2 * (size_t)(F->B->nact ? F->B->nact : 1);
     S->q = malloc(N * sizeof *S->q), S->q1 = malloc(N * sizeof *S->q1), S->q2 = malloc(N * sizeof *S->q2), S->zb = malloc(n2 * sizeof *S->zb);
-    S->lu1 = malloc(N * N * sizeof *S->lu1), S->lu2 = malloc(N * N * sizeof *S->lu2);
-    S->piv1 = malloc(N * sizeof *S->piv1), S->piv2 = malloc(N * sizeof *S->piv2);
+    const int iter_bad = iter_alloc(&S->iter[0], (int)N, F->O->m) | iter_alloc(&S->iter[1], (int)N, F->O->m);
     S->lu_gen = -1;
-    if (!S->q || !S->q1 || !S->q2 || !S->zb || !S->lu1 || !S->lu2 || !S->piv1 || !S->piv2) {
+    if (!S->q || !S->q1 || !S->q2 || !S->zb || iter_bad) {
         rt_fast_snap_free(S);
         return -1;
     }
     return 0;
-}
-
-/* the factorisations from (a, ap) into (b, bp) */
-static void copy_lus(size_t N, const double *a1, const double *a2, const lapack_int *ap1, const lapack_int *ap2,
-                     double *b1, double *b2, lapack_int *bp1, lapack_int *bp2)
-{
-    memcpy(b1, a1, N * N * sizeof *b1), memcpy(b2, a2, N * N * sizeof *b2);
-    memcpy(bp1, ap1, N * sizeof *bp1), memcpy(bp2, ap2, N * sizeof *bp2);
 }
 
 void rt_fast_model_save(const rt_fast_model *F, rt_fast_snap *S)
@@ -153,7 +183,7 @@ void rt_fast_model_save(const rt_fast_model *F, rt_fast_snap *S)
     memcpy(S->q, F->q, N * sizeof *S->q), memcpy(S->q1, F->q1, N * sizeof *S->q1), memcpy(S->q2, F->q2, N * sizeof *S->q2);
     memcpy(S->zb, F->zb, n2 * sizeof *S->zb), memcpy(S->spindle, F->spindle, sizeof S->spindle);
     if (S->lu_gen != F->lu_gen) {
-        copy_lus(N, F->lu1, F->lu2, F->piv1, F->piv2, S->lu1, S->lu2, S->piv1, S->piv2);
+        iter_copy(&S->iter[0], &F->iter[0], (int)N, F->O->m), iter_copy(&S->iter[1], &F->iter[1], (int)N, F->O->m);
         S->lu_gen = F->lu_gen;
     }
 }
@@ -165,7 +195,7 @@ void rt_fast_model_restore(rt_fast_model *F, const rt_fast_snap *S)
     memcpy(F->q, S->q, N * sizeof *F->q), memcpy(F->q1, S->q1, N * sizeof *F->q1), memcpy(F->q2, S->q2, N * sizeof *F->q2);
     memcpy(F->zb, S->zb, n2 * sizeof *F->zb), memcpy(F->spindle, S->spindle, sizeof F->spindle);
     if (S->lu_gen != F->lu_gen && S->lu_gen >= 0) {
-        copy_lus(N, S->lu1, S->lu2, S->piv1, S->piv2, F->lu1, F->lu2, F->piv1, F->piv2);
+        iter_copy(&F->iter[0], &S->iter[0], (int)N, F->O->m), iter_copy(&F->iter[1], &S->iter[1], (int)N, F->O->m);
         F->lu_gen = S->lu_gen;
     }
 }
@@ -240,11 +270,9 @@ static double active_motion(rt_fast_model *F, const double *d)
 }
 
 /* The contact's tangent at the iterate q (bristles stepped from zb_in over h), by central
- * differences along the reduced positions and velocities, into the iteration matrix
- * I - c (A + Ac) (LU in lu, piv): for when the footprint has moved away from the operating
+ * differences along the reduced positions and velocities, into im (its kg, LU and X): for when the footprint has moved away from the operating
  * point's, whose tangent the matrices were factored with. Returns 0, or -1 (road, singular). */
-static int refresh_iteration_matrix(rt_fast_model *F, double t, const double *q, double h, double c, double *lu,
-                                    lapack_int *piv)
+static int refresh_iteration_matrix(rt_fast_model *F, double t, const double *q, double h, double c, rt_fast_iter *im)
 {
     const rt_fast_op *O = F->O;
     const int N = O->N, m = O->m;
@@ -255,7 +283,7 @@ static int refresh_iteration_matrix(rt_fast_model *F, double t, const double *q,
     }
     int st = 0;
     memcpy(qp, q, (size_t)N * sizeof *qp);
-    for (size_t k = 0; k < (size_t)N * N; ++k) lu[k] = -c * O->A[k];
+    memset(im->kg, 0, (size_t)m * N * sizeof *im->kg);
     for (int j = 0; j < 2 * m && !st; ++j) {
         /* a step that moves the active nodes by about 1e-8 m (or m/s) */
         double pmax = 0.0;
@@ -267,11 +295,9 @@ static int refresh_iteration_matrix(rt_fast_model *F, double t, const double *q,
         qp[j] = q[j] - dq;
         st |= contact_eval(F, t, qp, h, F->zb_in);
         qp[j] = q[j];
-        for (int i = 0; i < m; ++i) lu[(size_t)N * j + m + i] -= c * (gp[i] - F->g[i]) / (2.0 * dq);
+        for (int i = 0; i < m; ++i) im->kg[(size_t)m * j + i] = (gp[i] - F->g[i]) / (2.0 * dq);
     }
-    for (int k = 0; k < N; ++k) lu[(size_t)N * k + k] += 1.0;
-    spin_row(F, lu);
-    if (!st && LAPACKE_dgetrf(LAPACK_COL_MAJOR, N, N, lu, N, piv) != 0) st = -1;
+    if (!st && iteration_factor(F, c, im)) st = -1;
     F->lu_gen = ++F->lu_next; /* the other matrix is unchanged, but one generation holds both */
     free(qp), free(gp);
     return st ? -1 : 0;
@@ -316,40 +342,53 @@ int rt_fast_model_step(rt_fast_model *F, rt_err *e)
     if (any_acc) cblas_dgemv(CblasColMajor, CblasNoTrans, m, 6, -1.0, F->B->pin, m, acc, 1, 0.0, F->gl, 1);
     memcpy(z, F->zb, (size_t)n2 * sizeof *z);
     int st = ROTYRE_OK, it;
-    double *lu = bdf2 ? F->lu2 : F->lu1, relax = 1.0, amot_prev = 1e300, contraction = 0.0, dz_prev = 1e300;
-    int refreshed = 0;
-    lapack_int *piv = bdf2 ? F->piv2 : F->piv1;
+    double relax = 1.0, amot_prev = 1e300, contraction = 0.0, dz_prev = 1e300;
+    int refreshed = 0, full = 1; /* full: the next residual is evaluated whole (else by its contact part) */
+    rt_fast_iter *im = &F->iter[bdf2];
+    double *d = F->res; /* the update, M^-1 of the residual */
     for (it = 0; it < RT_FAST_NEWTON_MAX; ++it) {
         bristle_inflow(F, z);
         if (it >= RT_FAST_REFRESH_AFTER && !refreshed && contraction > 0.3) {
             /* slow: the footprint has moved; the tangent here from now on (kept for the next steps) */
-            if (refresh_iteration_matrix(F, t1, q, h, c, lu, piv)) {
+            if (refresh_iteration_matrix(F, t1, q, h, c, im)) {
                 st = rt_err_set(e, ROTYRE_E_SOLVER, "fast model at t = %.6g s: the iteration matrix could not be refreshed", t1);
                 break;
             }
             F->refreshes++;
-            refreshed = 1;
+            refreshed = 1, full = 1;
         }
         const int rs = contact_eval(F, t1, q, h, F->zb_in);
         if (rs != ROTYRE_OK) {
             st = rt_err_set(e, rs, "fast model at t = %.6g s: the road could not be evaluated", t1);
             break;
         }
-        /* residual q - qb - c (A q + G g) */
-        for (int k = 0; k < N; ++k) F->res[k] = q[k] - qb[k];
-        for (int k = 0; k < m; ++k) F->res[m + k] -= c * F->g[k];
-        if (any_acc)
-            for (int k = 0; k < m; ++k) F->res[m + k] -= c * F->gl[k];
-        cblas_dgemv(CblasColMajor, CblasNoTrans, N, N, -c, O->A, N, q, 1, 1.0, F->res, 1);
-        if (spin >= 0) F->res[spin] = q[spin] - F->spin_dev;
-        LAPACKE_dgetrs_work(LAPACK_COL_MAJOR, 'N', N, 1, lu, N, piv, F->res, N);
+        if (full) {
+            /* residual q - qb - c (A q + G (g + gl)), then d = M^-1 r */
+            for (int k = 0; k < N; ++k) d[k] = q[k] - qb[k];
+            for (int k = 0; k < m; ++k) d[m + k] -= c * F->g[k];
+            if (any_acc)
+                for (int k = 0; k < m; ++k) d[m + k] -= c * F->gl[k];
+            cblas_dgemv(CblasColMajor, CblasNoTrans, N, N, -c, O->A, N, q, 1, 1.0, d, 1);
+            if (spin >= 0) d[spin] = q[spin] - F->spin_dev;
+            LAPACKE_dgetrs_work(LAPACK_COL_MAJOR, 'N', N, 1, im->lu, N, im->piv, d, N);
+        } else {
+            /* after a whole update q -= d with M d = r, the residual is -c G (g - g_prev + Kg d): only
+             * its contact part (theory §19.4), and d = X of it */
+            double *rz = F->gp;
+            for (int k = 0; k < m; ++k) rz[k] = F->g[k] - rz[k];
+            cblas_dgemv(CblasColMajor, CblasNoTrans, m, N, 1.0, im->kg, m, F->dq, 1, 1.0, rz, 1);
+            cblas_dgemv(CblasColMajor, CblasNoTrans, N, m, -c, im->x, N, rz, 1, 0.0, d, 1);
+        }
         /* an iteration that does not contract (a tip on an edge of the road, where the gap's
          * normal jumps) is relaxed, more the longer it lasts: the iterates close in on the edge */
-        const double amot = active_motion(F, F->res);
+        const double amot = active_motion(F, d);
         if (it > RT_FAST_REFRESH_AFTER && amot > 0.5 * amot_prev) relax *= 0.5;
         contraction = amot / amot_prev;
         amot_prev = amot;
-        for (int k = 0; k < N; ++k) q[k] -= relax * F->res[k];
+        for (int k = 0; k < N; ++k) q[k] -= relax * d[k];
+        /* what the next residual needs: this g and this update (relaxed: the whole residual) */
+        full = relax != 1.0;
+        if (!full) memcpy(F->gp, F->g, (size_t)m * sizeof *F->gp), memcpy(F->dq, d, (size_t)N * sizeof *F->dq);
         double dzmax = 0.0;
         for (int k = 0; k < n2; ++k) {
             const double zk = z[k] + relax * (F->zb_new[k] - z[k]);

@@ -14,6 +14,19 @@
 #include "fast_operator.h"
 #include "model.h"
 
+/*
+ * One iteration matrix M = I - c (A + G Kg) (the spin's row the identity's when it is given):
+ * its LU, the contact tangent Kg (m x N, the zeta rows) it was made with, and X = M^-1 G (N x m),
+ * with which the iterations after a step's first update the residual by its contact part only
+ * (theory §19.4).
+ */
+typedef struct rt_fast_iter {
+    double *lu;               /* N x N */
+    lapack_int *piv;
+    double *kg;               /* m x N, column-major */
+    double *x;                /* N x m, column-major */
+} rt_fast_iter;
+
 typedef struct rt_fast_model {
     const rt_fast_op *O;
     const rt_fast_basis *B;
@@ -38,15 +51,15 @@ typedef struct rt_fast_model {
     const rt_ground_state *ground; /* the ground body at the next step's time (NULL: the road's own) */
     int spin_prescribed;      /* rolling: the rim's spin is given (a driven rim): spin_dev below */
     double spin_dev;          /* that spin beyond the operating point's [rad/s] */
-    long lu_gen, lu_next;     /* which factorisation lu1/lu2 hold (snapshots copy them when it differs) */
+    long lu_gen, lu_next;     /* which factorisations iter[] hold (snapshots copy them when it differs) */
     rt_contact_totals contact;
     rt_tread_state *tread;    /* per active element, at t */
     long steps, iterations, refreshes; /* refreshes: of the iteration matrix at a moved footprint */
     /* work */
     double *x, *v, *f;        /* all-node positions, velocities, contact forces */
     double *zb_new, *zb_in, *g, *gl, *res, *u, *ur, *qi, *qn, *zn;
-    double *lu1, *lu2;        /* N x N LUs of the backward-Euler and BDF2 iteration matrices */
-    lapack_int *piv1, *piv2;
+    rt_fast_iter iter[2];     /* the backward-Euler and the BDF2 iteration matrices */
+    double *gp, *dq;          /* m: the contact's g of the last iterate; N: the last update */
     rt_road_hint *hints;
 } rt_fast_model;
 
@@ -81,8 +94,7 @@ typedef struct rt_fast_snap {
     double *q, *q1, *q2, *zb;
     double spindle[6];
     rt_contact_totals contact;
-    double *lu1, *lu2;
-    lapack_int *piv1, *piv2;
+    rt_fast_iter iter[2];
     long lu_gen;              /* -1: no factorisation copied yet */
 } rt_fast_snap;
 
