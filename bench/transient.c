@@ -6,8 +6,10 @@
  * preload before it are reported apart: they are done once per run, not per simulated
  * second), steps, Jacobian set-ups, rhs evaluations, GMRES iterations and failures, the mean
  * step and the state blocks that set it, and the peak memory; --json prints one
- * JSON object. --poster-duration S shortens the poster
- * run (default 1 s); --tyre FILE selects another property file.
+ * JSON object. The poster's signal is pink noise 5-500 Hz of peak 1 mm (cli/poster_signal.c, seed
+ * 1, what `rotyre poster --signal pink` uses). --poster-duration S shortens the shell's poster
+ * run (default 1 s); the fast model's poster is --fast-poster-duration S (default 1 s, the
+ * issue's figure); --tyre FILE selects another property file.
  * The fast model (issue 24, docs/theory.md §19) runs the same two events after the shell: its
  * basis build and operating points are reported apart (once per tyre, per operating point),
  * its wall s per simulated s beside the shell's and their ratio; --json adds "fast" with
@@ -23,6 +25,7 @@
 
 #include "fast_model.h"
 #include "malloc_policy.h"
+#include "poster_signal.h"
 #include "rig.h"
 #include "rotyre/rotyre.h"
 #include "steady_rolling.h"
@@ -153,14 +156,15 @@ int main(int argc, char **argv)
 {
     rt_malloc_policy_for_programs(); /* base/malloc_policy.h */
     int json = 0;
-    double poster_T = 1.0;
+    double poster_T = 1.0, fast_poster_T = 1.0;
     const char *tyre = ROTYRE_SOURCE_DIR "/data/tyres/205_55R16.tir";
     for (int i = 1; i < argc; ++i) {
         if (!strcmp(argv[i], "--json")) json = 1;
         else if (!strcmp(argv[i], "--poster-duration") && i + 1 < argc) poster_T = atof(argv[++i]);
+        else if (!strcmp(argv[i], "--fast-poster-duration") && i + 1 < argc) fast_poster_T = atof(argv[++i]);
         else if (!strcmp(argv[i], "--tyre") && i + 1 < argc) tyre = argv[++i];
         else {
-            fprintf(stderr, "usage: bench/transient [--json] [--poster-duration S] [--tyre FILE]\n");
+            fprintf(stderr, "usage: bench/transient [--json] [--poster-duration S] [--fast-poster-duration S] [--tyre FILE]\n");
             return 2;
         }
     }
@@ -175,32 +179,23 @@ int main(int argc, char **argv)
     o.speed = 10, o.load = 4000, o.x0 = 0.45, o.duration = 0.1, o.rate = 10000, o.free_rim = 1, o.settle = 0.05;
     run(&res[0], tyre, road, &o);
     rotyre_road *cleat_road = road;
-    /* poster: pink noise 5-500 Hz, peak 1 mm, flat road on the moving ground body */
+    /* poster: pink noise 5-500 Hz, peak 1 mm, flat road on the moving ground body (long enough for
+     * both models' runs) */
     road = rotyre_road_new();
-    const int n = (int)(poster_T * 10000) + 1;
-    double *z = malloc((size_t)n * sizeof *z);
-    unsigned s = 12345;
-    /* a cheap pink-like signal: sum of octave-spaced random-phase sines, peak-normalised */
-    double mx = 0;
-    double ph[8];
-    for (int b = 0; b < 8; ++b) {
-        s = s * 1103515245u + 12345u;
-        ph[b] = 2 * M_PI * ((s >> 8) & 0xFFFF) / 65536.0;
+    const signal_opts so = {SIG_PINK, 1e-3, 0, 5, 500, 0, 10000, fmax(poster_T, fast_poster_T), 1};
+    int n = 0;
+    double *z = poster_signal(&so, &n);
+    if (!z || rotyre_road_ground_signal(road, 0.0, 1e-4, z, n) < 0) {
+        fprintf(stderr, "bench/transient: the poster's signal\n");
+        return 1;
     }
-    for (int k = 0; k < n; ++k) {
-        double v = 0;
-        for (int b = 0; b < 8; ++b) v += sin(2 * M_PI * 5.0 * pow(2, b) * k / 10000.0 + ph[b]);
-        z[k] = v, mx = fmax(mx, fabs(v));
-    }
-    for (int k = 0; k < n; ++k) z[k] *= 1e-3 / mx;
-    rotyre_road_ground_signal(road, 0.0, 1e-4, z, n);
     free(z);
     memset(&o, 0, sizeof o);
     o.speed = 0, o.load = 4000, o.duration = poster_T, o.rate = 10000, o.free_rim = 1, o.settle = 0.0;
     run(&res[1], tyre, road, &o);
     const double mem = peak_mb();
     fast_results fr;
-    fast_runs(&fr, tyre, road, cleat_road, poster_T);
+    fast_runs(&fr, tyre, road, cleat_road, fast_poster_T);
     rotyre_road_free(road);
     rotyre_road_free(cleat_road);
     const double shell_ws[2] = {res[0].st.simulated_s > 0 ? (res[0].st.wall_s - res[0].st.preload_wall_s) / res[0].st.simulated_s : 0.0,
