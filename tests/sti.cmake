@@ -75,3 +75,8 @@ add_dependencies(test_sti_fast rotyre_sti)
 if(ROTYRE_STI_LEN_AFTER_EACH)
   target_compile_definitions(test_sti_fast PRIVATE ROTYRE_STI_LEN_AFTER_EACH)
 endif()
+# the same on the shipped tyre (two rolling builds, about 3 min: make validation)
+add_test(NAME test_sti_fast_shipped
+         COMMAND test_sti_fast $<TARGET_FILE:rotyre_sti> ${ROTYRE_SOURCE_DIR} ${STI_TMP} ${ROTYRE_SOURCE_DIR}/data/tyres/205_55R16.tir
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(test_sti_fast_shipped PROPERTIES LABELS validation TIMEOUT 1800 ENVIRONMENT "${ROTYRE_TEST_ENV}")
