@@ -255,9 +255,10 @@ int rotyre_fast_stepper_start(rotyre_fast_stepper *s, const rotyre_fast *f, cons
     if (!f || !f->have) return rt_err_set(e, ROTYRE_E_ARG, "rotyre_fast_stepper_start: no fast tyre");
     int st = rt_wheel_state_check(e, k0, t0);
     if (st) return rt_err_prefix(e, st, "rotyre_fast_stepper_start");
-    s->fm = f, s->rolling = f->O.nr > 0, s->free_rim = !!free_rim;
-    if (s->free_rim && !s->rolling)
-        return rt_err_set(e, ROTYRE_E_ARG, "rotyre_fast_stepper_start: a standing fast tyre has no free rim (build it at a speed)");
+    s->fm = f, s->rolling = f->O.nr > 0, s->free_rim = !!free_rim && s->rolling;
+    /* a standing fast tyre holds its rim (no spin state): on a poster Fz does not see the rim's
+     * rotation, and Fx is zero by symmetry (said below) */
+    const int rim_held = !!free_rim && !s->rolling;
     if (!road && !(road = s->own_flat = rotyre_road_new())) return rt_err_set(e, ROTYRE_E_NOMEM, "fast stepper: out of memory");
     s->road = (const rt_road *)road;
     s->t0 = t0, s->h = f->time_step, s->psi0 = k0->rim_angle;
@@ -298,6 +299,9 @@ int rotyre_fast_stepper_start(rotyre_fast_stepper *s, const rotyre_fast *f, cons
         if (fabs(hgt - f->B.axle_height) > 0.005)
             rt_buf_printf(&s->obj.warnings, "start: wheel centre %.4g m above the road's origin plane, the fast tyre's "
                           "axle height %.4g m (linear about the load: theory §19.6); ", hgt, f->B.axle_height), warn = 1;
+        if (rim_held)
+            rt_buf_printf(&s->obj.warnings, "start: the standing fast tyre holds its rim (a free rim needs a rolling one: "
+                          "no fore-aft rim mode); "), warn = 1;
         if (!s->rolling && fabs(k0->spin) > 0.1)
             rt_buf_printf(&s->obj.warnings, "start: the rim spins at %.4g rad/s on a standing fast tyre (its rim stands); ",
                           k0->spin), warn = 1;

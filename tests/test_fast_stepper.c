@@ -214,6 +214,36 @@ int main(int argc, char **argv)
         CHECK(p > 100);
         CHECK_MSG(r < 1e-6 * p, "host against direct: %.3g N of %.1f N", r, p);
     }
+    /* (2b) the same poster with the ground given by the host at each step (the extended STI entry)
+     * instead of the road's own: the ground between host samples is cubic Hermite, so the two
+     * agree to its error at 30 Hz and 1 ms, (w h)^4 / 384 of the motion */
+    {
+        rotyre_road *still = rotyre_road_new();
+        rotyre_fast_stepper *s = rotyre_fast_stepper_new();
+        const double v0[3] = {0, 0, 0}, w = 2 * M_PI * 30.0;
+        rotyre_wheel_state k = wheel(f->O.centre, v0, 0.0);
+        rotyre_wheel_output out;
+        double *fg = calloc((size_t)n, sizeof *fg);
+        int gst = 0;
+        for (int i = 0; i < n && gst >= 0; ++i) {
+            const double tt = i * HOST_DT;
+            rotyre_ground_state gs;
+            memset(&gs, 0, sizeof gs);
+            gs.R[0] = gs.R[4] = gs.R[8] = 1.0;
+            gs.pos[2] = 1e-3 * sin(w * tt), gs.vel[2] = 1e-3 * w * cos(w * tt);
+            rotyre_fast_stepper_set_ground(s, &gs);
+            if (i == 0) gst = rotyre_fast_stepper_start(s, f, still, 0.0, &k, 0, &out);
+            else if ((gst = rotyre_fast_stepper_advance(s, tt, &k, &out)) >= 0) gst = rotyre_fast_stepper_accept(s);
+            fg[i] = out.F[2];
+        }
+        CHECK_MSG(gst >= 0, "%s", rotyre_last_error(s));
+        const double r = rms_diff(fg, fz, n), p = peak_to_peak(fz, n);
+        fprintf(stderr, "poster with the host's ground states: rms %.3g N of the road's own ground's %.1f N swing\n", r, p);
+        CHECK_MSG(r < 1e-3 * p, "host ground against the road's ground: %.3g N", r);
+        free(fg);
+        rotyre_fast_stepper_free(s);
+        rotyre_road_free(still);
+    }
     /* (3) rejected steps, differencing, repeated calls */
     {
         rotyre_fast_stepper *s = rotyre_fast_stepper_new();

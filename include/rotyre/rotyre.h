@@ -700,7 +700,8 @@ void rotyre_fast_stepper_free(rotyre_fast_stepper *s);
  * Start at t0 with the rim at k0 on road (NULL: flat). A standing model starts in static
  * equilibrium at k0's pose; a rolling one at its steady state carried to k0 (ROTYRE_WARNING when
  * the host's speed or height is far from the model's). free_rim: the rim's spin is a state with
- * the rim's inertia (rolling models only), else the host's spin drives it.
+ * the rim's inertia (a standing one holds its rim, with a warning: no fore-aft rim mode), else the
+ * host's spin drives it.
  */
 int rotyre_fast_stepper_start(rotyre_fast_stepper *s, const rotyre_fast *f, const rotyre_road *road, double t0,
                               const rotyre_wheel_state *k0, int free_rim, rotyre_wheel_output *out);
