@@ -152,6 +152,7 @@ static int nonlinear_run(rotyre_tyre *t, rotyre_road *road, double speed, double
         rotyre_fast_opts_default(&fo);
         fo.load = load, fo.speed = speed, fo.cache_dir = fast_dir;
         st = f ? rotyre_fast_build(f, t, &fo) : ROTYRE_E_NOMEM;
+        if (st == ROTYRE_WARNING) fprintf(stderr, "rotyre compare: the fast tyre: %s\n", rotyre_warnings(f));
         if (st >= 0) st = rotyre_fast_roll_run(f, road, &ro, record_sample, rec, &rs);
         if (st < 0) cli_result_fail(&r, st, "nonlinear run (fast tyre): %s", f ? rotyre_last_error(f) : "out of memory");
         rotyre_fast_free(f);

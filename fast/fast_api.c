@@ -2,10 +2,12 @@
  * The public fast tyre (include/rotyre/rotyre.h; docs/theory.md §19.7): the basis and operating
  * point built from a tyre, or read from their cache file.
  */
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "fast_cache.h"
 #include "fast_handle.h"
@@ -65,6 +67,20 @@ static int cache_key(const rotyre_tyre *t, const rt_fast_opts *o, double load, d
     free(data);
     *key = h;
     return ROTYRE_OK;
+}
+
+/* the cache directory and its parents made where missing; 0, or -1 with errno */
+static int make_dirs(const char *dir)
+{
+    char p[4200];
+    if (snprintf(p, sizeof p, "%s", dir) >= (int)sizeof p) return errno = ENAMETOOLONG, -1;
+    for (char *c = p + 1; *c; ++c) {
+        if (*c != '/') continue;
+        *c = 0;
+        if (mkdir(p, 0777) && errno != EEXIST) return -1;
+        *c = '/';
+    }
+    return mkdir(p, 0777) && errno != EEXIST ? -1 : 0;
 }
 
 /* the basis at load and the operating point at speed (0: standing) */
@@ -149,7 +165,10 @@ int rotyre_fast_build(rotyre_fast *f, rotyre_tyre *t, const rotyre_fast_opts *op
     if (uo.cache_dir && !from_cache) {
         rt_err tmp;
         rt_err_clear(&tmp);
-        if (rt_fast_cache_save(f->cache_file, key, &f->B, &f->O, &tmp))
+        if (make_dirs(uo.cache_dir))
+            rt_buf_printf(&f->obj.warnings, "the cache was not written: cannot create %s: %s; ", uo.cache_dir,
+                          strerror(errno)), warn = 1;
+        else if (rt_fast_cache_save(f->cache_file, key, &f->B, &f->O, &tmp))
             rt_buf_printf(&f->obj.warnings, "the cache was not written: %s; ", tmp.msg), warn = 1;
     }
     rotyre_fast_info *in = &f->info;
