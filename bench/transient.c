@@ -13,7 +13,8 @@
  * The fast model (issue 24, docs/theory.md §19) runs the same two events after the shell: its
  * basis build and operating points are reported apart (once per tyre, per operating point),
  * its wall s per simulated s beside the shell's and their ratio; --json adds "fast" with
- * "cleat", "poster" and "basis_build_s". Its poster stands on a fixed rim (the shell's rim is
+ * "cleat", "poster" and "basis_build_s" (and the rolling basis's, which has the transport's
+ * shapes as a rolling fast tyre's has, theory §19.3). Its poster stands on a fixed rim (the shell's rim is
  * free; Fz does not see the rim's rotation standing); its cleat starts from the steady free
  * rolling at 10 m/s instead of the shell's 0.05 s settling from the static preload.
  */
@@ -80,8 +81,8 @@ typedef struct fast_result {
 typedef struct fast_results {
     int status;
     char msg[512];
-    double preload_s, basis_build_s;
-    int basis, active;
+    double preload_s, basis_build_s, rolling_basis_build_s;
+    int basis, active, rolling_basis; /* the standing basis (poster) and the rolling one (cleat, with the transport's shapes) */
     fast_result cleat, poster;
 } fast_results;
 
@@ -132,7 +133,12 @@ static void fast_runs(fast_results *R, const char *tyre_file, rotyre_road *poste
     if (!st) st = fast_run(&F, poster_T, &R->poster, &e);
     rt_fast_model_free(&F);
     rt_fast_op_free(&O);
-    /* cleat: rolling at 10 m/s, from tau = 0.05 s (0.05 s before the shell's t = 0) for 0.15 s */
+    /* cleat: rolling at 10 m/s, from tau = 0.05 s (0.05 s before the shell's t = 0) for 0.15 s, on
+     * the basis a rolling fast tyre is built with (the transport's shapes too, theory §19.3) */
+    rt_fast_basis_free(&B);
+    fo.transport_shapes = 1;
+    if (!st) st = rt_fast_basis_build(&rig, &fo, &B, &e);
+    R->rolling_basis_build_s = B.build_s, R->rolling_basis = B.m;
     w0 = rt_wall_seconds();
     if (!st) st = rt_rolling_init(&Rr, t, NULL, &e);
     rt_rolling_opts ro = {10.0, 4000.0, 0, 0};
@@ -225,7 +231,8 @@ int main(int argc, char **argv)
         }
         printf(", \"peak_memory_MB\": %.1f, \"target_wall_per_simulated_s\": 10", mem);
         printf(", \"fast\": {\"status\": %d, \"basis_build_s\": %.4g, \"preload_wall_s\": %.4g, \"basis_vectors\": %d, "
-               "\"active_elements\": %d", fr.status, fr.basis_build_s, fr.preload_s, fr.basis, fr.active);
+               "\"active_elements\": %d, \"rolling_basis_build_s\": %.4g, \"rolling_basis_vectors\": %d", fr.status,
+               fr.basis_build_s, fr.preload_s, fr.basis, fr.active, fr.rolling_basis_build_s, fr.rolling_basis);
         for (int i = 0; i < 2; ++i) {
             const fast_result *f = fe[i];
             const double ws = f->simulated_s > 0 ? f->wall_s / f->simulated_s : 0.0;
@@ -276,8 +283,9 @@ int main(int argc, char **argv)
                mem);
     }
     if (!json) {
-        printf("\nfast model (docs/theory.md 19), one core: basis %d vectors, %d active elements, built in %.1f s "
-               "(after a %.1f s preload)\n", fr.basis, fr.active, fr.basis_build_s, fr.preload_s);
+        printf("\nfast model (docs/theory.md 19), one core: %d active elements; standing basis %d vectors, built in %.1f s "
+               "(after a %.1f s preload); rolling basis (with the transport's shapes) %d vectors, %.1f s\n", fr.active,
+               fr.basis, fr.basis_build_s, fr.preload_s, fr.rolling_basis, fr.rolling_basis_build_s);
         printf("%-20s %8s %8s %10s %10s %8s %7s %9s %12s %10s\n", "run", "status", "sim [s]", "wall/sim", "shell w/s",
                "ratio", "steps", "iter/step", "refreshes", "op. [s]");
         for (int i = 0; i < 2; ++i) {

@@ -122,7 +122,7 @@ static const int_key INT_KEYS[] = {
     {"LINEARISATION", "PATCH_NX", OPT, 21, 2, 1000, F(patch_nx)},
     {"LINEARISATION", "PATCH_NY", OPT, 5, 1, 200, F(patch_ny)},
     {"LINEARISATION", "GRID_PHASES", OPT, 1, 1, 64, F(grid_phases)},
-    {"FAST", "TRANSPORT_SHAPES", OPT, 0, 0, 1, F(fast_transport_shapes)},
+    {"FAST", "TRANSPORT_SHAPES", OPT, -1, -1, 1, F(fast_transport_shapes)},
 };
 
 typedef struct ply_key {

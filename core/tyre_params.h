@@ -165,7 +165,8 @@ typedef struct rt_tyre_params {
     double fast_load;             /* LOAD [N] (0: FNOMIN) */
     double fast_speed;            /* SPEED [m/s] (< 0: the host's at the start; 0: standing) */
     double fast_time_step;        /* TIME_STEP: its fixed step [s] */
-    int fast_transport_shapes;    /* TRANSPORT_SHAPES: 1 adds the transport's closure (§19.3) */
+    int fast_transport_shapes;    /* TRANSPORT_SHAPES: 1 adds the transport's closure (§19.3), 0 not,
+                                     -1 (default) when rolling (a standing tyre has no transport) */
     char fast_cache_dir[512];     /* CACHE_DIR: where the STI plugin keeps the fast tyre's cache
                                      ("." by default: the host's working directory; "": none) */
 } rt_tyre_params;

@@ -128,7 +128,10 @@ int rotyre_fast_build(rotyre_fast *f, rotyre_tyre *t, const rotyre_fast_opts *op
                           "[FAST] SPEED < 0 means the host's, which a build without a host must be given)", load, speed);
     rt_fast_opts o;
     rt_fast_opts_default(&o);
-    o.transport_shapes = uo.transport_shapes >= 0 ? !!uo.transport_shapes : p->fast_transport_shapes;
+    /* the transport's shapes: as asked, else the file's, else when rolling (toe's aligning moment
+     * needs them, theory §19.3; standing there is no transport) */
+    const int ts = uo.transport_shapes >= 0 ? uo.transport_shapes : p->fast_transport_shapes;
+    o.transport_shapes = ts >= 0 ? !!ts : speed > 0;
     const double w0 = rt_wall_seconds();
     int st = rt_model_init(&f->md, &t->p, &t->cs, e);
     if (st) return rt_err_prefix(e, st, "rotyre_fast_build");

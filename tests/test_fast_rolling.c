@@ -63,6 +63,7 @@ int main(int argc, char **argv)
     int st = rt_fast_rig_preload(&rig, t, (const rt_road *)flat, load, &e);
     rt_fast_opts o;
     rt_fast_opts_default(&o);
+    o.transport_shapes = 1; /* what the product builds rolling (rotyre_fast_build, [FAST] TRANSPORT_SHAPES -1) */
     rt_fast_basis B;
     memset(&B, 0, sizeof B);
     if (!st) st = rt_fast_basis_build(&rig, &o, &B, &e);

@@ -657,7 +657,8 @@ typedef struct rotyre_fast_opts {
     double load;          /**< operating point's load [N]; 0: [FAST] LOAD, else FNOMIN */
     double speed;         /**< its speed [m/s]: 0 standing (poster rigs), > 0 steady free rolling; < 0: [FAST] SPEED
                                (whose own < 0 is an error here: the STI plugin fills it from the host) */
-    int transport_shapes; /**< 1: the transport's closure in the basis (rolling manoeuvres, §19.3); -1: [FAST] */
+    int transport_shapes; /**< 1: the transport's closure in the basis (rolling manoeuvres, §19.3), 0: not; -1: [FAST]
+                               TRANSPORT_SHAPES, whose -1 (default) means when rolling */
     const char *cache_dir;/**< directory of the cache file (read if it matches, written after a build); NULL: none */
 } rotyre_fast_opts;
 
