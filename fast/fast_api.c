@@ -1,5 +1,5 @@
 /*
- * The public fast tyre (include/rotyre/rotyre.h; docs/theory.md §19.7): the basis and operating
+ * The public fast tyre (include/rotyre/rotyre.h; docs/theory.md §19.8): the basis and operating
  * point built from a tyre, or read from their cache file.
  */
 #include <errno.h>

@@ -1,4 +1,4 @@
-/* The fast tyre's basis and operating point on disk (docs/theory.md §19.7). */
+/* The fast tyre's basis and operating point on disk (docs/theory.md §19.8). */
 #include "fast_cache.h"
 
 #include <errno.h>

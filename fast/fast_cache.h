@@ -1,5 +1,5 @@
 /*
- * The fast tyre on disk (docs/theory.md §19.7): its basis and operating point in one binary
+ * The fast tyre on disk (docs/theory.md §19.8): its basis and operating point in one binary
  * file, tagged with a key of what they were built from (the property file's bytes, the build's
  * options and operating point, rotyre's version), so that a file of another tyre or build is
  * never taken for this one. The format is this machine's (doubles and ints as in memory): a

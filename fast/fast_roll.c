@@ -1,4 +1,4 @@
-/* The rig jobs' transient on the fast tyre (rotyre_fast_roll_run; docs/theory.md §19.7). */
+/* The rig jobs' transient on the fast tyre (rotyre_fast_roll_run; docs/theory.md §19.8). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>

@@ -1,5 +1,5 @@
 /*
- * The public fast stepper (include/rotyre/rotyre.h; docs/theory.md §19.7): a host's rim
+ * The public fast stepper (include/rotyre/rotyre.h; docs/theory.md §19.8): a host's rim
  * kinematics as the fast model's carrier pose, the model stepped on a fixed grid, the outputs
  * as a wheel output. The grid and the host times as in the linear stepper (lin_stepper.h):
  * accepted is the model at the last grid point not after the accepted host time with that host
@@ -125,7 +125,7 @@ static void sample_of(const rotyre_fast_stepper *s, double t, const rotyre_wheel
         return;
     }
     /* the wheel plane's axes without the carrier's pitch: y the spin axis, z toward the road's
-     * normal in the wheel plane (the Eulerian deformation stands under the carrier, §19.7) */
+     * normal in the wheel plane (the Eulerian deformation stands under the carrier, theory §19.8) */
     double n[3], z[3], x[3];
     road_normal(s, n);
     const double ny = dot3(n, y);
