@@ -43,7 +43,7 @@ void rt_fast_model_free(rt_fast_model *F)
     free(F->q), free(F->q1), free(F->q2), free(F->zb), free(F->tread), free(F->x), free(F->v), free(F->f), free(F->zb_new);
     free(F->zb_in), free(F->g), free(F->res), free(F->u), free(F->qi), free(F->gp), free(F->dq);
     iter_free(&F->iter[0]), iter_free(&F->iter[1]);
-    free(F->hints), free(F->qn), free(F->zn), free(F->ur), free(F->gl);
+    free(F->hints), free(F->qn), free(F->zn), free(F->gl), free(F->rn), free(F->vn);
     memset(F, 0, sizeof *F);
 }
 
@@ -98,7 +98,7 @@ int rt_fast_model_init(rt_fast_model *F, const rt_fast_op *O, const rt_model *md
     F->qi = malloc((size_t)N * sizeof *F->qi), F->res = malloc((size_t)N * sizeof *F->res);
     F->gl = malloc((size_t)m * sizeof *F->gl);
     F->g = malloc((size_t)m * sizeof *F->g), F->u = malloc(3 * (size_t)B->nnode * sizeof *F->u);
-    F->ur = malloc(3 * (size_t)B->nnode * sizeof *F->ur);
+    F->rn = malloc(3 * (size_t)B->nnode * sizeof *F->rn), F->vn = malloc(3 * (size_t)B->nnode * sizeof *F->vn);
     F->zb = malloc(2 * (size_t)(na ? na : 1) * sizeof *F->zb), F->zb_new = malloc(2 * (size_t)(na ? na : 1) * sizeof *F->zb_new);
     F->zb_in = malloc(2 * (size_t)(na ? na : 1) * sizeof *F->zb_in);
     F->qn = malloc((size_t)N * sizeof *F->qn), F->zn = malloc(2 * (size_t)(na ? na : 1) * sizeof *F->zn);
@@ -108,7 +108,7 @@ int rt_fast_model_init(rt_fast_model *F, const rt_fast_op *O, const rt_model *md
     F->gp = malloc((size_t)m * sizeof *F->gp), F->dq = malloc((size_t)N * sizeof *F->dq);
     const int iter_bad = iter_alloc(&F->iter[0], N, m) | iter_alloc(&F->iter[1], N, m);
     if (!F->q || !F->q1 || !F->q2 || !F->qi || !F->res || !F->g || !F->u || !F->zb || !F->zb_new || !F->zb_in || !F->tread ||
-        !F->hints || !F->x || !F->v || !F->f || iter_bad || !F->gp || !F->dq || !F->qn || !F->zn || !F->ur || !F->gl) {
+        !F->hints || !F->x || !F->v || !F->f || iter_bad || !F->gp || !F->dq || !F->qn || !F->zn || !F->gl || !F->rn || !F->vn) {
         rt_fast_model_free(F);
         return rt_err_set(e, ROTYRE_E_NOMEM, "fast model: out of memory (%d states, %d elements)", N, na);
     }
@@ -203,7 +203,21 @@ void rt_fast_model_restore(rt_fast_model *F, const rt_fast_snap *S)
 /* The active elements' nodes at the reduced state q, their contact forces at time t (bristles
  * stepped over hb from zb_in into F->zb_new, or zb_in as the state with hb = 0);
  * F->g = Phi_n^T (f - f0). Returns the road's status. */
-static int contact_eval(rt_fast_model *F, double t, const double *q, double hb, const double *zb_in)
+/* The active nodes' position and velocity images of the reduced state q: rn = Phi_n eta,
+ * vn = Phi_n zeta + tn eta (the stepping keeps them up to date with its updates) */
+static void images_of(rt_fast_model *F, const double *q)
+{
+    const rt_fast_basis *B = F->B;
+    const int m = B->m, nn = 3 * B->nnode;
+    cblas_dgemv(CblasColMajor, CblasNoTrans, nn, m, 1.0, B->phin, nn, q, 1, 0.0, F->rn, 1);
+    cblas_dgemv(CblasColMajor, CblasNoTrans, nn, m, 1.0, B->phin, nn, &q[m], 1, 0.0, F->vn, 1);
+    if (F->O->tn) cblas_dgemv(CblasColMajor, CblasNoTrans, nn, m, 1.0, F->O->tn, nn, q, 1, 1.0, F->vn, 1);
+}
+
+/* The contact forces of the active elements at the images rn, vn, at time t (bristles stepped
+ * over hb from zb_in into F->zb_new, or zb_in as the state with hb = 0); F->g = Phi_n^T (f - f0).
+ * Returns the road's status. */
+static int contact_forces(rt_fast_model *F, double t, double hb, const double *zb_in)
 {
     const rt_fast_op *O = F->O;
     const rt_fast_basis *B = F->B;
@@ -212,17 +226,13 @@ static int contact_eval(rt_fast_model *F, double t, const double *q, double hb, 
     double *u = F->u;
     /* the slots in the carrier's frame (the operating point's world frame), then moved with the
      * carrier: x = centre + d + Q r, v = v_d + w x Q r + Q v_c with r = x_c - centre */
-    const double *Q = F->carrier_Q;
-    double *r = F->ur;
-    cblas_dgemv(CblasColMajor, CblasNoTrans, nn, m, 1.0, B->phin, nn, q, 1, 0.0, r, 1);
-    cblas_dgemv(CblasColMajor, CblasNoTrans, nn, m, 1.0, B->phin, nn, &q[m], 1, 0.0, u, 1);
-    if (O->tn) cblas_dgemv(CblasColMajor, CblasNoTrans, nn, m, 1.0, O->tn, nn, q, 1, 1.0, u, 1);
+    const double *Q = F->carrier_Q, *r = F->rn, *vr = F->vn;
     for (int a = 0; a < B->nnode; ++a) {
         const int id = B->node[a];
         double rc[3], vc[3], rw[3], vw[3], wr[3];
         for (int k = 0; k < 3; ++k) {
             rc[k] = O->x0[3 * id + k] + r[3 * a + k] - O->centre[k];
-            vc[k] = O->v0[3 * id + k] + u[3 * a + k];
+            vc[k] = O->v0[3 * id + k] + vr[3 * a + k];
         }
         matv3(Q, rc, rw);
         matv3(Q, vc, vw);
@@ -249,6 +259,13 @@ static int contact_eval(rt_fast_model *F, double t, const double *q, double hb, 
     }
     cblas_dgemv(CblasColMajor, CblasTrans, nn, m, 1.0, B->phin, nn, u, 1, 0.0, F->g, 1);
     return st;
+}
+
+/* contact_forces at the reduced state q */
+static int contact_eval(rt_fast_model *F, double t, const double *q, double hb, const double *zb_in)
+{
+    images_of(F, q);
+    return contact_forces(F, t, hb, zb_in);
 }
 
 static void spindle_eval(rt_fast_model *F)
@@ -346,6 +363,7 @@ int rt_fast_model_step(rt_fast_model *F, rt_err *e)
     int refreshed = 0, full = 1; /* full: the next residual is evaluated whole (else by its contact part) */
     rt_fast_iter *im = &F->iter[bdf2];
     double *d = F->res; /* the update, M^-1 of the residual */
+    images_of(F, q);    /* kept up to date with the updates below */
     for (it = 0; it < RT_FAST_NEWTON_MAX; ++it) {
         bristle_inflow(F, z);
         if (it >= RT_FAST_REFRESH_AFTER && !refreshed && contraction > 0.3) {
@@ -356,8 +374,9 @@ int rt_fast_model_step(rt_fast_model *F, rt_err *e)
             }
             F->refreshes++;
             refreshed = 1, full = 1;
+            images_of(F, q); /* the differences moved them */
         }
-        const int rs = contact_eval(F, t1, q, h, F->zb_in);
+        const int rs = contact_forces(F, t1, h, F->zb_in);
         if (rs != ROTYRE_OK) {
             st = rt_err_set(e, rs, "fast model at t = %.6g s: the road could not be evaluated", t1);
             break;
@@ -386,6 +405,13 @@ int rt_fast_model_step(rt_fast_model *F, rt_err *e)
         contraction = amot / amot_prev;
         amot_prev = amot;
         for (int k = 0; k < N; ++k) q[k] -= relax * d[k];
+        /* the images with it: F->u is Phi_n d_eta (active_motion) */
+        {
+            const int nn = 3 * F->B->nnode;
+            cblas_daxpy(nn, -relax, F->u, 1, F->rn, 1);
+            cblas_dgemv(CblasColMajor, CblasNoTrans, nn, m, -relax, F->B->phin, nn, &d[m], 1, 1.0, F->vn, 1);
+            if (O->tn) cblas_dgemv(CblasColMajor, CblasNoTrans, nn, m, -relax, O->tn, nn, d, 1, 1.0, F->vn, 1);
+        }
         /* what the next residual needs: this g and this update (relaxed: the whole residual) */
         full = relax != 1.0;
         if (!full) memcpy(F->gp, F->g, (size_t)m * sizeof *F->gp), memcpy(F->dq, d, (size_t)N * sizeof *F->dq);

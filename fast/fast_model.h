@@ -57,7 +57,8 @@ typedef struct rt_fast_model {
     long steps, iterations, refreshes; /* refreshes: of the iteration matrix at a moved footprint */
     /* work */
     double *x, *v, *f;        /* all-node positions, velocities, contact forces */
-    double *zb_new, *zb_in, *g, *gl, *res, *u, *ur, *qi, *qn, *zn;
+    double *zb_new, *zb_in, *g, *gl, *res, *u, *qi, *qn, *zn;
+    double *rn, *vn;          /* the active nodes' position and velocity images of the iterate */
     rt_fast_iter iter[2];     /* the backward-Euler and the BDF2 iteration matrices */
     double *gp, *dq;          /* m: the contact's g of the last iterate; N: the last update */
     rt_road_hint *hints;
