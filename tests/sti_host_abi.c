@@ -71,3 +71,21 @@ int open_host(host *H, const char *lib)
     }
     return H->tyr501 ? 0 : -1;
 }
+
+int write_tyre_copy(const char *path, const char *from, const char *model, const char *after, const char *extra)
+{
+    FILE *in = fopen(from, "r"), *out = fopen(path, "w");
+    char line[1024];
+    int ok = in && out;
+    while (ok && fgets(line, sizeof line, in)) {
+        if (!strncmp(line, "MODEL ", 6))
+            fprintf(out, "MODEL              = '%s'\n", model);
+        else
+            fputs(line, out);
+        if (extra && after && !strncmp(line, after, strlen(after))) fputs(extra, out);
+    }
+    if (ok && extra && !after) fputs(extra, out);
+    if (in) fclose(in);
+    if (out && fclose(out)) ok = 0;
+    return ok ? 0 : -1;
+}

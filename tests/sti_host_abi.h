@@ -36,6 +36,12 @@ typedef struct result {
 void call(host *H, int jobflg, int id, int iswtch, double t, const wheel *w, const char *tir, const char *road,
           result *r);
 
+/**
+ * A copy of the property file `from` at `path` with MODEL = model, `extra` (may be NULL) put after
+ * the line that starts with `after` (NULL: at the end). 0, or -1.
+ */
+int write_tyre_copy(const char *path, const char *from, const char *model, const char *after, const char *extra);
+
 /** dlopen the plugin and look up its entries (checks that only the STI entries are exported). */
 int open_host(host *H, const char *lib);
 

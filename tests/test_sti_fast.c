@@ -40,24 +40,6 @@ typedef struct run {
     double Fx[N_OUT], Fz[N_OUT], My[N_OUT];
 } run;
 
-/* a copy of `from` with MODEL = model and the [FAST] block */
-static int write_tyre(const char *path, const char *from, const char *model, const char *fast_block)
-{
-    FILE *in = fopen(from, "r"), *out = fopen(path, "w");
-    char line[1024];
-    int ok = in && out;
-    while (ok && fgets(line, sizeof line, in)) {
-        if (!strncmp(line, "MODEL ", 6))
-            fprintf(out, "MODEL              = '%s'\n", model);
-        else
-            fputs(line, out);
-    }
-    if (ok) fputs(fast_block, out);
-    if (in) fclose(in);
-    if (out) fclose(out);
-    return ok ? 0 : -1;
-}
-
 static void wheel_at(double t, double dz, wheel *w)
 {
     memset(w, 0, sizeof *w);
@@ -171,8 +153,8 @@ int main(int argc, char **argv)
     CHECK(mkdtemp(cache) != NULL); /* a fresh cache directory: the library's build writes it */
     snprintf(cleat, sizeof cleat, "%s/data/roads/cleat_4x200.rdf", src);
     snprintf(block, sizeof block, "[FAST]\nSPEED              = 10.0\nCACHE_DIR          = '%s'\n", cache);
-    CHECK(write_tyre(tir_fast, tir0, "FAST", block) == 0);
-    CHECK(write_tyre(tir_shell, tir0, "SHELL", block) == 0);
+    CHECK(write_tyre_copy(tir_fast, tir0, "FAST", NULL, block) == 0);
+    CHECK(write_tyre_copy(tir_shell, tir0, "SHELL", NULL, block) == 0);
     host H;
     if (open_host(&H, argv[1])) return 1;
 

@@ -74,24 +74,6 @@ typedef struct run {
     double t[N_OUT], Fx[N_OUT], Fz[N_OUT];
 } run;
 
-/* a copy of `from` with MODEL = model and lines added after FD_REL_STEP */
-static int write_tyre(const char *path, const char *from, const char *model, const char *extra)
-{
-    FILE *in = fopen(from, "r"), *out = fopen(path, "w");
-    char line[1024];
-    int ok = in && out;
-    while (ok && fgets(line, sizeof line, in)) {
-        if (!strncmp(line, "MODEL ", 6))
-            fprintf(out, "MODEL              = '%s'\n", model);
-        else
-            fputs(line, out);
-        if (!strncmp(line, "FD_REL_STEP ", 12)) fputs(extra, out);
-    }
-    if (in) fclose(in);
-    if (out) fclose(out);
-    return ok ? 0 : -1;
-}
-
 static int write_road(void)
 {
     FILE *f = fopen(road_sine, "w");
@@ -230,13 +212,13 @@ int main(int argc, char **argv)
     host H;
     if (open_host(&H, argv[1])) return 1;
     CHECK(write_road() == 0);
-    CHECK(write_tyre(tir_lin, tir_coarse, "LINEAR", "LOAD               = 4000.0\nSPEED              = 10.0\n") == 0);
+    CHECK(write_tyre_copy(tir_lin, tir_coarse, "LINEAR", "FD_REL_STEP ", "LOAD               = 4000.0\nSPEED              = 10.0\n") == 0);
     char model_line[256];
     snprintf(model_line, sizeof model_line, "MODEL_FILE         = 'sti_linear_model_%s.mat'\n", tag);
-    CHECK(write_tyre(tir_file, tir_coarse, "LINEAR", model_line) == 0);
+    CHECK(write_tyre_copy(tir_file, tir_coarse, "LINEAR", "FD_REL_STEP ", model_line) == 0);
     char modal_lines[320];
     snprintf(modal_lines, sizeof modal_lines, "%sINTEGRATOR         = 'MODAL'\n", model_line);
-    CHECK(write_tyre(tir_modal, tir_coarse, "LINEAR", modal_lines) == 0);
+    CHECK(write_tyre_copy(tir_modal, tir_coarse, "LINEAR", "FD_REL_STEP ", modal_lines) == 0);
 
     /* the reference model: what the plugin linearises at the start, here through the library */
     rotyre_tyre *tyre = rotyre_tyre_new();
