@@ -39,14 +39,13 @@ int rotyre_fast_roll_run(const rotyre_fast *f, rotyre_road *road, const rotyre_r
     if (o->axle_height <= 0 && fabs(o->load - f->B.load) > 0.005 * f->B.load)
         return rt_err_set(e, ROTYRE_E_ARG, "rotyre_fast_roll_run: preload %.6g N, the fast tyre's load %.6g N", o->load,
                           f->B.load);
-    if (o->free_rim && V == 0 && o->speed == 0) {
-        /* a standing poster: the rim of the standing fast tyre stands (no spin state) */
-    } else if (!o->free_rim && o->spin != 0 && V == 0) {
+    if (V == 0 && !o->free_rim && o->spin != 0)
         return rt_err_set(e, ROTYRE_E_ARG, "rotyre_fast_roll_run: a driven spin on a standing fast tyre");
-    }
+    /* standing, the rim stands (the standing fast tyre has no spin state, free or not); rolling, a
+     * free rim starts at the operating point's spin and a driven one turns at opts->spin or it */
     const int free_rim = o->free_rim && V > 0;
     const double h = o->axle_height > 0 ? o->axle_height : f->O.centre[2];
-    const double spin = free_rim || V == 0 ? (V > 0 ? f->O.omega0 : 0.0) : o->spin != 0 ? o->spin : f->O.omega0;
+    const double spin = V == 0 ? 0.0 : !free_rim && o->spin != 0 ? o->spin : f->O.omega0;
     rotyre_fast_stepper *s = rotyre_fast_stepper_new();
     if (!s) return rt_err_set(e, ROTYRE_E_NOMEM, "rotyre_fast_roll_run: out of memory");
     const double w0 = rt_wall_seconds(), dt = 1.0 / o->rate, t0 = -o->settle;
